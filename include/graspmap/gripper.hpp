@@ -1,0 +1,55 @@
+#pragma once
+// Step 3: the constant gripper model, read from a validated YAML file (docs/gripper.md).
+// Wrist frame: origin at the palm centre, z = approach (palm -> object), x = closing direction
+// of finger 1. Every gripper kind (parallel, radial, custom) is turned into the same list of
+// fingers, so the contact simulation knows one model only.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace graspmap {
+
+/// An axis-aligned box in a local frame: centre and full side lengths.
+struct Box {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();
+};
+
+/// One finger in the wrist frame, in its OPEN position.
+/// Finger-local frame: u = closing direction, w = wrist z (pad height axis), v = w x u (pad width).
+/// The pad is a box of width (v) x height (w) x thickness (u) whose contact face is the face at +u.
+struct Finger {
+  Eigen::Vector3d pad_center;   ///< centre of the pad's contact face, open position (wrist frame)
+  Eigen::Vector3d closing;      ///< unit closing direction u, orthogonal to wrist z
+  double travel = 0;            ///< how far the pad can move along `closing` (m)
+  double pad_width = 0;         ///< along v (m)
+  double pad_height = 0;        ///< along w = wrist z (m)
+  double pad_thickness = 0;     ///< along u (m)
+  double length = 0;            ///< finger length from palm face to fingertip along z (m)
+  double link_width = 0;        ///< width of the finger's link (the part between palm and pad)
+};
+
+enum class Closing { Symmetric, Independent };
+
+class GripperModel {
+ public:
+  std::string name;
+  std::string kind;              ///< "parallel", "radial" or "custom"
+  Closing closing = Closing::Independent;
+  std::vector<Finger> fingers;
+  Box palm;                      ///< palm box in the wrist frame (occupies z <= 0 at the palm face)
+  double tcp_offset = 0;         ///< tool centre point along +z (m)
+  std::string yaml_text;         ///< the file's text, stored in maps
+
+  /// Largest distance from the wrist origin to any point of the palm or an open finger's swept
+  /// volume: the grid around an object is grown by this much.
+  double reach() const;
+};
+
+/// Parses and validates a gripper description. `source` names it in messages. Unknown keys,
+/// missing fields, negative or impossible dimensions throw graspmap::Error naming the field,
+/// e.g. "robotiq.yaml: field 'fingers.pad.width': must be > 0, got -0.01".
+GripperModel parse_gripper(const std::string& yaml_text, const std::string& source);
+GripperModel load_gripper(const std::string& path);
+
+}  // namespace graspmap

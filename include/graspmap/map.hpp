@@ -1,0 +1,60 @@
+#pragma once
+// A graspability map: the graspable cells of a grid with every measure, plus the metadata that
+// makes it reproducible. Stored as HDF5 (docs/map-format.md).
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "graspmap/grid.hpp"
+#include "graspmap/measures.hpp"
+
+namespace graspmap {
+
+/// One graspable cell.
+struct MapCell {
+  std::int64_t cell_id = 0;          ///< voxel_index * orientation_count + orientation
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();            ///< wrist origin, object frame
+  Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();  ///< wrist orientation, object frame
+  MeasureValues measures{};
+  std::vector<int> finger_support;     ///< points in each finger's patch (0: no contact)
+  std::vector<float> finger_travel;    ///< travel used by each finger (m)
+};
+
+struct MapCounts {
+  std::int64_t cells_in_grid = 0;
+  std::int64_t cells_evaluated = 0;
+  std::int64_t cells_collision_free = 0;
+  std::int64_t cells_graspable = 0;
+};
+
+struct GraspMap {
+  GridSpec grid;
+  std::vector<MapCell> cells;          ///< sorted by cell_id
+  MapCounts counts;
+  std::string method;                  ///< "surface" or "volume"
+  std::string version;                 ///< graspmap version that wrote it
+  std::string gripper_name;
+  std::string gripper_yaml;
+  std::string input_file;
+  std::string input_hash;              ///< FNV-1a 64-bit of the input file's bytes, hex
+  Eigen::Matrix4d input_from_object = Eigen::Matrix4d::Identity();
+  std::size_t object_points = 0;
+  double object_radius = 0;
+  GradeWeights weights;
+  std::map<std::string, double> timings;  ///< seconds, by stage
+  std::map<std::string, double> parameters;  ///< numeric run parameters (friction, threads...)
+  int finger_count = 0;
+};
+
+/// Writes the map atomically (temporary file in the same folder, then rename). Throws
+/// graspmap::Error naming the file on failure; an existing file is left intact.
+void write_map(const GraspMap& map, const std::string& path);
+
+/// Reads a map written by write_map. Throws graspmap::Error naming the file and the missing or
+/// malformed dataset/attribute.
+GraspMap read_map(const std::string& path);
+
+}  // namespace graspmap

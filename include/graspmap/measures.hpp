@@ -1,0 +1,83 @@
+#pragma once
+// Step 5: quality measures of one grasp — the geometric measures computed from the cloud (the
+// method's core), the classical wrench measures (wrench.hpp), and the combined grade.
+// Formulas, classical counterparts and ranges: docs/measures.md.
+#include <Eigen/Core>
+#include <array>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "graspmap/wrench.hpp"
+
+namespace graspmap {
+
+/// Index of each measure in a MeasureValues array; the names are those printed and stored.
+enum Measure : int {
+  kGrade = 0,          ///< "grade": weighted combination in [0,1]
+  kAlignmentMean,      ///< "alignment_mean": mean over fingers of the patch's normal alignment
+  kAlignmentMin,       ///< "alignment_min": worst finger
+  kFrictionCone,       ///< "friction_cone": 1 if every finger's force lies in its friction cone
+  kCentroidDistance,   ///< "centroid_distance": |contact centroid - object centroid| / rho
+  kPolygonArea,        ///< "polygon_area": Q_AGP (or the two-finger analogue), normalised
+  kPolygonShape,       ///< "polygon_shape": Q_SGP regularity in [0,1] (two fingers: analogue)
+  kSupport,            ///< "support": worst finger's points / expected points on the pad
+  kForceClosure,       ///< "force_closure": 0/1
+  kEpsilonL1,          ///< "epsilon_l1"
+  kEpsilonLinf,        ///< "epsilon_linf"
+  kGwsVolumeL1,        ///< "gws_volume_l1"
+  kMinSingularValue,   ///< "min_singular_value"
+  kIsotropy,           ///< "isotropy"
+  kMeasureCount
+};
+using MeasureValues = std::array<double, kMeasureCount>;
+
+/// The stored/printed names, in Measure order.
+const std::array<std::string_view, kMeasureCount>& measure_names();
+
+/// One finger's contact patch: the cloud points it rests on (object frame) and their inward
+/// normals, the finger's force direction (its closing direction in the object frame), and the
+/// pad's contact area.
+struct FingerPatch {
+  std::vector<Eigen::Vector3d> points;
+  std::vector<Eigen::Vector3d> normals;   ///< inward unit normals
+  Eigen::Vector3d force_direction = Eigen::Vector3d::UnitX();
+  double pad_area = 0;                    ///< pad width x height (m^2)
+};
+
+/// What the measures need to know about the object.
+struct ObjectContext {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< object centroid
+  double radius = 1;                                 ///< rho
+  double spacing = 0.002;                            ///< typical point spacing (density)
+};
+
+struct MeasureParams {
+  double friction = 0.5;          ///< mu for the friction-cone test and the wrench measures
+  int cone_edges = 8;             ///< m
+  int max_contacts_per_patch = 4; ///< patch reduction bound (docs/measures.md)
+  bool wrench = true;             ///< compute the classical wrench measures (else left 0)
+  bool linf = true;               ///< compute epsilon_linf (the costliest measure)
+};
+
+/// Grade weights: grade = sum_k w_k * normalised(measure_k) / sum_k w_k (docs/measures.md).
+struct GradeWeights {
+  MeasureValues weights{};   ///< weight per measure (kGrade's entry is ignored)
+  /// The documented defaults.
+  static GradeWeights defaults();
+};
+
+/// Reads weights from YAML ("weights: {alignment_min: 0.3, ...}"); unknown names are errors.
+GradeWeights load_grade_weights(const std::string& path);
+
+/// Bounded contact set of a patch for the wrench measures (docs/measures.md: "patch reduction").
+std::vector<Contact> reduce_patch(const FingerPatch& patch, int max_contacts);
+
+/// Every measure of a grasp with >= 2 patches, grade included. Deterministic.
+MeasureValues evaluate_measures(const std::vector<FingerPatch>& patches, const ObjectContext& object,
+                                const MeasureParams& params, const GradeWeights& weights);
+
+/// Normalises the measures to [0,1] and combines them with the weights into the grade.
+double combine_grade(const MeasureValues& values, const GradeWeights& weights);
+
+}  // namespace graspmap

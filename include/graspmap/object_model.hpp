@@ -1,0 +1,56 @@
+#pragma once
+// Step 2: the constant object model — points and outward normals in the object frame, the frame
+// itself, and a k-d tree for neighbourhood queries. Built once, shared read-only by all threads.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "graspmap/cloud.hpp"
+
+namespace graspmap {
+
+enum class FrameMode { Input, PCA };
+
+struct ObjectParams {
+  FrameMode frame = FrameMode::Input;  ///< axes of the input frame (default) or principal axes
+  int min_points = 50;                 ///< fewer points than this is an error
+};
+
+class PointIndex;  // k-d tree over the model's points (src/point_index.hpp)
+
+/// Object model in the object frame: origin at the cloud centroid (centre-of-mass estimate).
+class ObjectModel {
+ public:
+  /// Builds the model. The cloud must have normals (see estimate_normals). Throws
+  /// graspmap::Error when the cloud has too few points or its normals are missing.
+  ObjectModel(const Cloud& cloud, const ObjectParams& params = {});
+  ~ObjectModel();
+  ObjectModel(ObjectModel&&) noexcept;
+  ObjectModel& operator=(ObjectModel&&) noexcept;
+
+  const std::vector<Eigen::Vector3d>& points() const { return points_; }
+  const std::vector<Eigen::Vector3d>& normals() const { return normals_; }  ///< outward, unit
+  /// Pose of the object frame in the input frame: p_input = input_from_object * p_object.
+  const Eigen::Isometry3d& input_from_object() const { return input_from_object_; }
+  /// Largest distance of a point from the centroid (the origin): the torque scale rho.
+  double radius() const { return radius_; }
+  /// Median nearest-neighbour distance: the cloud's typical point spacing.
+  double spacing() const { return spacing_; }
+  Eigen::AlignedBox3d bounds() const { return bounds_; }
+  /// Sensor viewpoint in the object frame, when the cloud was a single view.
+  const std::optional<Eigen::Vector3d>& viewpoint() const { return viewpoint_; }
+  const PointIndex& index() const { return *index_; }
+  std::size_t size() const { return points_.size(); }
+
+ private:
+  std::vector<Eigen::Vector3d> points_, normals_;
+  Eigen::Isometry3d input_from_object_ = Eigen::Isometry3d::Identity();
+  double radius_ = 0, spacing_ = 0;
+  Eigen::AlignedBox3d bounds_;
+  std::optional<Eigen::Vector3d> viewpoint_;
+  std::unique_ptr<PointIndex> index_;
+};
+
+}  // namespace graspmap

@@ -1,0 +1,40 @@
+#pragma once
+// Cloud clean-up before the object model is built: downsampling, normals, scene segmentation.
+#include <Eigen/Core>
+#include <optional>
+
+#include "graspmap/cloud.hpp"
+
+namespace graspmap {
+
+/// Voxel-grid downsampling: one point per occupied cube of side `spacing` (the point nearest
+/// the cube's centroid, so points stay on the surface; normals kept). Deterministic.
+Cloud downsample(const Cloud& cloud, double spacing);
+
+struct NormalParams {
+  int k = 16;                                  ///< neighbours used in the PCA fit (default 16)
+  std::optional<Eigen::Vector3d> viewpoint;    ///< orient toward this point (single views)
+};
+
+/// Estimates unit normals by k-nearest-neighbour PCA (smallest eigenvector of the neighbourhood
+/// covariance) and orients them: toward `params.viewpoint` (or cloud.viewpoint) when given,
+/// else outward (away from the interior) for a full model, by propagating orientation over the
+/// k-NN graph from points whose outward side is certain (extreme points along the principal axes).
+/// Replaces cloud.normals. Throws graspmap::Error when there are fewer than 3 points.
+void estimate_normals(Cloud& cloud, const NormalParams& params);
+
+struct SegmentParams {
+  double plane_distance = 0.005;   ///< RANSAC inlier distance of the dominant plane (m)
+  int plane_iterations = 500;      ///< RANSAC iterations (seeded, deterministic)
+  double cluster_distance = 0.01;  ///< Euclidean clustering neighbour distance (m)
+  int min_cluster_points = 30;     ///< smaller clusters are ignored
+  std::optional<Eigen::Vector3d> pick;  ///< keep the cluster nearest this point; else the largest
+  unsigned seed = 1;
+};
+
+/// Scene segmentation: removes the dominant plane (RANSAC) and clusters the rest (Euclidean
+/// clustering), returning the chosen cluster (viewpoint and normals kept).
+/// Throws graspmap::Error when nothing is left.
+Cloud segment_object(const Cloud& scene, const SegmentParams& params);
+
+}  // namespace graspmap

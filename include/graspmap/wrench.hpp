@@ -1,0 +1,45 @@
+#pragma once
+// Classical wrench-space measures (Ferrari–Canny), with fixed conventions so that anyone can
+// reproduce them (docs/measures.md):
+//  * inward unit normal n; t = normalize(n x a), a = (1,0,0) if |n_x| < 0.9 else (0,1,0); b = n x t
+//  * m cone edges: f_j = n + mu (cos(2 pi j/m) t + sin(2 pi j/m) b), j = 0..m-1 (not normalised)
+//  * wrench w = [f ; (p - c) x f / rho]
+//  * L1 wrench space = hull of all primitive wrenches; Linf = hull of the Minkowski sum over
+//    contacts of {0, w_1..w_m}
+#include <Eigen/Core>
+#include <vector>
+
+namespace graspmap {
+
+/// A point contact: position and inward unit normal (pointing into the object).
+struct Contact {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+};
+
+struct WrenchParams {
+  double friction = 0.5;                              ///< Coulomb coefficient mu (default 0.5)
+  int cone_edges = 8;                                 ///< m, edges of the linearised cone (default 8)
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();   ///< c, torque reference (object centroid)
+  double torque_scale = 1.0;                          ///< rho, torque scale (object radius)
+  bool compute_linf = true;                           ///< Linf hull (costs (m+1)^contacts points)
+};
+
+struct WrenchMeasures {
+  bool force_closure = false;     ///< origin strictly inside the L1 hull
+  double epsilon_l1 = 0;          ///< distance origin -> nearest L1 facet; 0 without force closure
+  double epsilon_linf = 0;        ///< same for the Linf hull
+  double gws_volume_l1 = 0;       ///< 6-D volume of the L1 hull (0 when flat)
+  double min_singular_value = 0;  ///< sigma_min of G = [I3 ; [(p_i - c)/rho]x] stacked over contacts
+  double isotropy = 0;            ///< sigma_min / sigma_max of G
+};
+
+/// Primitive wrenches of one contact, appended to `out` (m of them, 6-vectors).
+void append_primitive_wrenches(const Contact& contact, const WrenchParams& params,
+                               std::vector<Eigen::Matrix<double, 6, 1>>& out);
+
+/// All the measures above. Rank-deficient or flat wrench sets give no force closure and
+/// epsilon = 0; never throws on degenerate input. Thread-safe (reentrant Qhull).
+WrenchMeasures wrench_measures(const std::vector<Contact>& contacts, const WrenchParams& params);
+
+}  // namespace graspmap
