@@ -47,6 +47,8 @@ set_target_properties(graspmap_lib PROPERTIES OUTPUT_NAME graspmap)
 file(GLOB GRASPMAP_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
 add_executable(graspmap ${GRASPMAP_APP_SOURCES})
 target_link_libraries(graspmap PRIVATE graspmap_lib CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+target_compile_definitions(graspmap PRIVATE GRASPMAP_VERSION_STRING="${PROJECT_VERSION}"
+  GRASPMAP_GRIPPER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/grippers")
 set_target_properties(graspmap PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 if(GRASPMAP_BUILD_TESTS)

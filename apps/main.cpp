@@ -1,2 +1,126 @@
-// placeholder: the CLI is being written (see apps/).
-int main() { return 0; }
+// graspmap command-line tool: argument parsing only; the work is in commands.cpp and the library.
+// Exit codes: 0 ok, 1 input or runtime error (one-line message), 2 usage error.
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <iostream>
+
+#include "commands.hpp"
+#include "graspmap/error.hpp"
+
+namespace {
+
+constexpr double kDegree = 3.14159265358979323846 / 180.0;
+
+void add_compute(CLI::App& app, graspmap::cli::ComputeOptions& o, std::string& frame,
+                 std::string& method, std::string& pick, std::string& viewpoint, double& cone_deg) {
+  auto* c = app.add_subcommand("compute", "Build a graspability map from a point cloud or mesh");
+  c->add_option("INPUT", o.input, "Object cloud (.pcd .ply .xyz .txt) or mesh (.obj .stl .ply .off), metres")
+      ->required();
+  c->add_option("--gripper,-g", o.gripper,
+                "Gripper YAML, or the name of a shipped one (robotiq-2f85, franka-hand, radial-3f)")
+      ->default_val("robotiq-2f85");
+  c->add_option("--output,-o", o.output, "Map file to write (HDF5)")->default_val("map.h5");
+  c->add_option("--method", method, "Cell generator: surface (fast) or volume (exhaustive)")
+      ->check(CLI::IsMember({"surface", "volume"}))->default_val("surface");
+  c->add_option("--resolution", o.map.resolution, "Voxel size (m)")->default_val(0.005);
+  c->add_option("--orientations", o.map.orientations, "Orientations per voxel: 72, 576, 4608, ...")
+      ->default_val(72);
+  c->add_option("--threads", o.map.threads, "Worker threads (0 = all cores)")->default_val(0)
+      ->check(CLI::Range(0, 4096));
+  c->add_option("--frame", frame, "Object frame axes: input or pca")
+      ->check(CLI::IsMember({"input", "pca"}))->default_val("input");
+  c->add_option("--points", o.object.sampling.point_count, "Points sampled from a mesh")
+      ->default_val(5000)->check(CLI::Range(1, 100000000));
+  c->add_option("--mesh-spacing", o.object.sampling.spacing,
+                "Sample a mesh at this point spacing instead (m)")->check(CLI::NonNegativeNumber);
+  c->add_option("--downsample", o.object.downsample, "Voxel-downsample the cloud to this spacing (m)")
+      ->check(CLI::NonNegativeNumber);
+  c->add_flag("--segment", o.object.segment, "Remove the dominant plane and keep one cluster");
+  c->add_option("--pick", pick, "With --segment: keep the cluster nearest x,y,z");
+  c->add_option("--viewpoint", viewpoint, "Sensor position x,y,z (orients estimated normals)");
+  c->add_flag("--estimate-normals", o.object.recompute_normals, "Ignore normals stored in the file");
+  c->add_option("--friction", o.map.measures.friction, "Friction coefficient mu")->default_val(0.5)
+      ->check(CLI::NonNegativeNumber);
+  c->add_option("--compliance", o.map.simulation.compliance, "Pad compliance depth (m)")
+      ->default_val(0.002)->check(CLI::NonNegativeNumber);
+  c->add_option("--clearance", o.map.simulation.clearance, "Collision clearance tolerance (m)")
+      ->default_val(0.001)->check(CLI::NonNegativeNumber);
+  c->add_option("--normal-cone", cone_deg, "Surface scan: finger/normal cone half-angle (degrees)")
+      ->default_val(50.0)->check(CLI::Range(0.0, 90.0));
+  c->add_option("--weights", o.weights_file, "Grade weights YAML (see config/grade-weights.yaml)");
+  c->add_flag("--no-linf", [&o](int64_t) { o.map.measures.linf = false; },
+              "Skip epsilon_linf (the costliest measure; stored as 0)");
+  c->add_flag("--quiet,-q", o.quiet, "No progress output");
+  c->add_flag("--json", o.json, "Print the summary as JSON");
+}
+
+void add_view(CLI::App& app, const std::string& name, const std::string& help,
+              graspmap::cli::ViewOptions& o, bool with_k, bool two_maps) {
+  auto* c = app.add_subcommand(name, help);
+  c->add_option("MAP", o.map, "Map file (HDF5)")->required();
+  if (two_maps) c->add_option("MAP_B", o.other_map, "Second map (the reference)")->required();
+  if (with_k) c->add_option("-k", o.k, "Number of poses")->default_val(10)->check(CLI::Range(0, 100000000));
+  c->add_flag("--json", o.json, "JSON output");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"graspmap: graspability maps from object point clouds", "graspmap"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string(GRASPMAP_VERSION_STRING));
+
+  graspmap::cli::ComputeOptions compute;
+  std::string frame, method, pick, viewpoint;
+  double cone_deg = 50.0;
+  add_compute(app, compute, frame, method, pick, viewpoint, cone_deg);
+  graspmap::cli::ViewOptions info, best, compare;
+  add_view(app, "info", "Summarise a map: counts, grade histogram, best poses, timings", info, true, false);
+  info.k = 5;
+  add_view(app, "best", "Best poses of a map (position + quaternion w,x,y,z, both frames)", best, true, false);
+  add_view(app, "compare", "Compare map A with reference map B on the same grid", compare, false, true);
+  std::string contacts;
+  bool quality_json = true;
+  auto* quality = app.add_subcommand("quality", "Wrench-space measures of a contact set (JSON in, JSON out)");
+  quality->add_option("CONTACTS", contacts, "JSON file with {\"contacts\": [{\"position\", \"normal\"}, ...]}")
+      ->required();
+  quality->add_flag("--json", quality_json, "JSON output (the default and only format)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "graspmap: usage error: " << e.what() << " (see graspmap --help)\n";
+    return 2;
+  }
+
+  try {
+    const std::string sub = app.get_subcommands().front()->get_name();
+    if (sub == "compute") {
+      compute.map.method = method == "volume" ? graspmap::ScanMethod::Volume : graspmap::ScanMethod::Surface;
+      compute.object.object.frame = frame == "pca" ? graspmap::FrameMode::PCA : graspmap::FrameMode::Input;
+      compute.map.surface.normal_cone = cone_deg * kDegree;
+      if (!pick.empty()) compute.object.segmentation.pick = graspmap::cli::parse_vector3(pick, "--pick");
+      if (!viewpoint.empty())
+        compute.object.viewpoint = graspmap::cli::parse_vector3(viewpoint, "--viewpoint");
+      return graspmap::cli::run_compute(compute);
+    }
+    if (sub == "info") return graspmap::cli::run_info(info);
+    if (sub == "best") return graspmap::cli::run_best(best);
+    if (sub == "compare") return graspmap::cli::run_compare(compare);
+    if (sub == "quality") return graspmap::cli::run_quality(contacts);
+  } catch (const graspmap::Error& e) {
+    std::cerr << "graspmap: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "graspmap: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 2;
+}

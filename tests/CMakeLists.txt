@@ -3,6 +3,7 @@ include(GoogleTest)
 file(GLOB GRASPMAP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(graspmap_tests ${GRASPMAP_TEST_SOURCES})
 target_include_directories(graspmap_tests PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(graspmap_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(graspmap_tests PRIVATE graspmap_lib GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(graspmap_tests PRIVATE
   GRASPMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

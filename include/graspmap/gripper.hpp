@@ -18,6 +18,8 @@ struct Box {
 /// One finger in the wrist frame, in its OPEN position.
 /// Finger-local frame: u = closing direction, w = wrist z (pad height axis), v = w x u (pad width).
 /// The pad is a box of width (v) x height (w) x thickness (u) whose contact face is the face at +u.
+/// The link is a box of link_width (v) x thickness (u), flush with the pad's back, from the palm
+/// face (z = 0) up to the pad's lower edge. docs/gripper.md derives every field from the YAML.
 struct Finger {
   Eigen::Vector3d pad_center;   ///< centre of the pad's contact face, open position (wrist frame)
   Eigen::Vector3d closing;      ///< unit closing direction u, orthogonal to wrist z
@@ -26,7 +28,8 @@ struct Finger {
   double pad_height = 0;        ///< along w = wrist z (m)
   double pad_thickness = 0;     ///< along u (m)
   double length = 0;            ///< finger length from palm face to fingertip along z (m)
-  double link_width = 0;        ///< width of the finger's link (the part between palm and pad)
+  double link_width = 0;        ///< width of the finger's link (the part between palm and pad);
+                                ///< the loader always sets it (default: pad_width)
 };
 
 enum class Closing { Symmetric, Independent };
@@ -35,20 +38,21 @@ class GripperModel {
  public:
   std::string name;
   std::string kind;              ///< "parallel", "radial" or "custom"
-  Closing closing = Closing::Independent;
+  Closing closing = Closing::Independent;  ///< parallel default: Symmetric; radial: Independent
   std::vector<Finger> fingers;
   Box palm;                      ///< palm box in the wrist frame (occupies z <= 0 at the palm face)
   double tcp_offset = 0;         ///< tool centre point along +z (m)
   std::string yaml_text;         ///< the file's text, stored in maps
 
   /// Largest distance from the wrist origin to any point of the palm or an open finger's swept
-  /// volume: the grid around an object is grown by this much.
+  /// volume: the grid around an object is grown by this much. Exactly: the farthest corner of the
+  /// palm box and of each finger's pad and link boxes extended along u over [-thickness, travel].
   double reach() const;
 };
 
 /// Parses and validates a gripper description. `source` names it in messages. Unknown keys,
 /// missing fields, negative or impossible dimensions throw graspmap::Error naming the field,
-/// e.g. "robotiq.yaml: field 'fingers.pad.width': must be > 0, got -0.01".
+/// e.g. "robotiq.yaml: field 'pad.width': must be > 0, got -0.01 (line 12)" (docs/gripper.md).
 GripperModel parse_gripper(const std::string& yaml_text, const std::string& source);
 GripperModel load_gripper(const std::string& path);
 

@@ -57,7 +57,9 @@ struct MeasureParams {
   int cone_edges = 8;             ///< m
   int max_contacts_per_patch = 4; ///< patch reduction bound (docs/measures.md)
   bool wrench = true;             ///< compute the classical wrench measures (else left 0)
-  bool linf = true;               ///< compute epsilon_linf (the costliest measure)
+  /// compute epsilon_linf (the costliest measure: seconds per grasp for two 4-contact patches,
+  /// so off by default; docs/measures.md). When off, or past the work bound, it is left 0.
+  bool linf = false;
 };
 
 /// Grade weights: grade = sum_k w_k * normalised(measure_k) / sum_k w_k (docs/measures.md).
@@ -76,6 +78,9 @@ std::vector<Contact> reduce_patch(const FingerPatch& patch, int max_contacts);
 /// Every measure of a grasp with >= 2 patches, grade included. Deterministic.
 MeasureValues evaluate_measures(const std::vector<FingerPatch>& patches, const ObjectContext& object,
                                 const MeasureParams& params, const GradeWeights& weights);
+
+/// One measure mapped to [0,1] as the grade uses it (docs/measures.md, "Grade"); non-finite -> 0.
+double normalised_measure(Measure measure, double value);
 
 /// Normalises the measures to [0,1] and combines them with the weights into the grade.
 double combine_grade(const MeasureValues& values, const GradeWeights& weights);

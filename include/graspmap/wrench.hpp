@@ -7,6 +7,7 @@
 //  * L1 wrench space = hull of all primitive wrenches; Linf = hull of the Minkowski sum over
 //    contacts of {0, w_1..w_m}
 #include <Eigen/Core>
+#include <cstddef>
 #include <vector>
 
 namespace graspmap {
@@ -23,6 +24,9 @@ struct WrenchParams {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();   ///< c, torque reference (object centroid)
   double torque_scale = 1.0;                          ///< rho, torque scale (object radius)
   bool compute_linf = true;                           ///< Linf hull (costs (m+1)^contacts points)
+  /// Work bound of the Linf hull: when a partial Minkowski sum would hold more points than this,
+  /// epsilon_linf is not computed and is NaN (docs/measures.md).
+  std::size_t linf_max_points = 20000;
 };
 
 struct WrenchMeasures {
@@ -41,5 +45,12 @@ void append_primitive_wrenches(const Contact& contact, const WrenchParams& param
 /// All the measures above. Rank-deficient or flat wrench sets give no force closure and
 /// epsilon = 0; never throws on degenerate input. Thread-safe (reentrant Qhull).
 WrenchMeasures wrench_measures(const std::vector<Contact>& contacts, const WrenchParams& params);
+
+/// The same with contacts grouped into fingers for the Linf space: finger[i] is the finger of
+/// contacts[i] (a finger's contacts consecutive), and each finger is one unit of force:
+/// Linf = hull of the Minkowski sum over fingers of {0} u {primitive wrenches of its contacts}.
+/// An empty `finger` (or one of another size) makes every contact its own finger.
+WrenchMeasures wrench_measures(const std::vector<Contact>& contacts, const std::vector<int>& finger,
+                               const WrenchParams& params);
 
 }  // namespace graspmap

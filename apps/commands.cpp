@@ -1,0 +1,238 @@
+// The subcommands: load, call the library, print. Output formats: docs/cli.md.
+#include "commands.hpp"
+
+#include <fmt/core.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "graspmap/error.hpp"
+#include "graspmap/gripper.hpp"
+#include "graspmap/queries.hpp"
+#include "graspmap/quality.hpp"
+#include "progress_bar.hpp"
+#include "../src/hash.hpp"
+
+#ifndef GRASPMAP_GRIPPER_DIR
+#define GRASPMAP_GRIPPER_DIR "grippers"
+#endif
+
+namespace graspmap::cli {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string resolve_gripper(const std::string& name_or_path) {
+  if (fs::exists(name_or_path)) return name_or_path;
+  const fs::path shipped = fs::path(GRASPMAP_GRIPPER_DIR) / (name_or_path + ".yaml");
+  if (name_or_path.find('/') == std::string::npos && fs::exists(shipped)) return shipped.string();
+  return name_or_path;  // load_gripper reports the missing file
+}
+
+Eigen::Vector3d parse_vector3(const std::string& text, const std::string& option) {
+  Eigen::Vector3d v;
+  std::stringstream in(text);
+  std::string part;
+  int n = 0;
+  while (std::getline(in, part, ',')) {
+    if (n == 3) break;
+    try {
+      std::size_t used = 0;
+      v[n] = std::stod(part, &used);
+      if (used != part.size() || !std::isfinite(v[n])) throw std::invalid_argument(part);
+    } catch (const std::exception&) {
+      throw Error(fmt::format("{}: expected x,y,z (three numbers), got '{}'", option, text));
+    }
+    ++n;
+  }
+  if (n != 3 || std::getline(in, part, ','))
+    throw Error(fmt::format("{}: expected x,y,z (three numbers), got '{}'", option, text));
+  return v;
+}
+
+namespace {
+
+// Pose of a cell as JSON: position + quaternion (w, x, y, z) in the object and input frames.
+json pose_json(const GraspMap& map, const MapCell& cell) {
+  const Eigen::Isometry3d input_pose = cell_pose_in_input(map, cell);
+  const Eigen::Quaterniond qi(input_pose.linear());
+  const Eigen::Quaterniond& q = cell.rotation;
+  json j;
+  j["cell_id"] = cell.cell_id;
+  j["object_frame"] = {{"position", {cell.position.x(), cell.position.y(), cell.position.z()}},
+                       {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
+  const Eigen::Vector3d t = input_pose.translation();
+  j["input_frame"] = {{"position", {t.x(), t.y(), t.z()}},
+                      {"quaternion_wxyz", {qi.w(), qi.x(), qi.y(), qi.z()}}};
+  json measures;
+  for (int m = 0; m < kMeasureCount; ++m) measures[std::string(measure_names()[m])] = cell.measures[m];
+  j["measures"] = measures;
+  j["finger_support"] = cell.finger_support;
+  j["finger_travel"] = cell.finger_travel;
+  return j;
+}
+
+void print_cell_text(const GraspMap& map, const MapCell& cell, int rank) {
+  const Eigen::Isometry3d input_pose = cell_pose_in_input(map, cell);
+  const Eigen::Quaterniond qi(input_pose.linear());
+  const Eigen::Quaterniond& q = cell.rotation;
+  const Eigen::Vector3d t = input_pose.translation();
+  fmt::print("#{:<3} grade {:.4f}  cell {}\n", rank, cell.measures[kGrade], cell.cell_id);
+  fmt::print("     object frame: position [{:+.4f} {:+.4f} {:+.4f}] m  quaternion (w,x,y,z) "
+             "[{:+.4f} {:+.4f} {:+.4f} {:+.4f}]\n",
+             cell.position.x(), cell.position.y(), cell.position.z(), q.w(), q.x(), q.y(), q.z());
+  fmt::print("     input frame:  position [{:+.4f} {:+.4f} {:+.4f}] m  quaternion (w,x,y,z) "
+             "[{:+.4f} {:+.4f} {:+.4f} {:+.4f}]\n",
+             t.x(), t.y(), t.z(), qi.w(), qi.x(), qi.y(), qi.z());
+  std::string line = "     ";
+  for (int m = 1; m < kMeasureCount; ++m)
+    line += fmt::format("{}={:.4g} ", measure_names()[m], cell.measures[m]);
+  fmt::print("{}\n", line);
+}
+
+json counts_json(const MapCounts& c) {
+  return {{"cells_in_grid", c.cells_in_grid},
+          {"cells_evaluated", c.cells_evaluated},
+          {"cells_collision_free", c.cells_collision_free},
+          {"cells_graspable", c.cells_graspable}};
+}
+
+}  // namespace
+
+int run_compute(const ComputeOptions& options) {
+  GripperModel gripper = load_gripper(resolve_gripper(options.gripper));
+  const ObjectModel object = load_object(options.input, options.object);
+  MapParams params = options.map;
+  if (!options.weights_file.empty()) params.weights = load_grade_weights(options.weights_file);
+  GraspMap map;
+  {
+    ProgressBar bar("graspmap compute", !options.quiet);
+    map = build_map(object, gripper, params,
+                    [&](std::int64_t done, std::int64_t total) { bar.update(done, total); });
+  }
+  map.input_file = options.input;
+  map.input_hash = file_fnv1a64(options.input);
+  write_map(map, options.output);
+  const auto best = best_cells(map, 1);
+  if (options.json) {
+    json j = {{"output", options.output},
+              {"method", map.method},
+              {"counts", counts_json(map.counts)},
+              {"timings", map.timings},
+              {"object_points", map.object_points}};
+    if (!best.empty()) j["best"] = pose_json(map, *best.front());
+    std::cout << j.dump(2) << "\n";
+  } else {
+    fmt::print("graspmap {}: {} scan of {} ({} points) with {}\n", map.version, map.method,
+               options.input, map.object_points, gripper.name);
+    fmt::print("grid: {} x {} x {} voxels of {:.4f} m x {} orientations = {} cells\n",
+               map.grid.dims.x(), map.grid.dims.y(), map.grid.dims.z(), map.grid.resolution,
+               map.grid.orientation_count, map.counts.cells_in_grid);
+    fmt::print("evaluated {} cells, {} collision-free, {} graspable in {:.2f} s\n",
+               map.counts.cells_evaluated, map.counts.cells_collision_free,
+               map.counts.cells_graspable, map.timings["total"]);
+    if (!best.empty()) print_cell_text(map, *best.front(), 1);
+    fmt::print("map written to {}\n", options.output);
+  }
+  return 0;
+}
+
+int run_info(const ViewOptions& options) {
+  const GraspMap map = read_map(options.map);
+  const MapSummary summary = summarize(map, options.k);
+  if (options.json) {
+    json j = {{"file", options.map},
+              {"method", map.method},
+              {"version", map.version},
+              {"gripper", map.gripper_name},
+              {"input_file", map.input_file},
+              {"input_hash", map.input_hash},
+              {"counts", counts_json(map.counts)},
+              {"grade_histogram", summary.grade_histogram},
+              {"timings", map.timings}};
+    json top = json::array();
+    for (const MapCell& c : summary.top_cells) top.push_back(pose_json(map, c));
+    j["best"] = top;
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  fmt::print("map {}: {} scan, graspmap {}, gripper {}\n", options.map, map.method, map.version,
+             map.gripper_name);
+  fmt::print("input {} (FNV-1a {}), {} points\n", map.input_file, map.input_hash, map.object_points);
+  fmt::print("grid: {} x {} x {} voxels of {:.4f} m x {} orientations = {} cells\n",
+             map.grid.dims.x(), map.grid.dims.y(), map.grid.dims.z(), map.grid.resolution,
+             map.grid.orientation_count, map.counts.cells_in_grid);
+  fmt::print("cells: {} evaluated, {} collision-free, {} graspable\n", map.counts.cells_evaluated,
+             map.counts.cells_collision_free, map.counts.cells_graspable);
+  fmt::print("grade histogram:\n");
+  const auto& h = summary.grade_histogram;
+  for (std::size_t b = 0; b < h.size(); ++b)
+    fmt::print("  [{:.1f}, {:.1f}{} {:>8}\n", double(b) / double(h.size()),
+               double(b + 1) / double(h.size()), b + 1 == h.size() ? "]" : ")", h[b]);
+  fmt::print("timings:");
+  for (const auto& [name, seconds] : map.timings) fmt::print(" {} {:.3f} s;", name, seconds);
+  fmt::print("\nbest poses:\n");
+  int rank = 1;
+  for (const MapCell& c : summary.top_cells) print_cell_text(map, c, rank++);
+  return 0;
+}
+
+int run_best(const ViewOptions& options) {
+  const GraspMap map = read_map(options.map);
+  const auto best = best_cells(map, options.k);
+  if (options.json) {
+    json top = json::array();
+    for (const MapCell* c : best) top.push_back(pose_json(map, *c));
+    std::cout << json{{"file", options.map}, {"quaternion_order", "wxyz"}, {"best", top}}.dump(2)
+              << "\n";
+    return 0;
+  }
+  fmt::print("{} best of {} graspable cells in {} (quaternions as w, x, y, z)\n", best.size(),
+             map.cells.size(), options.map);
+  int rank = 1;
+  for (const MapCell* c : best) print_cell_text(map, *c, rank++);
+  return 0;
+}
+
+int run_compare(const ViewOptions& options) {
+  const GraspMap a = read_map(options.map);
+  const GraspMap b = read_map(options.other_map);
+  const MapComparison c = compare_maps(a, b);
+  if (options.json) {
+    std::cout << json{{"a", options.map},
+                      {"b", options.other_map},
+                      {"a_graspable", c.a_graspable},
+                      {"b_graspable", c.b_graspable},
+                      {"shared", c.shared},
+                      {"recall", c.recall},
+                      {"weighted_recall", c.weighted_recall},
+                      {"top10_recall", c.top10_recall},
+                      {"shared_identical", c.shared_identical},
+                      {"shared_different", c.shared_different}}
+                     .dump(2)
+              << "\n";
+    return 0;
+  }
+  fmt::print("A = {} ({} graspable), B = {} ({} graspable), {} shared\n", options.map,
+             c.a_graspable, options.other_map, c.b_graspable, c.shared);
+  fmt::print("recall of B's graspable cells in A: {:.4f}\n", c.recall);
+  fmt::print("grade-weighted recall:              {:.4f}\n", c.weighted_recall);
+  fmt::print("recall of B's top 10% cells:        {:.4f}\n", c.top10_recall);
+  fmt::print("shared cells identical:             {}{}\n", c.shared_identical ? "yes" : "no",
+             c.shared_identical ? "" : fmt::format(" ({} differ)", c.shared_different));
+  return 0;
+}
+
+int run_quality(const std::string& contacts_file) {
+  std::ifstream in(contacts_file, std::ios::binary);
+  if (!in) throw Error(fmt::format("cannot open '{}': {}", contacts_file, std::strerror(errno)));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::cout << quality_report_json(text.str(), contacts_file) << "\n";
+  return 0;
+}
+
+}  // namespace graspmap::cli

@@ -1,0 +1,18 @@
+# graspmap grade weights (docs/measures.md, "Grade").
+# grade = sum_k w_k * normalised(measure_k) / sum_k w_k, every normalised measure in [0,1].
+# These are the defaults compiled into the library (GradeWeights::defaults()); a measure left
+# out of a weights file gets weight 0. Weights must be finite and >= 0, at least one > 0.
+weights:
+  alignment_mean: 0.05
+  alignment_min: 0.25
+  friction_cone: 0.15
+  centroid_distance: 0.15
+  polygon_area: 0.0
+  polygon_shape: 0.0
+  support: 0.20
+  force_closure: 0.10
+  epsilon_l1: 0.10
+  epsilon_linf: 0.0
+  gws_volume_l1: 0.0
+  min_singular_value: 0.0
+  isotropy: 0.0

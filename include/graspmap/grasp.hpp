@@ -1,0 +1,73 @@
+#pragma once
+// Step 4: contact simulation of one wrist pose. The open gripper is placed; the pose is
+// infeasible when the palm or an open finger holds cloud points; each finger then closes along
+// its path until its pad meets the cloud, and its contact patch is the set of points within the
+// pad's compliance depth of that first contact (docs/simulation.md).
+#include <Eigen/Geometry>
+#include <memory>
+#include <vector>
+
+#include "graspmap/gripper.hpp"
+#include "graspmap/object_model.hpp"
+
+namespace graspmap {
+
+struct SimulationParams {
+  double clearance = 0.001;   ///< points this deep inside palm/finger boxes count as collisions (m)
+  double compliance = 0.002;  ///< pad compliance depth: the patch is the points within this of first contact (m)
+};
+
+/// One finger's outcome.
+struct FingerContact {
+  bool touching = false;
+  double travel = 0;              ///< travel used until first contact (m); full travel if none
+  std::vector<int> patch;         ///< indices of the object's points in the contact patch
+};
+
+enum class GraspStatus { Collision, TooFewContacts, Grasp };
+
+struct GraspResult {
+  GraspStatus status = GraspStatus::Collision;
+  std::vector<FingerContact> fingers;
+  /// Symmetric jaws: how far the object is pushed while both pads centre on it (m).
+  double centring_shift = 0;
+  int touching_fingers() const;
+};
+
+/// Per-thread scratch memory, so repeated simulations do not allocate (Model/Data split).
+struct SimulationWorkspace {
+  std::vector<int> neighbours;
+  std::vector<double> depth;
+};
+
+struct GripperGeometry;  // boxes derived from the gripper model (src/gripper_geometry.hpp)
+
+/// The constant part of the simulation: object, gripper and the boxes derived from it.
+/// The object and gripper must outlive the simulator.
+class GraspSimulator {
+ public:
+  GraspSimulator(const ObjectModel& object, const GripperModel& gripper,
+                 const SimulationParams& params = {});
+  ~GraspSimulator();
+
+  /// Simulates the grasp with the wrist at `object_from_wrist` (object frame). Deterministic;
+  /// safe to call concurrently with distinct workspaces.
+  void simulate(const Eigen::Isometry3d& object_from_wrist, SimulationWorkspace& workspace,
+                GraspResult& result) const;
+
+  /// No cloud point farther than this from the wrist origin can influence a grasp (m).
+  double reach() const { return reach_; }
+  const ObjectModel& object() const { return object_; }
+  const GripperModel& gripper() const { return gripper_; }
+  const SimulationParams& params() const { return params_; }
+  const GripperGeometry& geometry() const { return *geometry_; }
+
+ private:
+  const ObjectModel& object_;
+  const GripperModel& gripper_;
+  SimulationParams params_;
+  std::unique_ptr<GripperGeometry> geometry_;
+  double reach_ = 0;
+};
+
+}  // namespace graspmap

@@ -1,0 +1,16 @@
+#pragma once
+// graspmap: everything, in pipeline order. Include the single headers to keep compiles lean.
+#include "graspmap/error.hpp"
+#include "graspmap/cloud.hpp"
+#include "graspmap/preprocess.hpp"
+#include "graspmap/object_model.hpp"
+#include "graspmap/object_input.hpp"
+#include "graspmap/gripper.hpp"
+#include "graspmap/grasp.hpp"
+#include "graspmap/wrench.hpp"
+#include "graspmap/measures.hpp"
+#include "graspmap/grid.hpp"
+#include "graspmap/so3_grid.hpp"
+#include "graspmap/map_builder.hpp"
+#include "graspmap/map.hpp"
+#include "graspmap/queries.hpp"

@@ -1,0 +1,79 @@
+#pragma once
+// Step 6: building a map. Two generators choose which cells to evaluate — the volume scan (every
+// cell of the grid: the exhaustive baseline) and the surface scan (only cells reached by putting
+// a finger pad on the object's surface) — and both evaluate a cell with the same CellEvaluator,
+// so a surface map's cells are a subset of the volume map's with bit-identical values.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "graspmap/grasp.hpp"
+#include "graspmap/grid.hpp"
+#include "graspmap/map.hpp"
+#include "graspmap/measures.hpp"
+
+namespace graspmap {
+
+enum class ScanMethod { Surface, Volume };
+
+struct SurfaceScanParams {
+  /// A finger is put on a surface point only if its force direction lies within this cone of
+  /// the point's inward normal (radians; default 50 degrees).
+  double normal_cone = 50.0 * 3.14159265358979323846 / 180.0;
+  /// Surface points are subsampled to this spacing (m); 0 = the grid resolution.
+  double sample_spacing = 0;
+};
+
+struct MapParams {
+  ScanMethod method = ScanMethod::Surface;
+  double resolution = 0.005;       ///< voxel side (m)
+  int orientations = 72;           ///< size of the SO(3) Hopf grid (72 * 8^l)
+  int threads = 0;                 ///< 0 = all hardware threads
+  SimulationParams simulation;
+  MeasureParams measures;
+  GradeWeights weights = GradeWeights::defaults();
+  SurfaceScanParams surface;
+  std::int64_t max_cells = std::int64_t(1) << 36;  ///< refuse grids larger than this
+};
+
+/// Called now and then with (work done, total work); from any thread, never concurrently.
+using ProgressFn = std::function<void(std::int64_t done, std::int64_t total)>;
+
+/// Evaluates single cells: simulation + measures at the cell's canonical pose.
+class CellEvaluator {
+ public:
+  CellEvaluator(const ObjectModel& object, const GripperModel& gripper, const GridSpec& grid,
+                const MapParams& params);
+  ~CellEvaluator();
+
+  /// Fills `cell` and returns true when the cell is graspable (collision-free, >= 2 fingers
+  /// touching). `collision_free` reports whether the open gripper fits.
+  bool evaluate(std::int64_t cell_id, SimulationWorkspace& workspace, GraspResult& scratch,
+                MapCell& cell, bool& collision_free) const;
+
+  const GridSpec& grid() const { return grid_; }
+  const GraspSimulator& simulator() const { return simulator_; }
+  const std::vector<Eigen::Quaterniond>& orientations() const { return orientations_; }
+
+ private:
+  const ObjectModel& object_;
+  GridSpec grid_;
+  MapParams params_;
+  GraspSimulator simulator_;
+  std::vector<Eigen::Quaterniond> orientations_;
+  std::vector<Eigen::Matrix3d> rotations_;
+};
+
+/// The grid a map of this object with this gripper uses.
+GridSpec map_grid(const ObjectModel& object, const GripperModel& gripper, const MapParams& params);
+
+/// Cell ids the surface scan evaluates, ascending.
+std::vector<std::int64_t> surface_scan_cells(const CellEvaluator& evaluator,
+                                             const SurfaceScanParams& params, int threads);
+
+/// Builds the whole map with params.method. Deterministic: the same bits for any thread count.
+GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const MapParams& params,
+                   const ProgressFn& progress = {});
+
+}  // namespace graspmap

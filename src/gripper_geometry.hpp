@@ -1,0 +1,56 @@
+#pragma once
+// Boxes the contact simulation tests points against, derived once from a GripperModel.
+#include <Eigen/Geometry>
+#include <cmath>
+#include <vector>
+
+#include "graspmap/gripper.hpp"
+
+namespace graspmap {
+
+/// An axis-aligned box in some local frame, given by its min/max corners.
+struct LocalBox {
+  Eigen::Vector3d lo, hi;
+  Eigen::Vector3d center() const { return 0.5 * (lo + hi); }
+  double half_diagonal() const { return 0.5 * (hi - lo).norm(); }
+  /// Inside the box grown by `margin` on every side (a negative margin shrinks it).
+  bool contains(const Eigen::Vector3d& p, double margin) const {
+    return (p.array() > lo.array() - margin).all() && (p.array() < hi.array() + margin).all();
+  }
+};
+
+/// One finger in its local frame: x = closing direction u (0 at the open pad face),
+/// y = v = w x u (pad width), z = w = wrist z (pad height, 0 at the pad centre).
+struct FingerGeometry {
+  Eigen::Isometry3d wrist_from_local = Eigen::Isometry3d::Identity();
+  double travel = 0;        ///< the finger's own stroke
+  double sweep_length = 0;  ///< how far its path is searched (2 x travel for symmetric jaws)
+  LocalBox pad;             ///< open pad: x in [-thickness, 0]
+  LocalBox link;            ///< open link from the palm face to the pad (may be empty)
+  Eigen::Vector2d half_face;  ///< pad half width (y) and half height (z)
+
+  bool body_contains(const Eigen::Vector3d& p, double margin) const {
+    return pad.contains(p, margin) || (link.hi.z() > link.lo.z() && link.contains(p, margin));
+  }
+  /// In the volume swept by the pad face from x = margin (a negative margin starts behind the
+  /// face) to x = length, within the face's cross-section.
+  bool in_sweep(const Eigen::Vector3d& p, double margin, double length) const {
+    return p.x() > margin && p.x() <= length && std::abs(p.y()) < half_face.x() &&
+           std::abs(p.z()) < half_face.y();
+  }
+  /// Box holding the open body and the whole sweep (used for the neighbourhood query).
+  LocalBox query_box(double length) const;
+  Eigen::Vector3d to_wrist(const Eigen::Vector3d& local) const { return wrist_from_local * local; }
+};
+
+struct GripperGeometry {
+  LocalBox palm;  ///< in the wrist frame
+  std::vector<FingerGeometry> fingers;
+  bool symmetric = false;  ///< two opposed fingers closing together
+
+  explicit GripperGeometry(const GripperModel& gripper);
+  /// Largest distance from the wrist origin to any box the simulation looks at.
+  double reach() const;
+};
+
+}  // namespace graspmap

@@ -1,0 +1,93 @@
+// ObjectModel: the cloud moved to the object frame (centroid origin; input or principal axes).
+#include <algorithm>
+#include <cmath>
+
+#include "graspmap/error.hpp"
+#include "graspmap/object_model.hpp"
+#include "io_util.hpp"
+#include "point_index.hpp"
+#include "point_stats.hpp"
+
+namespace graspmap {
+namespace {
+
+/// Principal axes as a right-handed rotation with a deterministic sign: x and y point to the
+/// side where the points' third moment (skew) along them is positive (or, for a symmetric
+/// cloud, where the axis's largest component is positive); z = x cross y.
+Eigen::Matrix3d principal_frame(const std::vector<Eigen::Vector3d>& pts, const PointStats& s) {
+  Eigen::Matrix3d R = s.axes;
+  for (int a = 0; a < 2; ++a) {
+    const Eigen::Vector3d axis = R.col(a);
+    double m3 = 0;
+    for (const auto& p : pts) m3 += std::pow((p - s.centroid).dot(axis), 3);
+    m3 /= double(pts.size());
+    const double sigma = std::sqrt(std::max(s.variances[a], 0.0));
+    const bool skewed = sigma > 0 && std::fabs(m3) > 1e-6 * sigma * sigma * sigma;
+    int big = 0;
+    axis.cwiseAbs().maxCoeff(&big);
+    if (skewed ? m3 < 0 : axis[big] < 0) R.col(a) = -axis;
+  }
+  R.col(2) = R.col(0).cross(R.col(1)).normalized();
+  return R;
+}
+
+double median_neighbour_distance(const std::vector<Eigen::Vector3d>& pts, const PointIndex& index) {
+  if (pts.size() < 2) return 0;
+  std::vector<double> nearest(pts.size());
+  std::vector<int> ids;
+  std::vector<double> d2;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    index.knn(pts[i], 2, ids, d2);
+    nearest[i] = d2.size() > 1 ? std::sqrt(d2[1]) : 0.0;
+  }
+  const auto mid = nearest.begin() + std::ptrdiff_t(nearest.size() / 2);
+  std::nth_element(nearest.begin(), mid, nearest.end());
+  return *mid;
+}
+
+}  // namespace
+
+ObjectModel::ObjectModel(const Cloud& cloud, const ObjectParams& params) {
+  const std::size_t n = cloud.points.size();
+  const std::size_t need = std::size_t(std::max(params.min_points, 1));
+  if (n < need)
+    io::fail(cloud.source, "too few points for an object model: found " + std::to_string(n) +
+                               ", need at least " + std::to_string(need));
+  if (cloud.normals.size() != n)
+    io::fail(cloud.source, cloud.normals.empty()
+                               ? std::string("the cloud has no normals (estimate them first)")
+                               : "the cloud has " + std::to_string(cloud.normals.size()) +
+                                     " normals for " + std::to_string(n) + " points");
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!cloud.points[i].allFinite())
+      io::fail(cloud.source, "point " + std::to_string(i) + " is not finite");
+    const double len = cloud.normals[i].norm();
+    if (!std::isfinite(len) || len < 1e-12)
+      io::fail(cloud.source, "normal " + std::to_string(i) + " is not a finite non-zero vector");
+  }
+
+  const PointStats stats = point_stats(cloud.points);
+  const Eigen::Matrix3d R =
+      params.frame == FrameMode::PCA ? principal_frame(cloud.points, stats) : Eigen::Matrix3d::Identity();
+  input_from_object_.linear() = R;
+  input_from_object_.translation() = stats.centroid;
+
+  points_.reserve(n);
+  normals_.reserve(n);
+  bounds_.setEmpty();
+  for (std::size_t i = 0; i < n; ++i) {
+    points_.push_back(R.transpose() * (cloud.points[i] - stats.centroid));
+    normals_.push_back((R.transpose() * cloud.normals[i]).normalized());
+    radius_ = std::max(radius_, points_.back().norm());
+    bounds_.extend(points_.back());
+  }
+  if (cloud.viewpoint) viewpoint_ = R.transpose() * (*cloud.viewpoint - stats.centroid);
+  index_ = std::make_unique<PointIndex>(points_);
+  spacing_ = median_neighbour_distance(points_, *index_);
+}
+
+ObjectModel::~ObjectModel() = default;
+ObjectModel::ObjectModel(ObjectModel&&) noexcept = default;
+ObjectModel& ObjectModel::operator=(ObjectModel&&) noexcept = default;
+
+}  // namespace graspmap

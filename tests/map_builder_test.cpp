@@ -1,0 +1,110 @@
+// Map generators: the surface scan's cells are a subset of the volume scan's with identical
+// values, results do not depend on the thread count, and the surface scan finds the good cells.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstring>
+#include <unordered_map>
+
+#include "analytic_shapes.hpp"
+#include "graspmap/map_builder.hpp"
+
+namespace graspmap {
+namespace {
+
+bool same_bits(const MapCell& a, const MapCell& b) {
+  return a.cell_id == b.cell_id &&
+         std::memcmp(a.measures.data(), b.measures.data(), sizeof(double) * kMeasureCount) == 0 &&
+         a.position == b.position && a.rotation.coeffs() == b.rotation.coeffs() &&
+         a.finger_support == b.finger_support && a.finger_travel == b.finger_travel;
+}
+
+class MapBuilderBox : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    object_ = new ObjectModel(test::box_cloud({0.03, 0.04, 0.05}, 0.0025));
+    gripper_ = new GripperModel(test::parallel_gripper());
+  }
+  static void TearDownTestSuite() {
+    delete object_;
+    delete gripper_;
+  }
+  static MapParams params(ScanMethod method, int threads) {
+    MapParams p;
+    p.method = method;
+    p.resolution = 0.015;
+    p.orientations = 72;
+    p.threads = threads;
+    return p;
+  }
+  static ObjectModel* object_;
+  static GripperModel* gripper_;
+};
+ObjectModel* MapBuilderBox::object_ = nullptr;
+GripperModel* MapBuilderBox::gripper_ = nullptr;
+
+TEST_F(MapBuilderBox, SurfaceCellsAreASubsetOfVolumeCellsWithIdenticalValues) {
+  const GraspMap volume = build_map(*object_, *gripper_, params(ScanMethod::Volume, 2));
+  const GraspMap surface = build_map(*object_, *gripper_, params(ScanMethod::Surface, 2));
+  ASSERT_GT(surface.cells.size(), 50u);
+  EXPECT_EQ(volume.counts.cells_evaluated, volume.grid.cell_count());
+  EXPECT_LT(surface.counts.cells_evaluated, volume.counts.cells_evaluated / 2);
+  std::unordered_map<std::int64_t, const MapCell*> by_id;
+  for (const MapCell& c : volume.cells) by_id[c.cell_id] = &c;
+  for (const MapCell& c : surface.cells) {
+    auto it = by_id.find(c.cell_id);
+    ASSERT_NE(it, by_id.end()) << "surface cell " << c.cell_id << " missing from the volume map";
+    EXPECT_TRUE(same_bits(c, *it->second)) << "cell " << c.cell_id << " differs";
+  }
+  // The surface scan finds the cells that matter: grade-weighted recall of the volume map.
+  double total = 0, found = 0;
+  std::unordered_map<std::int64_t, bool> in_surface;
+  for (const MapCell& c : surface.cells) in_surface[c.cell_id] = true;
+  for (const MapCell& c : volume.cells) {
+    total += c.measures[kGrade];
+    if (in_surface.count(c.cell_id)) found += c.measures[kGrade];
+  }
+  ASSERT_GT(total, 0);
+  EXPECT_GT(found / total, 0.9);
+}
+
+TEST_F(MapBuilderBox, SameBitsForOneAndTwoThreads) {
+  for (ScanMethod method : {ScanMethod::Surface, ScanMethod::Volume}) {
+    const GraspMap one = build_map(*object_, *gripper_, params(method, 1));
+    const GraspMap two = build_map(*object_, *gripper_, params(method, 2));
+    ASSERT_EQ(one.cells.size(), two.cells.size());
+    for (std::size_t i = 0; i < one.cells.size(); ++i)
+      ASSERT_TRUE(same_bits(one.cells[i], two.cells[i])) << "cell index " << i;
+    EXPECT_EQ(one.counts.cells_evaluated, two.counts.cells_evaluated);
+    EXPECT_EQ(one.counts.cells_collision_free, two.counts.cells_collision_free);
+  }
+}
+
+TEST_F(MapBuilderBox, CellsAreSortedAndAtTheirCanonicalPoses) {
+  const GraspMap map = build_map(*object_, *gripper_, params(ScanMethod::Surface, 2));
+  ASSERT_FALSE(map.cells.empty());
+  EXPECT_TRUE(std::is_sorted(map.cells.begin(), map.cells.end(),
+                             [](const MapCell& a, const MapCell& b) { return a.cell_id < b.cell_id; }));
+  for (const MapCell& c : map.cells) {
+    const std::int64_t voxel = c.cell_id / map.grid.orientation_count;
+    EXPECT_EQ(c.position, map.grid.voxel_center(voxel));
+    EXPECT_GE(c.measures[kGrade], 0.0);
+    EXPECT_LE(c.measures[kGrade], 1.0);
+    EXPECT_EQ(c.finger_support.size(), 2u);
+  }
+  EXPECT_EQ(map.counts.cells_graspable, std::int64_t(map.cells.size()));
+  EXPECT_EQ(map.counts.cells_in_grid, map.grid.cell_count());
+}
+
+TEST_F(MapBuilderBox, ProgressReachesTheTotal) {
+  std::int64_t last_done = -1, last_total = -2;
+  build_map(*object_, *gripper_, params(ScanMethod::Surface, 2), [&](std::int64_t d, std::int64_t t) {
+    EXPECT_GE(d, last_done);
+    last_done = d;
+    last_total = t;
+  });
+  EXPECT_EQ(last_done, last_total);
+}
+
+}  // namespace
+}  // namespace graspmap

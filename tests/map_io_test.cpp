@@ -1,0 +1,500 @@
+// HDF5 map files (map.hpp, docs/map-format.md), atomic writes (atomic_file.hpp), FNV-1a hashes.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#if __has_include(<hdf5.h>)
+#include <hdf5.h>
+#else
+#include <hdf5/serial/hdf5.h>  // Debian keeps the serial headers here
+#endif
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <random>
+
+#include "atomic_file.hpp"
+#include "graspmap/error.hpp"
+#include "graspmap/map.hpp"
+#include "graspmap/so3_grid.hpp"
+#include "hash.hpp"
+
+namespace graspmap {
+namespace {
+
+namespace fs = std::filesystem;
+
+class TempDir {
+ public:
+  TempDir() {
+    std::random_device rd;
+    path_ = fs::temp_directory_path() /
+            ("graspmap-mapio-" + std::to_string(::getpid()) + "-" + std::to_string(rd()));
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::permissions(path_, fs::perms::owner_all, fs::perm_options::add, ec);
+    fs::remove_all(path_, ec);
+  }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+  const fs::path& path() const { return path_; }
+  /// Names of the entries in the folder, sorted.
+  std::vector<std::string> entries() const { return entries_of(path_); }
+  static std::vector<std::string> entries_of(const fs::path& p) {
+    std::vector<std::string> out;
+    for (const auto& e : fs::directory_iterator(p)) out.push_back(e.path().filename().string());
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+
+ private:
+  fs::path path_;
+};
+
+std::string thrown_message(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "<no graspmap::Error thrown>";
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+
+/// A map on a 4x3x2 grid of 72 orientations with `cells` cells spread over it.
+GraspMap sample_map(int cells, int fingers = 3, unsigned seed = 7) {
+  GraspMap m;
+  m.grid = make_grid(Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.03, 0.02, 0.01)),
+                     0.005, 0.01, 72);
+  m.method = "surface";
+  m.version = "0.1.0-test";
+  m.gripper_name = "test-jaw \u00e9";  // non-ASCII on purpose
+  m.gripper_yaml = "name: test-jaw\nkind: parallel\n# comment with \"quotes\"\n";
+  m.input_file = "/data/objects/mug.pcd";
+  m.input_hash = "0123456789abcdef";
+  m.input_from_object = Eigen::Matrix4d::Identity();
+  m.input_from_object.block<3, 3>(0, 0) =
+      Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  m.input_from_object.block<3, 1>(0, 3) = Eigen::Vector3d(0.1, -0.2, 0.3);
+  m.object_points = 12345;
+  m.object_radius = 0.0712;
+  m.finger_count = fingers;
+  for (int k = 0; k < kMeasureCount; ++k) m.weights.weights[std::size_t(k)] = 0.1 * k + 1.0 / 3;
+  m.timings = {{"load", 0.25}, {"evaluate", 12.5}, {"total", 13.0}};
+  m.parameters = {{"friction", 0.5}, {"threads", 8}, {"compliance", 0.002}};
+  const std::vector<Eigen::Quaterniond> rots = hopf_grid(72);
+  std::mt19937_64 rng(seed);
+  const std::int64_t total = m.grid.cell_count();
+  std::int64_t id = 0;
+  for (int i = 0; i < cells; ++i) {
+    id += 1 + std::int64_t(rng() % std::uint64_t(std::max<std::int64_t>(1, total / (cells + 1))));
+    if (id >= total) break;
+    MapCell c;
+    c.cell_id = id;
+    c.position = m.grid.voxel_center(id / 72);
+    c.rotation = rots[std::size_t(id % 72)];
+    for (int k = 0; k < kMeasureCount; ++k)
+      c.measures[std::size_t(k)] = double(rng() % 1000000) / 1000001.0 + 1e-17 * k;
+    c.measures[kGrade] = double(rng() % 1000) / 999.0;
+    for (int f = 0; f < fingers; ++f) {
+      c.finger_support.push_back(int(rng() % 50));
+      c.finger_travel.push_back(float(rng() % 1000) * 1.1e-5f);
+    }
+    m.cells.push_back(c);
+  }
+  m.counts = {total, total / 2, total / 3, std::int64_t(m.cells.size())};
+  return m;
+}
+
+template <class T>
+bool same_bits(const T& a, const T& b) {
+  return std::memcmp(&a, &b, sizeof(T)) == 0;
+}
+
+void expect_identical(const GraspMap& a, const GraspMap& b) {
+  EXPECT_EQ(a.grid.dims, b.grid.dims);
+  EXPECT_TRUE(same_bits(a.grid.origin, b.grid.origin));
+  EXPECT_TRUE(same_bits(a.grid.resolution, b.grid.resolution));
+  EXPECT_EQ(a.grid.orientation_count, b.grid.orientation_count);
+  EXPECT_EQ(a.method, b.method);
+  EXPECT_EQ(a.version, b.version);
+  EXPECT_EQ(a.gripper_name, b.gripper_name);
+  EXPECT_EQ(a.gripper_yaml, b.gripper_yaml);
+  EXPECT_EQ(a.input_file, b.input_file);
+  EXPECT_EQ(a.input_hash, b.input_hash);
+  EXPECT_TRUE(same_bits(a.input_from_object, b.input_from_object));
+  EXPECT_EQ(a.object_points, b.object_points);
+  EXPECT_TRUE(same_bits(a.object_radius, b.object_radius));
+  EXPECT_TRUE(same_bits(a.weights.weights, b.weights.weights));
+  EXPECT_EQ(a.timings, b.timings);
+  EXPECT_EQ(a.parameters, b.parameters);
+  EXPECT_EQ(a.finger_count, b.finger_count);
+  EXPECT_EQ(a.counts.cells_in_grid, b.counts.cells_in_grid);
+  EXPECT_EQ(a.counts.cells_evaluated, b.counts.cells_evaluated);
+  EXPECT_EQ(a.counts.cells_collision_free, b.counts.cells_collision_free);
+  EXPECT_EQ(a.counts.cells_graspable, b.counts.cells_graspable);
+  ASSERT_EQ(a.cells.size(), b.cells.size());
+  for (std::size_t i = 0; i < a.cells.size(); ++i) {
+    const MapCell &x = a.cells[i], &y = b.cells[i];
+    EXPECT_EQ(x.cell_id, y.cell_id);
+    EXPECT_TRUE(same_bits(x.position, y.position)) << i;
+    EXPECT_TRUE(std::memcmp(x.rotation.coeffs().data(), y.rotation.coeffs().data(), 32) == 0) << i;
+    EXPECT_TRUE(same_bits(x.measures, y.measures)) << i;
+    EXPECT_EQ(x.finger_support, y.finger_support) << i;
+    ASSERT_EQ(x.finger_travel.size(), y.finger_travel.size());
+    EXPECT_TRUE(x.finger_travel.empty() ||
+                std::memcmp(x.finger_travel.data(), y.finger_travel.data(), 4 * x.finger_travel.size()) == 0);
+  }
+}
+
+bool has_temp_files(const fs::path& folder) {
+  for (const std::string& e : TempDir::entries_of(folder))
+    if (e.find(".tmp-") != std::string::npos) return true;
+  return false;
+}
+
+// ------------------------------------------------------------------------------------------
+// Round trips
+// ------------------------------------------------------------------------------------------
+
+TEST(MapIo, RoundTripZeroCells) {
+  TempDir dir;
+  const GraspMap m = sample_map(0);
+  ASSERT_TRUE(m.cells.empty());
+  write_map(m, dir.file("empty.h5"));
+  expect_identical(m, read_map(dir.file("empty.h5")));
+  EXPECT_EQ(dir.entries(), std::vector<std::string>{"empty.h5"});
+}
+
+TEST(MapIo, RoundTripSeveralCellsBitIdentical) {
+  TempDir dir;
+  GraspMap m = sample_map(40);
+  ASSERT_GE(m.cells.size(), 30u);
+  // Awkward values survive bit for bit.
+  m.cells[0].measures[kEpsilonL1] = -0.0;
+  m.cells[1].measures[kIsotropy] = std::numeric_limits<double>::denorm_min();
+  m.cells[2].measures[kPolygonArea] = std::numeric_limits<double>::quiet_NaN();
+  m.cells[3].position.x() = 1.0 / 3.0;
+  write_map(m, dir.file("map.h5"));
+  expect_identical(m, read_map(dir.file("map.h5")));
+}
+
+TEST(MapIo, RoundTripWithoutFingersAndEmptyMetadata) {
+  TempDir dir;
+  GraspMap m = sample_map(5, 0);
+  m.timings.clear();
+  m.parameters.clear();
+  m.gripper_yaml.clear();
+  m.input_file.clear();
+  write_map(m, dir.file("map.h5"));
+  expect_identical(m, read_map(dir.file("map.h5")));
+}
+
+TEST(MapIo, ManyCellsAreChunkedAndCompressed) {
+  TempDir dir;
+  GraspMap m;
+  m.grid = make_grid(Eigen::AlignedBox3d(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.2, 0.2, 0.2)), 0, 0.01, 72);
+  m.finger_count = 2;
+  for (std::int64_t id = 0; id < 20000; ++id) {
+    MapCell c;
+    c.cell_id = id * 7;
+    c.position = m.grid.voxel_center(c.cell_id / 72);
+    c.measures.fill(0.25);
+    c.measures[kGrade] = double(id % 100) / 100;
+    c.finger_support = {1, 2};
+    c.finger_travel = {0.01f, 0.02f};
+    m.cells.push_back(c);
+  }
+  const std::string path = dir.file("big.h5");
+  write_map(m, path);
+  expect_identical(m, read_map(path));
+
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(file, 0);
+  const hid_t ds = H5Dopen2(file, "/cells/measures", H5P_DEFAULT);
+  ASSERT_GE(ds, 0);
+  const hid_t plist = H5Dget_create_plist(ds);
+  EXPECT_EQ(H5Pget_layout(plist), H5D_CHUNKED);
+  bool deflate = false;
+  for (int i = 0; i < H5Pget_nfilters(plist); ++i) {
+    unsigned flags = 0, values[4] = {0};
+    std::size_t nvalues = 4;
+    char name[64];
+    const H5Z_filter_t f = H5Pget_filter2(plist, unsigned(i), &flags, &nvalues, values, sizeof name, name, nullptr);
+    if (f == H5Z_FILTER_DEFLATE) {
+      deflate = true;
+      EXPECT_EQ(values[0], 4u);
+    }
+  }
+  EXPECT_TRUE(deflate);
+  H5Pclose(plist);
+  H5Dclose(ds);
+  H5Fclose(file);
+  // 20000 x 14 doubles of few distinct values: compression shrinks it well below the raw size.
+  EXPECT_LT(fs::file_size(path), 20000u * 14 * 8 / 4);
+}
+
+TEST(MapIo, UnsortedCellsAreWrittenSorted) {
+  TempDir dir;
+  GraspMap m = sample_map(10);
+  GraspMap shuffled = m;
+  std::reverse(shuffled.cells.begin(), shuffled.cells.end());
+  write_map(shuffled, dir.file("map.h5"));
+  expect_identical(m, read_map(dir.file("map.h5")));
+}
+
+TEST(MapIo, InconsistentCellsAreRefusedBeforeWriting) {
+  TempDir dir;
+  GraspMap m = sample_map(5);
+  m.cells[2].finger_support.pop_back();
+  EXPECT_NE(thrown_message([&] { write_map(m, dir.file("bad.h5")); }).find("finger_count"), std::string::npos);
+  m = sample_map(5);
+  m.cells.push_back(m.cells.back());  // duplicate id
+  EXPECT_NE(thrown_message([&] { write_map(m, dir.file("bad.h5")); }).find("appears twice"), std::string::npos);
+  m = sample_map(5);
+  m.cells.back().cell_id = m.grid.cell_count();
+  EXPECT_NE(thrown_message([&] { write_map(m, dir.file("bad.h5")); }).find("outside the grid"), std::string::npos);
+  EXPECT_TRUE(dir.entries().empty());
+}
+
+// ------------------------------------------------------------------------------------------
+// Atomic writes
+// ------------------------------------------------------------------------------------------
+
+TEST(MapIoAtomic, MissingFolderThrowsWithPathAndLeavesNothing) {
+  TempDir dir;
+  const std::string path = dir.file("no/such/folder/map.h5");
+  const std::string msg = thrown_message([&] { write_map(sample_map(3), path); });
+  EXPECT_EQ(msg.rfind(path + ": cannot write", 0), 0u) << msg;
+  EXPECT_NE(msg.find("does not exist"), std::string::npos) << msg;
+  EXPECT_TRUE(dir.entries().empty());
+}
+
+TEST(MapIoAtomic, TargetThatIsAFolderIsLeftAlone) {
+  TempDir dir;
+  const std::string path = dir.file("map.h5");
+  fs::create_directory(path);
+  write_text(dir.file("map.h5/keep.txt"), "keep");
+  const std::string msg = thrown_message([&] { write_map(sample_map(3), path); });
+  EXPECT_EQ(msg.rfind(path + ":", 0), 0u) << msg;
+  EXPECT_TRUE(fs::is_directory(path));
+  EXPECT_EQ(read_text(dir.file("map.h5/keep.txt")), "keep");
+  EXPECT_FALSE(has_temp_files(dir.path()));
+}
+
+TEST(MapIoAtomic, FailedOverwriteKeepsTheOldFile) {
+  // A real mid-write I/O failure that root also hits: a file size limit (RLIMIT_FSIZE), set in
+  // a child process so that the test process keeps its limits.
+  TempDir dir;
+  const std::string path = dir.file("map.h5");
+  const GraspMap old_map = sample_map(4);
+  write_map(old_map, path);
+  const std::string old_bytes = read_text(path);
+  ASSERT_GT(old_bytes.size(), 0u);
+
+  GraspMap big = sample_map(0);
+  big.grid = make_grid(Eigen::AlignedBox3d(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.3, 0.3, 0.3)), 0, 0.01, 72);
+  big.finger_count = 0;
+  for (std::int64_t id = 0; id < 50000; ++id) {
+    MapCell c;
+    c.cell_id = id;
+    for (int k = 0; k < kMeasureCount; ++k) c.measures[std::size_t(k)] = std::sin(double(id * 31 + k));
+    big.cells.push_back(c);
+  }
+
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::signal(SIGXFSZ, SIG_IGN);
+    const rlimit limit{64 * 1024, 64 * 1024};
+    if (::setrlimit(RLIMIT_FSIZE, &limit) != 0) ::_exit(10);
+    int code = 2;  // no exception
+    try {
+      write_map(big, path);
+    } catch (const Error& e) {
+      code = std::string(e.what()).rfind(path + ": cannot", 0) == 0 ? 0 : 3;
+    } catch (...) {
+      code = 4;
+    }
+    ::_exit(code);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status)) << "child status " << status;
+  EXPECT_EQ(WEXITSTATUS(status), 0) << "2: no error, 3: message without the path, 10: setrlimit";
+  EXPECT_EQ(read_text(path), old_bytes);
+  expect_identical(old_map, read_map(path));
+  EXPECT_EQ(dir.entries(), std::vector<std::string>{"map.h5"});
+}
+
+TEST(MapIoAtomic, AtomicFileCommitAndDiscard) {
+  TempDir dir;
+  const std::string path = dir.file("out.txt");
+  {
+    AtomicFile f(path);
+    EXPECT_EQ(f.final_path(), path);
+    EXPECT_EQ(f.temp_path().rfind(path + ".tmp-" + std::to_string(::getpid()) + "-", 0), 0u);
+    write_text(f.temp_path(), "draft");
+    EXPECT_FALSE(fs::exists(path));
+  }  // not committed: removed
+  EXPECT_TRUE(dir.entries().empty());
+  {
+    AtomicFile f(path);
+    write_text(f.temp_path(), "final");
+    f.commit();
+    EXPECT_TRUE(f.committed());
+    EXPECT_THROW(f.commit(), Error);
+  }
+  EXPECT_EQ(read_text(path), "final");
+  EXPECT_EQ(dir.entries(), std::vector<std::string>{"out.txt"});
+  {
+    AtomicFile f(path);  // never written: commit fails, old file intact
+    EXPECT_NE(thrown_message([&] { f.commit(); }).find(path + ": cannot replace"), std::string::npos);
+  }
+  EXPECT_EQ(read_text(path), "final");
+  // Two AtomicFiles for one path get different temporaries.
+  AtomicFile a(path), b(path);
+  EXPECT_NE(a.temp_path(), b.temp_path());
+}
+
+TEST(MapIoAtomic, WriteFileAtomically) {
+  TempDir dir;
+  const std::string path = dir.file("report.json");
+  write_file_atomically(path, "{\"a\": 1}\n");
+  EXPECT_EQ(read_text(path), "{\"a\": 1}\n");
+  write_file_atomically(path, std::string_view("x\0y", 3));
+  EXPECT_EQ(read_text(path), std::string("x\0y", 3));
+  write_file_atomically(path, "");
+  EXPECT_EQ(read_text(path), "");
+  const std::string bad = dir.file("missing/report.json");
+  EXPECT_EQ(thrown_message([&] { write_file_atomically(bad, "z"); }).rfind(bad + ": cannot write", 0), 0u);
+  EXPECT_EQ(dir.entries(), std::vector<std::string>{"report.json"});
+}
+
+// ------------------------------------------------------------------------------------------
+// Reading bad files
+// ------------------------------------------------------------------------------------------
+
+TEST(MapIoRead, TextFileIsNotHdf5) {
+  TempDir dir;
+  const std::string path = dir.file("x.h5");
+  write_text(path, "this is not a map\n");
+  EXPECT_EQ(thrown_message([&] { read_map(path); }), path + ": not an HDF5 file (or truncated)");
+  write_text(path, "");
+  EXPECT_EQ(thrown_message([&] { read_map(path); }), path + ": not an HDF5 file (or truncated)");
+}
+
+TEST(MapIoRead, MissingFileAndFolder) {
+  TempDir dir;
+  EXPECT_EQ(thrown_message([&] { read_map(dir.file("none.h5")); }).rfind(dir.file("none.h5") + ": cannot open", 0), 0u);
+  EXPECT_EQ(thrown_message([&] { read_map(dir.path().string()); }).rfind(dir.path().string() + ": cannot open", 0), 0u);
+}
+
+TEST(MapIoRead, TruncatedCopiesAreRefused) {
+  TempDir dir;
+  const std::string path = dir.file("map.h5");
+  write_map(sample_map(30), path);
+  const std::string bytes = read_text(path);
+  for (std::size_t keep : {std::size_t(0), std::size_t(7), std::size_t(100), bytes.size() / 2, bytes.size() - 1}) {
+    const std::string cut = dir.file("cut.h5");
+    write_text(cut, bytes.substr(0, keep));
+    EXPECT_EQ(thrown_message([&] { read_map(cut); }), cut + ": not an HDF5 file (or truncated)") << keep;
+  }
+}
+
+/// Writes a valid map, then edits it with raw HDF5 calls.
+std::string edited_map(const TempDir& dir, const std::function<void(hid_t)>& edit) {
+  const std::string path = dir.file("edited.h5");
+  fs::remove(path);
+  write_map(sample_map(6), path);
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  EXPECT_GE(file, 0);
+  edit(file);
+  H5Fclose(file);
+  return path;
+}
+
+TEST(MapIoRead, MissingDatasetIsNamed) {
+  TempDir dir;
+  const std::string path = edited_map(dir, [](hid_t f) { EXPECT_GE(H5Ldelete(f, "/cells/measures", H5P_DEFAULT), 0); });
+  EXPECT_EQ(thrown_message([&] { read_map(path); }), path + ": missing dataset '/cells/measures'");
+}
+
+TEST(MapIoRead, MissingGroupAndAttributesAreNamed) {
+  TempDir dir;
+  std::string path = edited_map(dir, [](hid_t f) { EXPECT_GE(H5Ldelete(f, "/metadata", H5P_DEFAULT), 0); });
+  EXPECT_EQ(thrown_message([&] { read_map(path); }), path + ": missing group '/metadata'");
+  path = edited_map(dir, [](hid_t f) { EXPECT_GE(H5Adelete(f, "method"), 0); });
+  EXPECT_EQ(thrown_message([&] { read_map(path); }), path + ": missing attribute 'method' on '/'");
+  path = edited_map(dir, [](hid_t f) {
+    const hid_t g = H5Gopen2(f, "/grid", H5P_DEFAULT);
+    EXPECT_GE(H5Adelete(g, "resolution"), 0);
+    H5Gclose(g);
+  });
+  EXPECT_EQ(thrown_message([&] { read_map(path); }), path + ": missing attribute 'resolution' on '/grid'");
+  path = edited_map(dir, [](hid_t f) {
+    const hid_t d = H5Dopen2(f, "/cells/measures", H5P_DEFAULT);
+    EXPECT_GE(H5Adelete(d, "names"), 0);
+    H5Dclose(d);
+  });
+  EXPECT_EQ(thrown_message([&] { read_map(path); }), path + ": missing attribute 'names' on '/cells/measures'");
+}
+
+TEST(MapIoRead, WrongShapesAndFormatAreRefused) {
+  TempDir dir;
+  // /cells/position replaced by an n x 2 dataset.
+  std::string path = edited_map(dir, [](hid_t f) {
+    EXPECT_GE(H5Ldelete(f, "/cells/position", H5P_DEFAULT), 0);
+    const hsize_t dims[2] = {6, 2};
+    const hid_t space = H5Screate_simple(2, dims, nullptr);
+    const hid_t ds = H5Dcreate2(f, "/cells/position", H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    H5Dclose(ds);
+    H5Sclose(space);
+  });
+  EXPECT_EQ(thrown_message([&] { read_map(path); }),
+            path + ": dataset '/cells/position' has 2 columns, expected 3");
+  // A plain HDF5 file that is not a map.
+  path = dir.file("other.h5");
+  const hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  H5Fclose(f);
+  EXPECT_EQ(thrown_message([&] { read_map(path); }), path + ": missing attribute 'format' on '/'");
+}
+
+// ------------------------------------------------------------------------------------------
+// Hashes
+// ------------------------------------------------------------------------------------------
+
+TEST(MapIoHash, Fnv1a64KnownValues) {
+  TempDir dir;
+  write_text(dir.file("empty"), "");
+  write_text(dir.file("a"), "a");
+  write_text(dir.file("foobar"), "foobar");
+  EXPECT_EQ(file_fnv1a64(dir.file("empty")), "cbf29ce484222325");
+  EXPECT_EQ(file_fnv1a64(dir.file("a")), "af63dc4c8601ec8c");
+  EXPECT_EQ(file_fnv1a64(dir.file("foobar")), "85944171f73967e8");
+  // Larger than the read buffer: same as hashing the bytes in one go.
+  std::string big(200000, '\0');
+  for (std::size_t i = 0; i < big.size(); ++i) big[i] = char(i * 131 % 251);
+  write_text(dir.file("big"), big);
+  EXPECT_EQ(file_fnv1a64(dir.file("big")), hex16(fnv1a64(big)));
+  EXPECT_EQ(thrown_message([&] { file_fnv1a64(dir.file("none")); }).rfind(dir.file("none") + ": cannot read", 0), 0u);
+}
+
+}  // namespace
+}  // namespace graspmap
