@@ -49,8 +49,10 @@ void add_compute(CLI::App& app, graspmap::cli::ComputeOptions& o, std::string& f
   c->add_option("--normal-cone", cone_deg, "Surface scan: finger/normal cone half-angle (degrees)")
       ->default_val(50.0)->check(CLI::Range(0.0, 90.0));
   c->add_option("--weights", o.weights_file, "Grade weights YAML (see config/grade-weights.yaml)");
-  c->add_flag("--no-linf", [&o](int64_t) { o.map.measures.linf = false; },
-              "Skip epsilon_linf (the costliest measure; stored as 0)");
+  c->add_flag("--wrench", o.map.measures.wrench,
+              "Also compute the classical wrench measures (force closure, epsilon, GWS volume, "
+              "grasp matrix) for every cell: milliseconds per cell");
+  c->add_flag("--linf", o.map.measures.linf, "With --wrench: also epsilon_linf (seconds per cell)");
   c->add_flag("--quiet,-q", o.quiet, "No progress output");
   c->add_flag("--json", o.json, "Print the summary as JSON");
 }

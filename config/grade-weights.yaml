@@ -6,12 +6,12 @@ weights:
   alignment_mean: 0.05
   alignment_min: 0.25
   friction_cone: 0.15
-  centroid_distance: 0.15
-  polygon_area: 0.0
-  polygon_shape: 0.0
+  centroid_distance: 0.20
+  polygon_area: 0.10
+  polygon_shape: 0.05
   support: 0.20
-  force_closure: 0.10
-  epsilon_l1: 0.10
+  force_closure: 0.0
+  epsilon_l1: 0.0
   epsilon_linf: 0.0
   gws_volume_l1: 0.0
   min_singular_value: 0.0

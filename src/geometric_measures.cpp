@@ -269,7 +269,10 @@ MeasureValues evaluate_measures(const std::vector<FingerPatch>& patches, const O
     v[kSupport] = s_min;
   }
 
-  if (params.wrench && !touching.empty()) {
+  if (!params.wrench) {
+    for (Measure m : {kForceClosure, kEpsilonL1, kEpsilonLinf, kGwsVolumeL1, kMinSingularValue, kIsotropy})
+      v[m] = std::numeric_limits<double>::quiet_NaN();
+  } else if (!touching.empty()) {
     std::vector<Contact> contacts;
     std::vector<int> finger;
     for (std::size_t f : touching) {

@@ -28,10 +28,10 @@ GradeWeights GradeWeights::defaults() {
   g.weights[kAlignmentMean] = 0.05;
   g.weights[kAlignmentMin] = 0.25;
   g.weights[kFrictionCone] = 0.15;
-  g.weights[kCentroidDistance] = 0.15;
+  g.weights[kCentroidDistance] = 0.20;
+  g.weights[kPolygonArea] = 0.10;
+  g.weights[kPolygonShape] = 0.05;
   g.weights[kSupport] = 0.20;
-  g.weights[kForceClosure] = 0.10;
-  g.weights[kEpsilonL1] = 0.10;
   return g;
 }
 

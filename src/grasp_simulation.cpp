@@ -35,41 +35,68 @@ LocalMap local_map(const Eigen::Isometry3d& object_from_wrist, const Eigen::Isom
   return {object_from_local.linear().transpose(), object_from_local.translation()};
 }
 
-bool palm_collides(const ObjectModel& object, const Eigen::Isometry3d& object_from_wrist,
-                   const LocalBox& palm, double clearance, std::vector<int>& neighbours) {
-  object.index().radius_search(object_from_wrist * palm.center(), palm.half_diagonal(), neighbours);
-  const LocalMap to_wrist = local_map(object_from_wrist, Eigen::Isometry3d::Identity());
-  for (int i : neighbours)
-    if (palm.contains(to_wrist(object.points()[i]), -clearance)) return true;
-  return false;
+// True when a cloud point lies inside `box` (in the frame `to_box`) shrunk by `clearance`;
+// the k-d tree search stops at the first such point.
+template <class Inside>
+bool any_point_inside(const ObjectModel& object, const Eigen::Vector3d& center_object, double radius,
+                      const LocalMap& to_box, const Inside& inside) {
+  return !object.index().visit_radius(center_object, radius, [&](int i) {
+    return !inside(to_box(object.points()[i]));
+  });
 }
 
-// Sweeps one finger along its path: fills `contact` with its first contact and patch.
-// Returns false when the open finger body collides with the cloud.
-bool sweep_finger(const ObjectModel& object, const Eigen::Isometry3d& object_from_wrist,
-                  const FingerGeometry& finger, const SimulationParams& params,
-                  SimulationWorkspace& ws, FingerContact& contact) {
-  const LocalBox query = finger.query_box(finger.sweep_length);
-  object.index().radius_search(object_from_wrist * finger.to_wrist(query.center()),
-                               query.half_diagonal(), ws.neighbours);
-  const LocalMap to_local = local_map(object_from_wrist, finger.wrist_from_local);
+bool palm_collides(const ObjectModel& object, const Eigen::Isometry3d& object_from_wrist,
+                   const LocalBox& palm, double clearance) {
+  return any_point_inside(object, object_from_wrist * palm.center(), palm.half_diagonal(),
+                          local_map(object_from_wrist, Eigen::Isometry3d::Identity()),
+                          [&](const Eigen::Vector3d& p) { return palm.contains(p, -clearance); });
+}
+
+bool finger_body_collides(const ObjectModel& object, const Eigen::Isometry3d& object_from_wrist,
+                          const FingerGeometry& finger, const LocalMap& to_local, double clearance) {
+  const LocalBox body = finger.body_box();
+  return any_point_inside(object, object_from_wrist * finger.to_wrist(body.center()),
+                          body.half_diagonal(), to_local, [&](const Eigen::Vector3d& p) {
+                            return finger.body_contains(p, -clearance);
+                          });
+}
+
+// Sweeps one finger along its path: fills `contact` with its first contact and patch. The path
+// is searched in segments about as long as the pad is wide, nearest first, and the search stops
+// once the segments beyond the first contact plus the compliance depth are reached.
+void sweep_finger(const ObjectModel& object, const Eigen::Isometry3d& object_from_wrist,
+                  const FingerGeometry& finger, const LocalMap& to_local,
+                  const SimulationParams& params, SimulationWorkspace& ws, FingerContact& contact) {
+  const double start = -params.clearance, end = finger.sweep_length;
+  const double segment = std::max(2 * finger.half_face.maxCoeff(), 1e-3);
   ws.depth.clear();
-  double first = std::numeric_limits<double>::infinity();
-  for (int i : ws.neighbours) {
-    const Eigen::Vector3d p = to_local(object.points()[i]);
-    if (finger.body_contains(p, -params.clearance)) return false;
-    const bool swept = finger.in_sweep(p, -params.clearance, finger.sweep_length);
-    if (swept) first = std::min(first, p.x());
-    ws.depth.push_back(swept ? p.x() : std::numeric_limits<double>::infinity());
-  }
   contact.patch.clear();
+  double first = std::numeric_limits<double>::infinity();
+  for (double x0 = start; x0 < end; x0 += segment) {
+    if (x0 > first + params.compliance) break;
+    const double x1 = std::min(end, x0 + segment);
+    const LocalBox piece{{x0, -finger.half_face.x(), -finger.half_face.y()},
+                         {x1, finger.half_face.x(), finger.half_face.y()}};
+    object.index().visit_radius(
+        object_from_wrist * finger.to_wrist(piece.center()), piece.half_diagonal(), [&](int i) {
+          const Eigen::Vector3d p = to_local(object.points()[i]);
+          // Half-open slabs (x0, x1]: each point belongs to exactly one segment.
+          if (p.x() > x0 && p.x() <= x1 && finger.in_sweep(p, start, end)) {
+            first = std::min(first, p.x());
+            ws.depth.push_back(p.x());
+            contact.patch.push_back(i);
+          }
+          return true;
+        });
+  }
   contact.touching = std::isfinite(first);
   contact.travel = contact.touching ? std::max(0.0, first) : finger.travel;
-  if (!contact.touching) return true;
+  // Keep the points within the compliance depth of the first contact, in the order found.
   const double limit = first + params.compliance;
-  for (std::size_t k = 0; k < ws.neighbours.size(); ++k)
-    if (ws.depth[k] <= limit) contact.patch.push_back(ws.neighbours[k]);
-  return true;
+  std::size_t kept = 0;
+  for (std::size_t k = 0; k < contact.patch.size(); ++k)
+    if (ws.depth[k] <= limit) contact.patch[kept++] = contact.patch[k];
+  contact.patch.resize(kept);
 }
 
 // Symmetric jaws advance together; the first to touch pushes the object along the closing
@@ -99,13 +126,18 @@ void GraspSimulator::simulate(const Eigen::Isometry3d& object_from_wrist,
   result.fingers.resize(geometry.fingers.size());
   result.centring_shift = 0;
   result.status = GraspStatus::Collision;
-  if (palm_collides(object_, object_from_wrist, geometry.palm, params_.clearance,
-                    workspace.neighbours))
-    return;
-  for (std::size_t f = 0; f < geometry.fingers.size(); ++f)
-    if (!sweep_finger(object_, object_from_wrist, geometry.fingers[f], params_, workspace,
-                      result.fingers[f]))
+  for (const FingerGeometry& finger : geometry.fingers)
+    if (finger_body_collides(object_, object_from_wrist, finger,
+                             local_map(object_from_wrist, finger.wrist_from_local),
+                             params_.clearance))
       return;
+  if (palm_collides(object_, object_from_wrist, geometry.palm, params_.clearance)) return;
+  for (std::size_t f = 0; f < geometry.fingers.size(); ++f) {
+    const FingerGeometry& finger = geometry.fingers[f];
+    sweep_finger(object_, object_from_wrist, finger,
+                 local_map(object_from_wrist, finger.wrist_from_local), params_, workspace,
+                 result.fingers[f]);
+  }
   if (geometry.symmetric) centre_symmetric_jaws(geometry.fingers[0].travel, result);
   result.status =
       result.touching_fingers() >= 2 ? GraspStatus::Grasp : GraspStatus::TooFewContacts;

@@ -36,10 +36,12 @@ FingerGeometry make_finger(const Finger& f, bool symmetric) {
 
 }  // namespace
 
+LocalBox FingerGeometry::body_box() const {
+  return {pad.lo.cwiseMin(link.lo), pad.hi.cwiseMax(link.hi)};
+}
+
 LocalBox FingerGeometry::query_box(double length) const {
-  LocalBox q;
-  q.lo = pad.lo.cwiseMin(link.lo);
-  q.hi = pad.hi.cwiseMax(link.hi);
+  LocalBox q = body_box();
   q.hi.x() = std::max(q.hi.x(), length);
   return q;
 }

@@ -32,12 +32,14 @@ struct FingerGeometry {
   bool body_contains(const Eigen::Vector3d& p, double margin) const {
     return pad.contains(p, margin) || (link.hi.z() > link.lo.z() && link.contains(p, margin));
   }
-  /// In the volume swept by the pad face from x = margin (a negative margin starts behind the
+  /// In the volume swept by the pad face from x = start (exclusive; negative: behind the open
   /// face) to x = length, within the face's cross-section.
-  bool in_sweep(const Eigen::Vector3d& p, double margin, double length) const {
-    return p.x() > margin && p.x() <= length && std::abs(p.y()) < half_face.x() &&
+  bool in_sweep(const Eigen::Vector3d& p, double start, double length) const {
+    return p.x() > start && p.x() <= length && std::abs(p.y()) < half_face.x() &&
            std::abs(p.z()) < half_face.y();
   }
+  /// Box holding the open pad and link.
+  LocalBox body_box() const;
   /// Box holding the open body and the whole sweep (used for the neighbourhood query).
   LocalBox query_box(double length) const;
   Eigen::Vector3d to_wrist(const Eigen::Vector3d& local) const { return wrist_from_local * local; }

@@ -97,11 +97,10 @@ bool parse_int(std::string_view token, long long& value) {
 
 bool LineReader::next(std::string_view& line) {
   if (pos_ >= text_.size()) return false;
-  std::size_t end = text_.find('\n', pos_);
-  if (end == std::string_view::npos) end = text_.size();
-  line = text_.substr(pos_, end - pos_);
+  const std::size_t end = text_.find('\n', pos_);
+  line = text_.substr(pos_, end == std::string_view::npos ? std::string_view::npos : end - pos_);
   if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-  pos_ = end + 1;
+  pos_ = end == std::string_view::npos ? text_.size() : end + 1;
   ++line_;
   return true;
 }

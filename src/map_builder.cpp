@@ -7,6 +7,7 @@
 #include <chrono>
 #include <mutex>
 
+#include "graspmap/error.hpp"
 #include "graspmap/map_builder.hpp"
 #include "point_index.hpp"
 
@@ -106,6 +107,11 @@ GridSpec map_grid(const ObjectModel& object, const GripperModel& gripper, const 
 GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const MapParams& params,
                    const ProgressFn& progress_fn) {
   const auto t_start = Clock::now();
+  if (!params.measures.wrench)
+    for (Measure m : {kForceClosure, kEpsilonL1, kEpsilonLinf, kGwsVolumeL1, kMinSingularValue, kIsotropy})
+      if (params.weights.weights[m] > 0)
+        throw Error(std::string("grade weights: '") + std::string(measure_names()[m]) +
+                    "' is weighted but the wrench measures are not computed (pass --wrench)");
   GraspMap map;
   map.grid = map_grid(object, gripper, params);
   map.method = params.method == ScanMethod::Surface ? "surface" : "volume";

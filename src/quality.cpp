@@ -13,7 +13,7 @@
 namespace graspmap {
 namespace {
 
-using nlohmann::json;
+using json = nlohmann::ordered_json;
 
 [[noreturn]] void fail(const std::string& source, const std::string& field, const std::string& what) {
   throw Error(source + ": " + field + ": " + what);
@@ -49,7 +49,7 @@ std::string quality_report_json(const std::string& json_text, const std::string&
   json root;
   try {
     root = json::parse(json_text);
-  } catch (const json::parse_error& e) {
+  } catch (const nlohmann::json::parse_error& e) {
     throw Error(source + ": invalid JSON: " + e.what());
   }
   if (!root.is_object()) throw Error(source + ": expected a JSON object with the field 'contacts'");

@@ -4,6 +4,7 @@
 #include "graspmap/wrench.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -54,9 +55,8 @@ bool full_dimensional(const std::vector<Wrench>& pts) {
   Eigen::Matrix<double, 6, 6> cov = Eigen::Matrix<double, 6, 6>::Zero();
   for (const auto& p : pts) {
     const Wrench d = p - mean;
-    cov.selfadjointView<Eigen::Lower>().rankUpdate(d);
+    cov.noalias() += d * d.transpose();
   }
-  cov = cov.selfadjointView<Eigen::Lower>();
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> es(cov, Eigen::EigenvaluesOnly);
   const auto& ev = es.eigenvalues();  // ascending
   const double lmax = ev(5), lmin = ev(0);
@@ -202,21 +202,18 @@ WrenchMeasures wrench_measures(const std::vector<Contact>& contacts, const std::
   WrenchParams wp = params;
   wp.torque_scale = rho;
 
-  // Grasp matrix G = [I3 ; [(p_i - c)/rho]x] (6 x 3k): singular values from G G^T, 6 of them
-  // (zeros included when G has fewer than 6 independent columns).
+  // Grasp matrix G = [I3 ; [(p_i - c)/rho]x] (6 x 3k); its 6 singular values (zeros when G
+  // has fewer than 6 columns). A Jacobi SVD of G itself keeps tiny singular values accurate.
   {
-    Eigen::Matrix<double, 6, 6> ggt = Eigen::Matrix<double, 6, 6>::Zero();
-    for (const auto& c : contacts) {
-      const Eigen::Matrix3d S = skew((c.position - params.center) / rho);
-      ggt.topLeftCorner<3, 3>() += Eigen::Matrix3d::Identity();
-      ggt.topRightCorner<3, 3>() += S.transpose();
-      ggt.bottomLeftCorner<3, 3>() += S;
-      ggt.bottomRightCorner<3, 3>() += S * S.transpose();
+    Eigen::Matrix<double, 6, Eigen::Dynamic> G(6, 3 * Eigen::Index(contacts.size()));
+    for (std::size_t i = 0; i < contacts.size(); ++i) {
+      G.block<3, 3>(0, 3 * Eigen::Index(i)).setIdentity();
+      G.block<3, 3>(3, 3 * Eigen::Index(i)) = skew((contacts[i].position - params.center) / rho);
     }
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> es(ggt, Eigen::EigenvaluesOnly);
-    const auto& ev = es.eigenvalues();
-    const double smax = std::sqrt(std::max(0.0, ev(5)));
-    double smin = std::sqrt(std::max(0.0, ev(0)));
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(G);
+    const auto& sv = svd.singularValues();  // descending, min(6, 3k) of them
+    const double smax = sv(0);
+    double smin = sv.size() < 6 ? 0.0 : sv(5);
     if (smin <= 1e-12 * smax) smin = 0.0;  // rank-deficient G: round-off is not a singular value
     res.min_singular_value = smin;
     res.isotropy = smax > 0 ? smin / smax : 0.0;

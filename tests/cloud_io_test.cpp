@@ -400,7 +400,7 @@ const char* kCubeObj =
     "f -5 -1 -2 -6\n"                // 4 8 7 3: +y (relative to the 8 vertices)
     "f 1 5 8\nf 1 8 4\n";            // -x as two triangles
 
-TEST(Mesh, ObjReferencesAndFanTriangulation) {
+TEST(CloudMesh, ObjReferencesAndFanTriangulation) {
   TempDir dir;
   const Mesh m = read_mesh(dir.write("cube.obj", kCubeObj));
   ASSERT_EQ(m.vertices.size(), 8u);
@@ -441,7 +441,7 @@ std::vector<double> sorted_neighbour_distances(const std::vector<V3>& pts) {
   return nn;
 }
 
-TEST(Mesh, SampleMeshEvenDeterministicOutward) {
+TEST(CloudMesh, SampleMeshEvenDeterministicOutward) {
   TempDir dir;
   const Mesh m = read_mesh(dir.write("cube.obj", kCubeObj));
   SamplingParams sp;
@@ -470,7 +470,7 @@ TEST(Mesh, SampleMeshEvenDeterministicOutward) {
   EXPECT_LT(median, 1.0 * hex);
 }
 
-TEST(Mesh, SampleMeshBySpacing) {
+TEST(CloudMesh, SampleMeshBySpacing) {
   TempDir dir;
   const Mesh m = read_mesh(dir.write("cube.obj", kCubeObj));
   SamplingParams sp;
@@ -484,7 +484,7 @@ TEST(Mesh, SampleMeshBySpacing) {
   EXPECT_GRASPMAP_ERROR(sample_mesh(Mesh{}, {}, "none.obj"), "none.obj: ", "no faces");
 }
 
-TEST(Mesh, ReadObjectFileSamplesMeshesOnly) {
+TEST(CloudMesh, ReadObjectFileSamplesMeshesOnly) {
   TempDir dir;
   SamplingParams sp;
   sp.point_count = 200;
@@ -502,7 +502,7 @@ const float kTet[4][3][3] = {{{0, 0, 0}, {0, 1, 0}, {1, 0, 0}},
                              {{0, 0, 0}, {0, 0, 1}, {0, 1, 0}},
                              {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
 
-TEST(Mesh, StlAsciiAndBinaryMergeVertices) {
+TEST(CloudMesh, StlAsciiAndBinaryMergeVertices) {
   TempDir dir;
   std::string ascii = "solid tet\n";
   std::string binary = "solid but actually binary";
@@ -537,7 +537,7 @@ TEST(Mesh, StlAsciiAndBinaryMergeVertices) {
                         "f.stl: ", "line 4", "3 coordinates");
 }
 
-TEST(Mesh, OffFiles) {
+TEST(CloudMesh, OffFiles) {
   TempDir dir;
   const Mesh m = read_mesh(dir.write("t.off", "OFF\n# tetra\n4 4 6\n0 0 0\n1 0 0\n0 1 0\n0 0 1 255 0 0\n"
                                               "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3 0.5 0.5 0.5\n"));
@@ -553,7 +553,7 @@ TEST(Mesh, OffFiles) {
   EXPECT_GRASPMAP_ERROR(read_mesh(dir.write("u.off", "OFX\n")), "u.off: ", "not an OFF file");
 }
 
-TEST(Mesh, MalformedObj) {
+TEST(CloudMesh, MalformedObj) {
   TempDir dir;
   EXPECT_GRASPMAP_ERROR(read_mesh(dir.write("v.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n")), "v.obj: ", "no faces");
   EXPECT_GRASPMAP_ERROR(read_mesh(dir.write("i.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n")), "i.obj: ",
@@ -578,7 +578,9 @@ TEST(CloudRobustness, TruncatedAndCorruptedFilesOnlyThrowError) {
       {"g.ply", binary_ply(true)},
       {"f.obj", kCubeObj},
       {"f.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 1\n3 0 1 2\n3 0 2 3\n"},
-      {"f.xyz", "1 2 3 0 0 1\n4 5 6 0 1 0\n"}};
+      {"f.xyz", "1 2 3 0 0 1\n4 5 6 0 1 0\n"},
+      {"f.stl", "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\n"
+                "endloop\nendfacet\nendsolid t\n"}};
   std::mt19937 rng(7);
   SamplingParams sp;
   sp.point_count = 20;

@@ -135,8 +135,9 @@ TEST(ObjectModel, ErrorsOnTooFewPointsOrMissingNormals) {
   EXPECT_GRASPMAP_ERROR(ObjectModel(no_normals), "box.ply: ", "no normals");
   Cloud wrong = box_cloud(V3(0.1, 0.1, 0.1), 0.01, false);
   wrong.normals.pop_back();
-  EXPECT_GRASPMAP_ERROR(ObjectModel(wrong), "box.ply: ", std::to_string(wrong.points.size() - 1).c_str(),
-                        "normals for");
+  const std::string got = "has " + std::to_string(wrong.points.size() - 1) + " normals for " +
+                          std::to_string(wrong.points.size()) + " points";
+  EXPECT_GRASPMAP_ERROR(ObjectModel(wrong), "box.ply: ", got.c_str());
   Cloud zero = box_cloud(V3(0.1, 0.1, 0.1), 0.01, false);
   zero.normals[3] = V3::Zero();
   EXPECT_GRASPMAP_ERROR(ObjectModel(zero), "box.ply: ", "normal 3");

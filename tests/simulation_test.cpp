@@ -66,7 +66,9 @@ TEST_F(SimulationBox, AntipodalBoxGraspHasAlignmentOne) {
   ObjectContext ctx;
   ctx.radius = object.radius();
   ctx.spacing = object.spacing();
-  const MeasureValues m = evaluate_measures(patches, ctx, MeasureParams{}, GradeWeights::defaults());
+  MeasureParams params;
+  params.wrench = true;
+  const MeasureValues m = evaluate_measures(patches, ctx, params, GradeWeights::defaults());
   EXPECT_NEAR(m[kAlignmentMean], 1.0, 1e-12);
   EXPECT_NEAR(m[kAlignmentMin], 1.0, 1e-12);
   EXPECT_EQ(m[kFrictionCone], 1.0);
@@ -86,8 +88,8 @@ TEST_F(SimulationBox, IndependentFingersStopWhereEachTouches) {
   const GraspResult r =
       simulate(top_down_pose({0.005, 0, 0.06}), parallel_gripper(0.085, Closing::Independent));
   ASSERT_EQ(r.status, GraspStatus::Grasp);
-  EXPECT_NEAR(r.fingers[0].travel, 0.0275, 1e-9);  // finger 1 starts 5 mm farther away
-  EXPECT_NEAR(r.fingers[1].travel, 0.0175, 1e-9);
+  EXPECT_NEAR(r.fingers[0].travel, 0.0175, 1e-9);  // finger 1 (from -x) starts 5 mm nearer
+  EXPECT_NEAR(r.fingers[1].travel, 0.0275, 1e-9);
   EXPECT_EQ(r.centring_shift, 0.0);
 }
 

@@ -56,7 +56,10 @@ struct MeasureParams {
   double friction = 0.5;          ///< mu for the friction-cone test and the wrench measures
   int cone_edges = 8;             ///< m
   int max_contacts_per_patch = 4; ///< patch reduction bound (docs/measures.md)
-  bool wrench = true;             ///< compute the classical wrench measures (else left 0)
+  /// Compute the classical wrench measures. Off by default in maps: one epsilon costs
+  /// milliseconds (a 6-D hull), the geometric measures microseconds. When off they are NaN
+  /// ("not computed"), and the grade must not weight them.
+  bool wrench = false;
   /// compute epsilon_linf (the costliest measure: seconds per grasp for two 4-contact patches,
   /// so off by default; docs/measures.md). When off, or past the work bound, it is left 0.
   bool linf = false;
