@@ -1,6 +1,7 @@
 // Surface vs volume scan on every YCB scan in ../shared/data, on the same grid.
 // Usage: surface_vs_volume [--data DIR] [--resolution R] [--orientations N] [--points P]
-//                          [--threads T] [--repeat K] [--only SUBSTRING]
+//                          [--threads T] [--repeat K] [--only SUBSTRING] [--normal-cone DEG]
+//                          [--margin-factor F] [--sample-spacing M]
 // Prints a markdown table: per object, the wall time of each scan (median of K runs), their
 // ratio, cells evaluated, recall / grade-weighted recall / top-10 % recall of the volume map's
 // graspable cells in the surface map, whether shared cells are bit-identical, and the surface
@@ -8,6 +9,7 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <filesystem>
 #include <thread>
@@ -34,6 +36,7 @@ struct Options {
   int threads = 0;
   int repeat = 1;
   std::string only;
+  SurfaceScanParams surface;
 };
 
 // One mesh per YCB object folder: the *_visual.obj, else the *_converted.ply.
@@ -94,6 +97,9 @@ int main(int argc, char** argv) {
       else if (a == "--threads") o.threads = std::stoi(next());
       else if (a == "--repeat") o.repeat = std::max(1, std::stoi(next()));
       else if (a == "--only") o.only = next();
+      else if (a == "--normal-cone") o.surface.normal_cone = std::stod(next()) * M_PI / 180;
+      else if (a == "--margin-factor") o.surface.margin_factor = std::stod(next());
+      else if (a == "--sample-spacing") o.surface.sample_spacing = std::stod(next());
       else {
         fmt::print(stderr, "unknown option {}\n", a);
         return 2;
@@ -129,6 +135,7 @@ int main(int argc, char** argv) {
       params.resolution = o.resolution;
       params.orientations = o.orientations;
       params.threads = threads;
+      params.surface = o.surface;
       double t_volume = 0, t_surface = 0;
       params.method = ScanMethod::Volume;
       const GraspMap volume = timed_map(object, gripper, params, o.repeat, t_volume);
@@ -139,6 +146,8 @@ int main(int argc, char** argv) {
           double(surface.counts.cells_evaluated) / (t_surface * threads);
       worst_ratio = std::max(worst_ratio, t_surface / t_volume);
       worst_recall = std::min(worst_recall, c.weighted_recall);
+      fmt::print(stderr, "{}: surface candidates {:.3f} s, evaluation {:.3f} s\n", name,
+                 surface.timings.at("candidates"), surface.timings.at("evaluation"));
       fmt::print("| {} | {:.2f} | {:.3f} | {:.4f} | {} | {} | {} | {:.4f} | {:.4f} | {:.4f} | {} | {:.0f} |\n",
                  name, t_volume, t_surface, t_surface / t_volume, volume.counts.cells_evaluated,
                  surface.counts.cells_evaluated, volume.counts.cells_graspable, c.recall,

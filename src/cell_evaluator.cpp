@@ -27,7 +27,8 @@ bool CellEvaluator::evaluate(std::int64_t cell_id, SimulationWorkspace& workspac
   if (grasp.status != GraspStatus::Grasp) return false;
 
   const GripperModel& gripper = simulator_.gripper();
-  std::vector<FingerPatch> patches;
+  thread_local std::vector<FingerPatch> patches;  // reused: no allocation per cell
+  std::size_t used = 0;
   cell.finger_support.assign(grasp.fingers.size(), 0);
   cell.finger_travel.assign(grasp.fingers.size(), 0.f);
   for (std::size_t f = 0; f < grasp.fingers.size(); ++f) {
@@ -36,7 +37,10 @@ bool CellEvaluator::evaluate(std::int64_t cell_id, SimulationWorkspace& workspac
     if (!contact.touching) continue;
     cell.finger_support[f] = int(contact.patch.size());
     const Finger& finger = gripper.fingers[f];
-    FingerPatch& patch = patches.emplace_back();
+    if (used == patches.size()) patches.emplace_back();
+    FingerPatch& patch = patches[used++];
+    patch.points.clear();
+    patch.normals.clear();
     patch.force_direction = rotations_[orientation] * finger.closing.normalized();
     patch.pad_area = finger.pad_width * finger.pad_height;
     patch.points.reserve(contact.patch.size());
@@ -46,6 +50,7 @@ bool CellEvaluator::evaluate(std::int64_t cell_id, SimulationWorkspace& workspac
       patch.normals.push_back(-object_.normals()[i]);  // stored normals point outward
     }
   }
+  patches.resize(used);
   ObjectContext context;
   context.radius = object_.radius();
   context.spacing = object_.spacing();

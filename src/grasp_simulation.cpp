@@ -5,7 +5,7 @@
 
 #include "graspmap/grasp.hpp"
 #include "gripper_geometry.hpp"
-#include "point_index.hpp"
+#include "point_grid.hpp"
 
 namespace graspmap {
 
@@ -17,55 +17,37 @@ int GraspResult::touching_fingers() const {
 GraspSimulator::GraspSimulator(const ObjectModel& object, const GripperModel& gripper,
                                const SimulationParams& params)
     : object_(object), gripper_(gripper), params_(params),
-      geometry_(std::make_unique<GripperGeometry>(gripper)), reach_(geometry_->reach()) {}
+      geometry_(std::make_unique<GripperGeometry>(gripper)), reach_(geometry_->reach()),
+      points_(std::make_unique<PointGrid>(object.points(), object.spacing())) {}
 
 GraspSimulator::~GraspSimulator() = default;
 
 namespace {
 
-// Maps object-frame points into a local frame given as local_from_object.
-struct LocalMap {
+// A local frame given in the object frame: local = rotation^T (p - origin).
+struct Frame {
   Eigen::Matrix3d rotation;
-  Eigen::Vector3d origin;  // local origin in the object frame
-  Eigen::Vector3d operator()(const Eigen::Vector3d& p) const { return rotation * (p - origin); }
+  Eigen::Vector3d origin;
 };
 
-LocalMap local_map(const Eigen::Isometry3d& object_from_wrist, const Eigen::Isometry3d& wrist_from_local) {
+Frame frame_of(const Eigen::Isometry3d& object_from_wrist, const Eigen::Isometry3d& wrist_from_local) {
   const Eigen::Isometry3d object_from_local = object_from_wrist * wrist_from_local;
-  return {object_from_local.linear().transpose(), object_from_local.translation()};
+  return {object_from_local.linear(), object_from_local.translation()};
 }
 
-// True when a cloud point lies inside `box` (in the frame `to_box`) shrunk by `clearance`;
-// the k-d tree search stops at the first such point.
-template <class Inside>
-bool any_point_inside(const ObjectModel& object, const Eigen::Vector3d& center_object, double radius,
-                      const LocalMap& to_box, const Inside& inside) {
-  return !object.index().visit_radius(center_object, radius, [&](int i) {
-    return !inside(to_box(object.points()[i]));
+// True when a cloud point lies inside `box` shrunk by `clearance` on every side; the search
+// stops at the first such point.
+bool any_point_inside(const PointGrid& points, const Frame& frame, const LocalBox& box,
+                      double clearance) {
+  return !points.visit_box(frame.rotation, frame.origin, box, [&](int, const Eigen::Vector3d& p) {
+    return !box.contains(p, -clearance);
   });
 }
 
-bool palm_collides(const ObjectModel& object, const Eigen::Isometry3d& object_from_wrist,
-                   const LocalBox& palm, double clearance) {
-  return any_point_inside(object, object_from_wrist * palm.center(), palm.half_diagonal(),
-                          local_map(object_from_wrist, Eigen::Isometry3d::Identity()),
-                          [&](const Eigen::Vector3d& p) { return palm.contains(p, -clearance); });
-}
-
-bool finger_body_collides(const ObjectModel& object, const Eigen::Isometry3d& object_from_wrist,
-                          const FingerGeometry& finger, const LocalMap& to_local, double clearance) {
-  const LocalBox body = finger.body_box();
-  return any_point_inside(object, object_from_wrist * finger.to_wrist(body.center()),
-                          body.half_diagonal(), to_local, [&](const Eigen::Vector3d& p) {
-                            return finger.body_contains(p, -clearance);
-                          });
-}
-
 // Sweeps one finger along its path: fills `contact` with its first contact and patch. The path
-// is searched in segments about as long as the pad is wide, nearest first, and the search stops
-// once the segments beyond the first contact plus the compliance depth are reached.
-void sweep_finger(const ObjectModel& object, const Eigen::Isometry3d& object_from_wrist,
-                  const FingerGeometry& finger, const LocalMap& to_local,
+// is searched in slabs about as long as the pad is wide, nearest first, and the search stops
+// once the slabs beyond the first contact plus the compliance depth are reached.
+void sweep_finger(const PointGrid& points, const Frame& frame, const FingerGeometry& finger,
                   const SimulationParams& params, SimulationWorkspace& ws, FingerContact& contact) {
   const double start = -params.clearance, end = finger.sweep_length;
   const double segment = std::max(2 * finger.half_face.maxCoeff(), 1e-3);
@@ -75,19 +57,17 @@ void sweep_finger(const ObjectModel& object, const Eigen::Isometry3d& object_fro
   for (double x0 = start; x0 < end; x0 += segment) {
     if (x0 > first + params.compliance) break;
     const double x1 = std::min(end, x0 + segment);
-    const LocalBox piece{{x0, -finger.half_face.x(), -finger.half_face.y()},
-                         {x1, finger.half_face.x(), finger.half_face.y()}};
-    object.index().visit_radius(
-        object_from_wrist * finger.to_wrist(piece.center()), piece.half_diagonal(), [&](int i) {
-          const Eigen::Vector3d p = to_local(object.points()[i]);
-          // Half-open slabs (x0, x1]: each point belongs to exactly one segment.
-          if (p.x() > x0 && p.x() <= x1 && finger.in_sweep(p, start, end)) {
-            first = std::min(first, p.x());
-            ws.depth.push_back(p.x());
-            contact.patch.push_back(i);
-          }
-          return true;
-        });
+    const LocalBox slab{{x0, -finger.half_face.x(), -finger.half_face.y()},
+                        {x1, finger.half_face.x(), finger.half_face.y()}};
+    points.visit_box(frame.rotation, frame.origin, slab, [&](int i, const Eigen::Vector3d& p) {
+      // Half-open slabs (x0, x1]: each point belongs to exactly one slab.
+      if (p.x() > x0 && p.x() <= x1 && finger.in_sweep(p, start, end)) {
+        first = std::min(first, p.x());
+        ws.depth.push_back(p.x());
+        contact.patch.push_back(i);
+      }
+      return true;
+    });
   }
   contact.touching = std::isfinite(first);
   contact.travel = contact.touching ? std::max(0.0, first) : finger.travel;
@@ -123,20 +103,24 @@ void centre_symmetric_jaws(double travel_limit, GraspResult& result) {
 void GraspSimulator::simulate(const Eigen::Isometry3d& object_from_wrist,
                               SimulationWorkspace& workspace, GraspResult& result) const {
   const GripperGeometry& geometry = *geometry_;
+  const PointGrid& points = *points_;
   result.fingers.resize(geometry.fingers.size());
   result.centring_shift = 0;
   result.status = GraspStatus::Collision;
-  for (const FingerGeometry& finger : geometry.fingers)
-    if (finger_body_collides(object_, object_from_wrist, finger,
-                             local_map(object_from_wrist, finger.wrist_from_local),
-                             params_.clearance))
+  for (const FingerGeometry& finger : geometry.fingers) {
+    const Frame frame = frame_of(object_from_wrist, finger.wrist_from_local);
+    if (any_point_inside(points, frame, finger.pad, params_.clearance)) return;
+    if (finger.link.hi.z() > finger.link.lo.z() &&
+        any_point_inside(points, frame, finger.link, params_.clearance))
       return;
-  if (palm_collides(object_, object_from_wrist, geometry.palm, params_.clearance)) return;
+  }
+  if (any_point_inside(points, frame_of(object_from_wrist, Eigen::Isometry3d::Identity()),
+                       geometry.palm, params_.clearance))
+    return;
   for (std::size_t f = 0; f < geometry.fingers.size(); ++f) {
     const FingerGeometry& finger = geometry.fingers[f];
-    sweep_finger(object_, object_from_wrist, finger,
-                 local_map(object_from_wrist, finger.wrist_from_local), params_, workspace,
-                 result.fingers[f]);
+    sweep_finger(points, frame_of(object_from_wrist, finger.wrist_from_local), finger, params_,
+                 workspace, result.fingers[f]);
   }
   if (geometry.symmetric) centre_symmetric_jaws(geometry.fingers[0].travel, result);
   result.status =

@@ -24,7 +24,7 @@ namespace {
 constexpr double kMaxLength = 1.0;       // m: anything longer than this is a typo (mm for m...)
 constexpr double kDirectionTol = 1e-6;   // |z| of a normalised closing direction
 constexpr double kOverlapTol = 1e-9;     // m: pads closer than this "touch" rather than overlap
-constexpr int kMaxFingers = 32;
+constexpr int kMaxFingers = 16;  // the surface scan keeps one bit per finger
 
 std::string format_number(double v) {
   if (std::isnan(v)) return "nan";

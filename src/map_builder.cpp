@@ -129,19 +129,10 @@ GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const
 
   std::vector<BlockOutput> outputs;
   if (params.method == ScanMethod::Volume) {
-    // Every cell. A voxel with no cloud point within the gripper's reach cannot touch the object
-    // (the simulation would find nothing either), so its cells are counted without simulating.
-    const double reach = evaluator.simulator().reach();
+    // Every cell of the grid, simulated: the exhaustive baseline.
     Progress progress(progress_fn, map.grid.voxel_count());
     outputs = run_blocks(map.grid.voxel_count(), 64, params.threads, progress,
                          [&](std::int64_t voxel, ThreadState& state, BlockOutput& out) {
-      std::vector<int>& nn = state.workspace.neighbours;
-      std::vector<double>& d2 = state.workspace.depth;
-      object.index().knn(map.grid.voxel_center(voxel), 1, nn, d2);
-      if (nn.empty() || d2[0] > reach * reach) {
-        out.evaluated += orientations;
-        return;
-      }
       for (int o = 0; o < orientations; ++o)
         evaluate_into(evaluator, map.grid.cell_id(voxel, o), state, out);
     });

@@ -63,6 +63,7 @@ TEST(MeasuresNames, AreTheStoredNamesInEnumOrder) {
 
 TEST(MeasuresAlignment, IsOneForAnAntipodalBoxGraspAndLowerWhenTilted) {
   MeasureParams mp;
+  mp.wrench = true;
   const auto w = GradeWeights::defaults();
   const MeasureValues v = evaluate_measures(box_grasp(), box_object(), mp, w);
   EXPECT_NEAR(v[kAlignmentMean], 1.0, 1e-12);
@@ -116,7 +117,7 @@ TEST(MeasuresPolygon, EquilateralTriangleIsMaximallyRegular) {
   const MeasureValues v = evaluate_measures(f, o, mp, GradeWeights::defaults());
   EXPECT_NEAR(v[kPolygonShape], 1.0, 1e-12);
   EXPECT_NEAR(v[kPolygonArea], 1.0, 1e-12);  // the largest triangle inside the radius-1 circle
-  EXPECT_EQ(v[kForceClosure], 0.0);          // wrench measures off
+  EXPECT_TRUE(std::isnan(v[kForceClosure]));  // wrench measures off: "not computed"
 
   // A flattened triangle: angles 30-30-120 -> deviation 30+30+60 = 120 of 240 -> 0.5.
   f[0] = point_patch({0, 0, 0}, {0, 1, 0}, {0, 1, 0});
@@ -266,6 +267,7 @@ TEST(MeasuresGrade, WeightFileErrorsNameTheField) {
 
 TEST(MeasuresEvaluate, IsDeterministic) {
   MeasureParams mp;
+  mp.wrench = true;
   const auto a = evaluate_measures(box_grasp(0.1), box_object(), mp, GradeWeights::defaults());
   const auto b = evaluate_measures(box_grasp(0.1), box_object(), mp, GradeWeights::defaults());
   for (int k = 0; k < kMeasureCount; ++k) EXPECT_EQ(a[k], b[k]) << measure_names()[k];

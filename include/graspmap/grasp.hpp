@@ -41,6 +41,7 @@ struct SimulationWorkspace {
 };
 
 struct GripperGeometry;  // boxes derived from the gripper model (src/gripper_geometry.hpp)
+class PointGrid;         // the object's points binned for box queries (src/point_grid.hpp)
 
 /// The constant part of the simulation: object, gripper and the boxes derived from it.
 /// The object and gripper must outlive the simulator.
@@ -68,6 +69,7 @@ class GraspSimulator {
   SimulationParams params_;
   std::unique_ptr<GripperGeometry> geometry_;
   double reach_ = 0;
+  std::unique_ptr<PointGrid> points_;
 };
 
 }  // namespace graspmap

@@ -19,10 +19,13 @@ enum class ScanMethod { Surface, Volume };
 
 struct SurfaceScanParams {
   /// A finger is put on a surface point only if its force direction lies within this cone of
-  /// the point's inward normal (radians; default 50 degrees).
-  double normal_cone = 50.0 * 3.14159265358979323846 / 180.0;
+  /// the point's inward normal (radians; default 75 degrees).
+  double normal_cone = 75.0 * 3.14159265358979323846 / 180.0;
   /// Surface points are subsampled to this spacing (m); 0 = the grid resolution.
   double sample_spacing = 0;
+  /// Each finger's swept volume is grown by margin_factor x sample spacing, so that points
+  /// dropped by the subsampling are still covered by a nearby sample.
+  double margin_factor = 0.5;
 };
 
 struct MapParams {
