@@ -23,7 +23,8 @@ void add_compute(CLI::App& app, graspmap::cli::ComputeOptions& o, std::string& f
   c->add_option("--output,-o", o.output, "Map file to write (HDF5)")->default_val("map.h5");
   c->add_option("--method", method, "Cell generator: surface (fast) or volume (exhaustive)")
       ->check(CLI::IsMember({"surface", "volume"}))->default_val("surface");
-  c->add_option("--resolution", o.map.resolution, "Voxel size (m)")->default_val(0.005);
+  c->add_option("--resolution", o.map.resolution, "Voxel size (m)")->default_val(0.005)
+      ->check(CLI::PositiveNumber);
   c->add_option("--orientations", o.map.orientations, "Orientations per voxel: 72, 576, 4608, ...")
       ->default_val(72);
   c->add_option("--threads", o.map.threads, "Worker threads (0 = all cores)")->default_val(0)
@@ -48,6 +49,12 @@ void add_compute(CLI::App& app, graspmap::cli::ComputeOptions& o, std::string& f
       ->default_val(0.001)->check(CLI::NonNegativeNumber);
   c->add_option("--normal-cone", cone_deg, "Surface scan: finger/normal cone half-angle (degrees)")
       ->default_val(50.0)->check(CLI::Range(0.0, 90.0));
+  c->add_option("--sample-spacing", o.map.surface.sample_spacing,
+                "Surface scan: sample spacing (m); 0 = 1.5 x resolution, at most half the smallest pad side")
+      ->check(CLI::NonNegativeNumber);
+  c->add_option("--margin-factor", o.map.surface.margin_factor,
+                "Surface scan: sweeps grown by this many sample spacings")
+      ->default_val(0.5)->check(CLI::NonNegativeNumber);
   c->add_option("--weights", o.weights_file, "Grade weights YAML (see config/grade-weights.yaml)");
   c->add_flag("--wrench", o.map.measures.wrench,
               "Also compute the classical wrench measures (force closure, epsilon, GWS volume, "

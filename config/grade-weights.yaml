@@ -1,5 +1,6 @@
 # graspmap grade weights (docs/measures.md, "Grade").
-# grade = sum_k w_k * normalised(measure_k) / sum_k w_k, every normalised measure in [0,1].
+# grade = alignment_min * sum_k w_k * normalised(measure_k) / sum_k w_k, every normalised
+# measure in [0,1] (the worst finger's alignment gates the weighted mean).
 # These are the defaults compiled into the library (GradeWeights::defaults()); a measure left
 # out of a weights file gets weight 0. Weights must be finite and >= 0, at least one > 0.
 weights:

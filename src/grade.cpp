@@ -44,7 +44,10 @@ double combine_grade(const MeasureValues& values, const GradeWeights& weights) {
     num += w * normalised_measure(Measure(k), values[std::size_t(k)]);
     den += w;
   }
-  return den > 0 ? std::clamp(num / den, 0.0, 1.0) : 0.0;
+  // The weighted mean is gated by the worst finger's alignment: a finger whose force misses
+  // the surface normal slips, whatever the grasp's other merits (docs/measures.md, "Grade").
+  const double gate = normalised_measure(kAlignmentMin, values[kAlignmentMin]);
+  return den > 0 ? std::clamp(gate * num / den, 0.0, 1.0) : 0.0;
 }
 
 GradeWeights load_grade_weights(const std::string& path) {

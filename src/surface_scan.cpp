@@ -25,6 +25,15 @@ LocalBox shrunk(const LocalBox& box, double by) {
   return {box.lo.array() + by, box.hi.array() - by};
 }
 
+// Samples 1.5 voxels apart, but no farther than half the smallest pad side, so that every pad
+// position on the surface has a sample within the margin (docs/benchmarks.md: the spacing
+// trades candidate time against recall).
+double default_sample_spacing(const GridSpec& grid, const std::vector<FingerGeometry>& fingers) {
+  double spacing = 1.5 * grid.resolution;
+  for (const FingerGeometry& f : fingers) spacing = std::min(spacing, f.half_face.minCoeff());
+  return spacing;
+}
+
 // Surface samples: object points thinned to `spacing`, with their outward normals.
 Cloud surface_samples(const ObjectModel& object, double spacing) {
   Cloud cloud;
@@ -51,7 +60,8 @@ std::vector<std::int64_t> surface_scan_cells(const CellEvaluator& evaluator,
   const GridSpec& grid = evaluator.grid();
   const GraspSimulator& simulator = evaluator.simulator();
   const auto& fingers = simulator.geometry().fingers;
-  const double spacing = params.sample_spacing > 0 ? params.sample_spacing : grid.resolution;
+  const double spacing = params.sample_spacing > 0 ? params.sample_spacing
+                                                   : default_sample_spacing(grid, fingers);
   const Cloud samples = surface_samples(simulator.object(), spacing);
   // The palm is large: a coarser subset of real points still finds most palm collisions, at a
   // ninth of the rasterisation cost.

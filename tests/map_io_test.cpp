@@ -24,48 +24,14 @@
 #include "graspmap/map.hpp"
 #include "graspmap/so3_grid.hpp"
 #include "hash.hpp"
+#include "test_util.hpp"
 
 namespace graspmap {
 namespace {
 
 namespace fs = std::filesystem;
 
-class TempDir {
- public:
-  TempDir() {
-    std::random_device rd;
-    path_ = fs::temp_directory_path() /
-            ("graspmap-mapio-" + std::to_string(::getpid()) + "-" + std::to_string(rd()));
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::permissions(path_, fs::perms::owner_all, fs::perm_options::add, ec);
-    fs::remove_all(path_, ec);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  const fs::path& path() const { return path_; }
-  /// Names of the entries in the folder, sorted.
-  std::vector<std::string> entries() const { return entries_of(path_); }
-  static std::vector<std::string> entries_of(const fs::path& p) {
-    std::vector<std::string> out;
-    for (const auto& e : fs::directory_iterator(p)) out.push_back(e.path().filename().string());
-    std::sort(out.begin(), out.end());
-    return out;
-  }
-
- private:
-  fs::path path_;
-};
-
-std::string thrown_message(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "<no graspmap::Error thrown>";
-}
+using test::TempDir;
 
 std::string read_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -263,13 +229,13 @@ TEST(MapIo, InconsistentCellsAreRefusedBeforeWriting) {
   TempDir dir;
   GraspMap m = sample_map(5);
   m.cells[2].finger_support.pop_back();
-  EXPECT_NE(thrown_message([&] { write_map(m, dir.file("bad.h5")); }).find("finger_count"), std::string::npos);
+  EXPECT_NE(test::error_message([&] { write_map(m, dir.file("bad.h5")); }).find("finger_count"), std::string::npos);
   m = sample_map(5);
   m.cells.push_back(m.cells.back());  // duplicate id
-  EXPECT_NE(thrown_message([&] { write_map(m, dir.file("bad.h5")); }).find("appears twice"), std::string::npos);
+  EXPECT_NE(test::error_message([&] { write_map(m, dir.file("bad.h5")); }).find("appears twice"), std::string::npos);
   m = sample_map(5);
   m.cells.back().cell_id = m.grid.cell_count();
-  EXPECT_NE(thrown_message([&] { write_map(m, dir.file("bad.h5")); }).find("outside the grid"), std::string::npos);
+  EXPECT_NE(test::error_message([&] { write_map(m, dir.file("bad.h5")); }).find("outside the grid"), std::string::npos);
   EXPECT_TRUE(dir.entries().empty());
 }
 
@@ -280,7 +246,7 @@ TEST(MapIo, InconsistentCellsAreRefusedBeforeWriting) {
 TEST(MapIoAtomic, MissingFolderThrowsWithPathAndLeavesNothing) {
   TempDir dir;
   const std::string path = dir.file("no/such/folder/map.h5");
-  const std::string msg = thrown_message([&] { write_map(sample_map(3), path); });
+  const std::string msg = test::error_message([&] { write_map(sample_map(3), path); });
   EXPECT_EQ(msg.rfind(path + ": cannot write", 0), 0u) << msg;
   EXPECT_NE(msg.find("does not exist"), std::string::npos) << msg;
   EXPECT_TRUE(dir.entries().empty());
@@ -291,7 +257,7 @@ TEST(MapIoAtomic, TargetThatIsAFolderIsLeftAlone) {
   const std::string path = dir.file("map.h5");
   fs::create_directory(path);
   write_text(dir.file("map.h5/keep.txt"), "keep");
-  const std::string msg = thrown_message([&] { write_map(sample_map(3), path); });
+  const std::string msg = test::error_message([&] { write_map(sample_map(3), path); });
   EXPECT_EQ(msg.rfind(path + ":", 0), 0u) << msg;
   EXPECT_TRUE(fs::is_directory(path));
   EXPECT_EQ(read_text(dir.file("map.h5/keep.txt")), "keep");
@@ -365,7 +331,7 @@ TEST(MapIoAtomic, AtomicFileCommitAndDiscard) {
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"out.txt"});
   {
     AtomicFile f(path);  // never written: commit fails, old file intact
-    EXPECT_NE(thrown_message([&] { f.commit(); }).find(path + ": cannot replace"), std::string::npos);
+    EXPECT_NE(test::error_message([&] { f.commit(); }).find(path + ": cannot replace"), std::string::npos);
   }
   EXPECT_EQ(read_text(path), "final");
   // Two AtomicFiles for one path get different temporaries.
@@ -383,7 +349,7 @@ TEST(MapIoAtomic, WriteFileAtomically) {
   write_file_atomically(path, "");
   EXPECT_EQ(read_text(path), "");
   const std::string bad = dir.file("missing/report.json");
-  EXPECT_EQ(thrown_message([&] { write_file_atomically(bad, "z"); }).rfind(bad + ": cannot write", 0), 0u);
+  EXPECT_EQ(test::error_message([&] { write_file_atomically(bad, "z"); }).rfind(bad + ": cannot write", 0), 0u);
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"report.json"});
 }
 
@@ -395,15 +361,15 @@ TEST(MapIoRead, TextFileIsNotHdf5) {
   TempDir dir;
   const std::string path = dir.file("x.h5");
   write_text(path, "this is not a map\n");
-  EXPECT_EQ(thrown_message([&] { read_map(path); }), path + ": not an HDF5 file (or truncated)");
+  EXPECT_EQ(test::error_message([&] { read_map(path); }), path + ": not an HDF5 file (or truncated)");
   write_text(path, "");
-  EXPECT_EQ(thrown_message([&] { read_map(path); }), path + ": not an HDF5 file (or truncated)");
+  EXPECT_EQ(test::error_message([&] { read_map(path); }), path + ": not an HDF5 file (or truncated)");
 }
 
 TEST(MapIoRead, MissingFileAndFolder) {
   TempDir dir;
-  EXPECT_EQ(thrown_message([&] { read_map(dir.file("none.h5")); }).rfind(dir.file("none.h5") + ": cannot open", 0), 0u);
-  EXPECT_EQ(thrown_message([&] { read_map(dir.path().string()); }).rfind(dir.path().string() + ": cannot open", 0), 0u);
+  EXPECT_EQ(test::error_message([&] { read_map(dir.file("none.h5")); }).rfind(dir.file("none.h5") + ": cannot open", 0), 0u);
+  EXPECT_EQ(test::error_message([&] { read_map(dir.path().string()); }).rfind(dir.path().string() + ": cannot open", 0), 0u);
 }
 
 TEST(MapIoRead, TruncatedCopiesAreRefused) {
@@ -414,7 +380,7 @@ TEST(MapIoRead, TruncatedCopiesAreRefused) {
   for (std::size_t keep : {std::size_t(0), std::size_t(7), std::size_t(100), bytes.size() / 2, bytes.size() - 1}) {
     const std::string cut = dir.file("cut.h5");
     write_text(cut, bytes.substr(0, keep));
-    EXPECT_EQ(thrown_message([&] { read_map(cut); }), cut + ": not an HDF5 file (or truncated)") << keep;
+    EXPECT_EQ(test::error_message([&] { read_map(cut); }), cut + ": not an HDF5 file (or truncated)") << keep;
   }
 }
 
@@ -433,27 +399,27 @@ std::string edited_map(const TempDir& dir, const std::function<void(hid_t)>& edi
 TEST(MapIoRead, MissingDatasetIsNamed) {
   TempDir dir;
   const std::string path = edited_map(dir, [](hid_t f) { EXPECT_GE(H5Ldelete(f, "/cells/measures", H5P_DEFAULT), 0); });
-  EXPECT_EQ(thrown_message([&] { read_map(path); }), path + ": missing dataset '/cells/measures'");
+  EXPECT_EQ(test::error_message([&] { read_map(path); }), path + ": missing dataset '/cells/measures'");
 }
 
 TEST(MapIoRead, MissingGroupAndAttributesAreNamed) {
   TempDir dir;
   std::string path = edited_map(dir, [](hid_t f) { EXPECT_GE(H5Ldelete(f, "/metadata", H5P_DEFAULT), 0); });
-  EXPECT_EQ(thrown_message([&] { read_map(path); }), path + ": missing group '/metadata'");
+  EXPECT_EQ(test::error_message([&] { read_map(path); }), path + ": missing group '/metadata'");
   path = edited_map(dir, [](hid_t f) { EXPECT_GE(H5Adelete(f, "method"), 0); });
-  EXPECT_EQ(thrown_message([&] { read_map(path); }), path + ": missing attribute 'method' on '/'");
+  EXPECT_EQ(test::error_message([&] { read_map(path); }), path + ": missing attribute 'method' on '/'");
   path = edited_map(dir, [](hid_t f) {
     const hid_t g = H5Gopen2(f, "/grid", H5P_DEFAULT);
     EXPECT_GE(H5Adelete(g, "resolution"), 0);
     H5Gclose(g);
   });
-  EXPECT_EQ(thrown_message([&] { read_map(path); }), path + ": missing attribute 'resolution' on '/grid'");
+  EXPECT_EQ(test::error_message([&] { read_map(path); }), path + ": missing attribute 'resolution' on '/grid'");
   path = edited_map(dir, [](hid_t f) {
     const hid_t d = H5Dopen2(f, "/cells/measures", H5P_DEFAULT);
     EXPECT_GE(H5Adelete(d, "names"), 0);
     H5Dclose(d);
   });
-  EXPECT_EQ(thrown_message([&] { read_map(path); }), path + ": missing attribute 'names' on '/cells/measures'");
+  EXPECT_EQ(test::error_message([&] { read_map(path); }), path + ": missing attribute 'names' on '/cells/measures'");
 }
 
 TEST(MapIoRead, WrongShapesAndFormatAreRefused) {
@@ -467,13 +433,13 @@ TEST(MapIoRead, WrongShapesAndFormatAreRefused) {
     H5Dclose(ds);
     H5Sclose(space);
   });
-  EXPECT_EQ(thrown_message([&] { read_map(path); }),
+  EXPECT_EQ(test::error_message([&] { read_map(path); }),
             path + ": dataset '/cells/position' has 2 columns, expected 3");
   // A plain HDF5 file that is not a map.
   path = dir.file("other.h5");
   const hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   H5Fclose(f);
-  EXPECT_EQ(thrown_message([&] { read_map(path); }), path + ": missing attribute 'format' on '/'");
+  EXPECT_EQ(test::error_message([&] { read_map(path); }), path + ": missing attribute 'format' on '/'");
 }
 
 // ------------------------------------------------------------------------------------------
@@ -493,7 +459,7 @@ TEST(MapIoHash, Fnv1a64KnownValues) {
   for (std::size_t i = 0; i < big.size(); ++i) big[i] = char(i * 131 % 251);
   write_text(dir.file("big"), big);
   EXPECT_EQ(file_fnv1a64(dir.file("big")), hex16(fnv1a64(big)));
-  EXPECT_EQ(thrown_message([&] { file_fnv1a64(dir.file("none")); }).rfind(dir.file("none") + ": cannot read", 0), 0u);
+  EXPECT_EQ(test::error_message([&] { file_fnv1a64(dir.file("none")); }).rfind(dir.file("none") + ": cannot read", 0), 0u);
 }
 
 }  // namespace

@@ -225,6 +225,12 @@ TEST(MeasuresGrade, InUnitRangeAndMonotoneInAlignment) {
   worst[kCentroidDistance] = 5;
   worst[kEpsilonL1] = std::nan("");
   EXPECT_NEAR(combine_grade(worst, w), 0.0, 1e-12);
+  // The worst finger's alignment gates the grade: perfect otherwise, zero alignment -> 0.
+  MeasureValues slipping = best;
+  slipping[kAlignmentMin] = 0;
+  EXPECT_EQ(combine_grade(slipping, w), 0.0);
+  slipping[kAlignmentMin] = 0.5;
+  EXPECT_NEAR(combine_grade(slipping, w), 0.5 * (1 - 0.25 * 0.5), 1e-12);  // w(alignment_min) = 0.25
   EXPECT_EQ(normalised_measure(kCentroidDistance, 0.25), 0.75);
   EXPECT_EQ(normalised_measure(kEpsilonL1, 0.1), 0.5);
 }

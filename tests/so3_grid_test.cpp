@@ -10,6 +10,7 @@
 #include "graspmap/error.hpp"
 #include "graspmap/grid.hpp"
 #include "graspmap/so3_grid.hpp"
+#include "test_util.hpp"
 
 namespace graspmap {
 namespace {
@@ -25,14 +26,6 @@ double min_pairwise_angle(const std::vector<Eigen::Quaterniond>& g) {
   return best;
 }
 
-std::string thrown_message(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "<no graspmap::Error thrown>";
-}
 
 TEST(So3Grid, ValidCounts) {
   for (int n : {72, 576, 4608, 36864, 294912}) EXPECT_TRUE(is_valid_orientation_count(n)) << n;
@@ -47,7 +40,7 @@ TEST(So3Grid, Sizes) {
 }
 
 TEST(So3Grid, InvalidCountListsValidOnes) {
-  const std::string msg = thrown_message([] { hopf_grid(100); });
+  const std::string msg = test::error_message([] { hopf_grid(100); });
   EXPECT_NE(msg.find("72, 576, 4608"), std::string::npos) << msg;
   EXPECT_NE(msg.find("got 100"), std::string::npos) << msg;
   EXPECT_THROW(hopf_grid(0), Error);
@@ -208,17 +201,17 @@ TEST(GridMake, PartialVoxelRoundsUpAndPointBoxHasOneVoxel) {
 
 TEST(GridMake, BadResolutionNamesTheOption) {
   const Eigen::AlignedBox3d box(Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones());
-  EXPECT_EQ(thrown_message([&] { make_grid(box, 0.1, -1, 72); }), "--resolution: must be > 0, got -1");
-  EXPECT_EQ(thrown_message([&] { make_grid(box, 0.1, 0, 72); }), "--resolution: must be > 0, got 0");
-  EXPECT_EQ(thrown_message([&] { make_grid(box, 0.1, std::nan(""), 72); }),
+  EXPECT_EQ(test::error_message([&] { make_grid(box, 0.1, -1, 72); }), "--resolution: must be > 0, got -1");
+  EXPECT_EQ(test::error_message([&] { make_grid(box, 0.1, 0, 72); }), "--resolution: must be > 0, got 0");
+  EXPECT_EQ(test::error_message([&] { make_grid(box, 0.1, std::nan(""), 72); }),
             "--resolution: must be > 0, got nan");
-  EXPECT_EQ(thrown_message([&] { make_grid(box, 0.1, INFINITY, 72); }),
+  EXPECT_EQ(test::error_message([&] { make_grid(box, 0.1, INFINITY, 72); }),
             "--resolution: must be > 0, got inf");
 }
 
 TEST(GridMake, BadOrientationCountListsValidOnes) {
   const Eigen::AlignedBox3d box(Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones());
-  const std::string msg = thrown_message([&] { make_grid(box, 0.1, 0.01, 100); });
+  const std::string msg = test::error_message([&] { make_grid(box, 0.1, 0.01, 100); });
   EXPECT_EQ(msg.rfind("--orientations:", 0), 0u) << msg;
   EXPECT_NE(msg.find("72, 576, 4608"), std::string::npos) << msg;
   EXPECT_NE(msg.find("got 100"), std::string::npos) << msg;
@@ -226,7 +219,7 @@ TEST(GridMake, BadOrientationCountListsValidOnes) {
 
 TEST(GridMake, AbsurdGridIsRefused) {
   const Eigen::AlignedBox3d box(Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones());
-  const std::string msg = thrown_message([&] { make_grid(box, 0.0, 1e-4, 72); });  // 7.2e13 cells
+  const std::string msg = test::error_message([&] { make_grid(box, 0.0, 1e-4, 72); });  // 7.2e13 cells
   EXPECT_NE(msg.find("grid of 7.2e+13 cells exceeds the limit"), std::string::npos) << msg;
   EXPECT_NE(msg.find("raise --resolution"), std::string::npos) << msg;
   // A long thin box whose voxels along one axis overflow int.

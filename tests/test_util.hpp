@@ -11,6 +11,7 @@
 #include <fstream>
 #include <string>
 #include <system_error>
+#include <vector>
 
 #include "graspmap/error.hpp"
 
@@ -34,6 +35,14 @@ class TempDir {
   const std::filesystem::path& path() const { return path_; }
   /// Full path of `name` inside the directory (not created).
   std::string file(const std::string& name) const { return (path_ / name).string(); }
+  /// Names of the entries in the folder, sorted.
+  std::vector<std::string> entries() const { return entries_of(path_); }
+  static std::vector<std::string> entries_of(const std::filesystem::path& p) {
+    std::vector<std::string> out;
+    for (const auto& e : std::filesystem::directory_iterator(p)) out.push_back(e.path().filename().string());
+    std::sort(out.begin(), out.end());
+    return out;
+  }
   /// Writes `bytes` to `name` and returns its full path.
   std::string write(const std::string& name, const std::string& bytes) const {
     const std::string p = file(name);

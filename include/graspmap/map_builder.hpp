@@ -21,7 +21,8 @@ struct SurfaceScanParams {
   /// A finger is put on a surface point only if its force direction lies within this cone of
   /// the point's inward normal (radians; default 75 degrees).
   double normal_cone = 75.0 * 3.14159265358979323846 / 180.0;
-  /// Surface points are subsampled to this spacing (m); 0 = the grid resolution.
+  /// Surface points are subsampled to this spacing (m); 0 = 1.5 x the grid resolution or half
+  /// the smallest pad side, whichever is smaller.
   double sample_spacing = 0;
   /// Each finger's swept volume is grown by margin_factor x sample spacing, so that points
   /// dropped by the subsampling are still covered by a nearby sample.

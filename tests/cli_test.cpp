@@ -1,0 +1,183 @@
+// The command line end to end: exit codes, one-line errors, and the subcommands' outputs.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "analytic_shapes.hpp"
+#include "test_util.hpp"
+
+namespace graspmap {
+namespace {
+
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+CliRun run_cli(const std::string& args, const test::TempDir& dir) {
+  const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
+  const std::string cmd = std::string(GRASPMAP_CLI) + " " + args + " >" + out + " 2>" + err;
+  const int status = std::system(cmd.c_str());
+  CliRun r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+int lines(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
+
+// A 40 x 50 x 60 mm box with exact normals as an "x y z nx ny nz" file.
+std::string write_box(const test::TempDir& dir) {
+  const Cloud box = test::box_cloud({0.04, 0.05, 0.06}, 0.0025);
+  std::ostringstream text;
+  text.precision(17);
+  for (std::size_t i = 0; i < box.points.size(); ++i)
+    text << box.points[i].x() << ' ' << box.points[i].y() << ' ' << box.points[i].z() << ' '
+         << box.normals[i].x() << ' ' << box.normals[i].y() << ' ' << box.normals[i].z() << '\n';
+  return dir.write("box.xyz", text.str());
+}
+
+const std::string kGripper = std::string(GRASPMAP_SOURCE_DIR) + "/grippers/robotiq-2f85.yaml";
+
+TEST(Cli, HelpAndUsageErrors) {
+  test::TempDir dir;
+  CliRun r = run_cli("--help", dir);
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("compute"), std::string::npos);
+  for (const char* sub : {"compute", "info", "best", "compare", "quality"}) {
+    r = run_cli(std::string(sub) + " --help", dir);
+    EXPECT_EQ(r.code, 0) << sub;
+    EXPECT_NE(r.out.find("--help"), std::string::npos) << sub;
+  }
+  EXPECT_NE(run_cli("compute --help", dir).out.find("--resolution"), std::string::npos);
+  EXPECT_EQ(run_cli("", dir).code, 2);
+  EXPECT_EQ(run_cli("frobnicate", dir).code, 2);
+  EXPECT_EQ(run_cli("compute", dir).code, 2);  // INPUT is required
+  r = run_cli("compute x.pcd --method sideways", dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(lines(r.err), 1);
+  EXPECT_EQ(run_cli("compute x.pcd --resolution -1", dir).code, 2);
+}
+
+TEST(Cli, InputErrorsAreOneLineAndExitOne) {
+  test::TempDir dir;
+  CliRun r = run_cli("compute " + dir.file("missing.pcd") + " -q", dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("missing.pcd"), std::string::npos) << r.err;
+
+  const std::string box = write_box(dir);
+  r = run_cli("compute " + box + " --gripper " + dir.file("nogripper.yaml") + " -q", dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("nogripper.yaml"), std::string::npos) << r.err;
+
+  const std::string bad_gripper = dir.write("bad.yaml", "name: x\nkind: parallel\nmax_aperture: abc\n");
+  r = run_cli("compute " + box + " --gripper " + bad_gripper + " -q", dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("bad.yaml"), std::string::npos) << r.err;
+
+  r = run_cli("compute " + box + " --orientations 100 -q -o " + dir.file("m.h5"), dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("--orientations"), std::string::npos) << r.err;
+
+  // Output into a folder that does not exist: error, and nothing written.
+  r = run_cli("compute " + box + " -q -o " + dir.file("nowhere/map.h5"), dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("nowhere"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("nowhere")));
+
+  const std::string not_a_map = dir.write("not-a-map.h5", "hello");
+  r = run_cli("info " + not_a_map, dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("not-a-map.h5"), std::string::npos) << r.err;
+
+  const std::string bad_contacts = dir.write("c.json", R"({"contacts": [{"position": [0,0,0]}]})");
+  r = run_cli("quality " + bad_contacts, dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("c.json"), std::string::npos) << r.err;
+}
+
+TEST(Cli, ComputeInfoBestCompareEndToEnd) {
+  test::TempDir dir;
+  const std::string box = write_box(dir);
+  const std::string surface = dir.file("surface.h5"), volume = dir.file("volume.h5");
+  const std::string common = " --gripper " + kGripper + " --resolution 0.01 -q";
+  CliRun r = run_cli("compute " + box + common + " -o " + surface, dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("graspable"), std::string::npos);
+  EXPECT_NE(r.out.find("(w,x,y,z)"), std::string::npos);  // the quaternion order is stated
+  r = run_cli("compute " + box + common + " --method volume --threads 1 -o " + volume, dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+
+  r = run_cli("info " + surface + " --json", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto info = nlohmann::json::parse(r.out);
+  const auto counts = info["counts"];
+  EXPECT_GT(counts["cells_graspable"].get<long>(), 0);
+  EXPECT_LT(counts["cells_evaluated"].get<long>(), counts["cells_in_grid"].get<long>());
+  long histogram_total = 0;
+  for (const auto& b : info["grade_histogram"]) histogram_total += b.get<long>();
+  EXPECT_EQ(histogram_total, counts["cells_graspable"].get<long>());
+
+  r = run_cli("best " + surface + " -k 3 --json", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto best = nlohmann::json::parse(r.out);
+  EXPECT_EQ(best["quaternion_order"], "wxyz");
+  ASSERT_EQ(best["best"].size(), 3u);
+  double previous = 2;
+  for (const auto& cell : best["best"]) {
+    const double grade = cell["measures"]["grade"];
+    EXPECT_LE(grade, previous);
+    previous = grade;
+    const auto q = cell["object_frame"]["quaternion_wxyz"];
+    double norm = 0;
+    for (const auto& c : q) norm += c.get<double>() * c.get<double>();
+    EXPECT_NEAR(norm, 1.0, 1e-9);
+    EXPECT_TRUE(cell["input_frame"].contains("position"));
+  }
+
+  r = run_cli("compare " + surface + " " + volume + " --json", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto cmp = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(cmp["shared_identical"].get<bool>());
+  EXPECT_EQ(cmp["shared"], cmp["a_graspable"]);  // surface cells are all in the volume map
+  EXPECT_GT(cmp["b_graspable"].get<long>(), cmp["a_graspable"].get<long>());
+  EXPECT_GT(cmp["top10_recall"].get<double>(), 0.5);  // the best cells are found
+
+  r = run_cli("compare " + surface + " " + surface, dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("identical:             yes"), std::string::npos) << r.out;
+}
+
+TEST(Cli, QualityPrintsEveryWrenchMeasure) {
+  test::TempDir dir;
+  // Three contacts at 120 degrees on a unit circle, normals toward the centre.
+  const std::string file = dir.write("c.json", R"({"contacts": [
+      {"position": [1, 0, 0], "normal": [-1, 0, 0]},
+      {"position": [-0.5, 0.8660254037844386, 0], "normal": [0.5, -0.8660254037844386, 0]},
+      {"position": [-0.5, -0.8660254037844386, 0], "normal": [0.5, 0.8660254037844386, 0]}],
+      "friction": 0.5})");
+  const CliRun r = run_cli("quality " + file, dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* name : {"force_closure", "epsilon_l1", "epsilon_linf", "gws_volume_l1",
+                           "min_singular_value", "isotropy"})
+    EXPECT_TRUE(j.contains(name)) << name;
+  EXPECT_TRUE(j["force_closure"].get<bool>());
+  EXPECT_GT(j["epsilon_l1"].get<double>(), 0.0);
+}
+
+}  // namespace
+}  // namespace graspmap
