@@ -3,6 +3,8 @@
 
 #include <fmt/core.h>
 
+#include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -88,8 +90,8 @@ void print_cell_text(const GraspMap& map, const MapCell& cell, int rank) {
              "[{:+.4f} {:+.4f} {:+.4f} {:+.4f}]\n",
              t.x(), t.y(), t.z(), qi.w(), qi.x(), qi.y(), qi.z());
   std::string line = "     ";
-  for (int m = 1; m < kMeasureCount; ++m)
-    line += fmt::format("{}={:.4g} ", measure_names()[m], cell.measures[m]);
+  for (int m = 1; m < kMeasureCount; ++m)  // NaN: not computed (wrench measures without --wrench)
+    if (!std::isnan(cell.measures[m])) line += fmt::format("{}={:.4g} ", measure_names()[m], cell.measures[m]);
   fmt::print("{}\n", line);
 }
 

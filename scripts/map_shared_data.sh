@@ -24,6 +24,6 @@ for g in robotiq-2f85 franka-hand radial-3f; do
     extra=""
     for s in "${scenes[@]}"; do [ "$s" = "$f" ] && extra="--segment"; done
     echo "== $name with $g $extra"
-    build/graspmap compute "$f" --gripper "$g" $extra -q -o "$out/$name.$g.h5" | sed -n '3,6p'
+    "${GRASPMAP:-build/graspmap}" compute "$f" --gripper "$g" $extra -q -o "$out/$name.$g.h5" | sed -n '3,6p'
   done
 done

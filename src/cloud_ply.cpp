@@ -269,8 +269,7 @@ PlyData read_ply(const std::string& path, bool want_faces) {
           if (list[i] < 0 || list[i] >= (long long)out.points.size())
             fail(path, "face " + std::to_string(r) + ": vertex index " + std::to_string(list[i]) +
                            " out of range (" + std::to_string(out.points.size()) + " vertices)");
-        for (std::size_t i = 1; i + 1 < list.size(); ++i)
-          out.faces.emplace_back(int(list[0]), int(list[i]), int(list[i + 1]));
+        append_fan(list, out.faces);
       }
     }
     have_vertices = have_vertices || is_vertex;

@@ -64,4 +64,12 @@ long long decode_integer(const char* p, Scalar type, bool big_endian);
 Cloud finish_cloud(std::vector<Eigen::Vector3d> points, std::vector<Eigen::Vector3d> normals,
                    const std::string& file);
 
+/// Appends a polygon's fan triangulation (v0, vi, vi+1) to `faces`; fewer than 3 vertices add
+/// nothing. Shared by every mesh reader.
+template <class Index>
+void append_fan(const std::vector<Index>& polygon, std::vector<Eigen::Vector3i>& faces) {
+  for (std::size_t i = 1; i + 1 < polygon.size(); ++i)
+    faces.emplace_back(int(polygon[0]), int(polygon[i]), int(polygon[i + 1]));
+}
+
 }  // namespace graspmap::io

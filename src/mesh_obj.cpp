@@ -39,8 +39,7 @@ Mesh read_obj(const std::string& path) {
                          std::to_string(nv) + " vertices so far)");
         poly.push_back(int(zero_based));
       }
-      for (std::size_t i = 1; i + 1 < poly.size(); ++i)
-        mesh.faces.emplace_back(poly[0], poly[i], poly[i + 1]);
+      append_fan(poly, mesh.faces);
     }
   }
   return mesh;

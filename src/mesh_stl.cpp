@@ -62,8 +62,7 @@ Mesh read_ascii_stl(const std::string& text, const std::string& path) {
       loop.push_back(w.add({c[0], c[1], c[2]}));
     } else if (tok[0] == "endloop") {
       if (loop.size() < 3) fail(path, at() + "facet with fewer than 3 vertices");
-      for (std::size_t i = 1; i + 1 < loop.size(); ++i)
-        w.mesh.faces.emplace_back(loop[0], loop[i], loop[i + 1]);
+      append_fan(loop, w.mesh.faces);
       in_loop = false;
     }
   }
