@@ -92,6 +92,12 @@ TEST(Cli, InputErrorsAreOneLineAndExitOne) {
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("--orientations"), std::string::npos) << r.err;
 
+  // An absurd grid is refused before anything is allocated.
+  r = run_cli("compute " + box + " --resolution 1e-5 -q -o " + dir.file("m.h5"), dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("exceeds the limit"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("m.h5")));
+
   // Output into a folder that does not exist: error, and nothing written.
   r = run_cli("compute " + box + " -q -o " + dir.file("nowhere/map.h5"), dir);
   EXPECT_EQ(r.code, 1);

@@ -38,7 +38,7 @@ struct MapParams {
   MeasureParams measures;
   GradeWeights weights = GradeWeights::defaults();
   SurfaceScanParams surface;
-  std::int64_t max_cells = std::int64_t(1) << 36;  ///< refuse grids larger than this
+  std::int64_t max_cells = std::int64_t(1) << 33;  ///< refuse grids larger than this (8.6e9 cells)
 };
 
 /// Called now and then with (work done, total work); from any thread, never concurrently.
