@@ -27,6 +27,7 @@ find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(embree 3 REQUIRED)
 find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
 
 # The library: every src/*.cpp (one concept per file).
@@ -38,7 +39,7 @@ target_include_directories(graspmap_lib SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(graspmap_lib
   PUBLIC Eigen3::Eigen
   PRIVATE TBB::tbb Qhull::qhullcpp Qhull::qhull_r yaml-cpp fmt::fmt spdlog::spdlog
-          nlohmann_json::nlohmann_json ${HDF5_CXX_LIBRARIES} ${HDF5_C_LIBRARIES})
+          nlohmann_json::nlohmann_json ${HDF5_CXX_LIBRARIES} ${HDF5_C_LIBRARIES} embree)
 target_compile_definitions(graspmap_lib PRIVATE GRASPMAP_VERSION="${PROJECT_VERSION}" ${HDF5_DEFINITIONS})
 target_compile_options(graspmap_lib PRIVATE -Wall -Wextra)
 set_target_properties(graspmap_lib PROPERTIES OUTPUT_NAME graspmap)

@@ -142,6 +142,37 @@ int run_compute(const ComputeOptions& options) {
   return 0;
 }
 
+int run_scan(const ScanCommandOptions& options) {
+  const Mesh mesh = read_mesh(options.mesh);
+  Eigen::AlignedBox3d bounds;
+  for (const auto& v : mesh.vertices) bounds.extend(v);
+  const Eigen::Vector3d target =
+      options.target.empty() ? bounds.center() : parse_vector3(options.target, "--target");
+  std::vector<View> views;
+  if (options.views > 0) {
+    views = views_on_sphere(options.views, options.distance, target);
+  } else {
+    const Eigen::Vector3d direction = parse_vector3(options.direction, "--direction");
+    if (!(direction.norm() > 0)) throw Error("--direction: must be a non-zero vector");
+    views.push_back(view_from_direction(direction, options.distance, target));
+  }
+  const std::vector<DepthScan> scans = scan_mesh(mesh, views, options.scan);
+  PcdWriteOptions pcd;
+  pcd.binary = !options.ascii;
+  const std::filesystem::path out(options.output);
+  for (std::size_t i = 0; i < scans.size(); ++i) {
+    std::string path = options.output;
+    if (scans.size() > 1)  // view.pcd -> view-000.pcd, view-001.pcd, ...
+      path = (out.parent_path() / fmt::format("{}-{:03d}{}", out.stem().string(), i,
+                                              out.extension().string())).string();
+    write_pcd(scans[i], path, pcd);
+    const Eigen::Vector3d eye = scans[i].view.origin();
+    fmt::print("{}: {} x {} organised, {} valid points, viewpoint [{:+.4f} {:+.4f} {:+.4f}]\n", path,
+               scans[i].width, scans[i].height, scans[i].valid_count(), eye.x(), eye.y(), eye.z());
+  }
+  return 0;
+}
+
 int run_info(const ViewOptions& options) {
   const GraspMap map = read_map(options.map);
   const MapSummary summary = summarize(map, options.k);

@@ -6,6 +6,7 @@
 
 #include "graspmap/map_builder.hpp"
 #include "graspmap/object_input.hpp"
+#include "graspmap/sensor.hpp"
 
 namespace graspmap::cli {
 
@@ -27,7 +28,19 @@ struct ViewOptions {
   bool json = false;
 };
 
+struct ScanCommandOptions {
+  std::string mesh;
+  std::string output = "view.pcd";
+  std::string direction = "1,0,0";   ///< camera looks at the target from this direction
+  std::string target;                ///< default: the mesh's bounding-box centre
+  double distance = 0.6;             ///< camera distance from the target (m)
+  int views = 0;                     ///< > 0: this many views spread on a sphere instead
+  ScanOptions scan;
+  bool ascii = false;
+};
+
 int run_compute(const ComputeOptions& options);
+int run_scan(const ScanCommandOptions& options);
 int run_info(const ViewOptions& options);
 int run_best(const ViewOptions& options);
 int run_compare(const ViewOptions& options);

@@ -89,6 +89,29 @@ int main(int argc, char** argv) {
   info.k = 5;
   add_view(app, "best", "Best poses of a map (position + quaternion w,x,y,z, both frames)", best, true, false);
   add_view(app, "compare", "Compare map A with reference map B on the same grid", compare, false, true);
+  graspmap::cli::ScanCommandOptions scan;
+  bool no_noise = false;
+  auto* sc = app.add_subcommand("scan", "Simulate a depth camera view of a mesh (Embree ray casting + sensor noise)");
+  sc->add_option("MESH", scan.mesh, "Mesh (.obj .stl .off .ply), metres")->required();
+  sc->add_option("--output,-o", scan.output, "Organised PCD to write (several views: NAME-000.pcd, ...)")
+      ->default_val("view.pcd");
+  sc->add_option("--direction", scan.direction, "Camera position relative to the target, as a direction x,y,z")
+      ->default_val("1,0,0");
+  sc->add_option("--distance", scan.distance, "Camera distance from the target (m)")->default_val(0.6)
+      ->check(CLI::PositiveNumber);
+  sc->add_option("--target", scan.target, "Point looked at x,y,z (default: the mesh's bounding-box centre)");
+  sc->add_option("--views", scan.views, "Views spread on a sphere instead of one direction")
+      ->check(CLI::Range(1, 10000));
+  sc->add_option("--width", scan.scan.camera.width, "Image width (px)")->default_val(640);
+  sc->add_option("--height", scan.scan.camera.height, "Image height (px)")->default_val(480);
+  sc->add_option("--fx", scan.scan.camera.fx, "Focal length x (px)")->default_val(615.0);
+  sc->add_option("--fy", scan.scan.camera.fy, "Focal length y (px)")->default_val(615.0);
+  sc->add_option("--cx", scan.scan.camera.cx, "Principal point x (px)")->default_val(319.5);
+  sc->add_option("--cy", scan.scan.camera.cy, "Principal point y (px)")->default_val(239.5);
+  sc->add_option("--seed", scan.scan.noise.seed, "Noise seed (view i uses seed + i)")->default_val(1);
+  sc->add_flag("--no-noise", no_noise, "Exact depths: no noise, quantisation or grazing-angle drop");
+  sc->add_flag("--ascii", scan.ascii, "Write ascii PCD instead of binary");
+
   std::string contacts;
   bool quality_json = true;
   auto* quality = app.add_subcommand("quality", "Wrench-space measures of a contact set (JSON in, JSON out)");
@@ -119,6 +142,10 @@ int main(int argc, char** argv) {
       if (!viewpoint.empty())
         compute.object.viewpoint = graspmap::cli::parse_vector3(viewpoint, "--viewpoint");
       return graspmap::cli::run_compute(compute);
+    }
+    if (sub == "scan") {
+      scan.scan.noise.enabled = !no_noise;
+      return graspmap::cli::run_scan(scan);
     }
     if (sub == "info") return graspmap::cli::run_info(info);
     if (sub == "best") return graspmap::cli::run_best(best);

@@ -187,3 +187,35 @@ TEST(Cli, QualityPrintsEveryWrenchMeasure) {
 
 }  // namespace
 }  // namespace graspmap
+
+namespace graspmap {
+namespace {
+
+TEST(Cli, ScanMakesPartialCloudsThatComputeMaps) {
+  test::TempDir dir;
+  const std::string mesh = std::string(GRASPMAP_SOURCE_DIR) + "/examples/005_tomato_soup_can.obj";
+  CliRun r = run_cli("scan " + mesh + " --direction 1,0,0 --distance 0.6 -o " + dir.file("view.pcd"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Cloud view = read_cloud(dir.file("view.pcd"));
+  ASSERT_GT(view.points.size(), 1000u);
+  ASSERT_TRUE(view.viewpoint.has_value());
+  EXPECT_NEAR(view.viewpoint->x(), 0.6, 0.01);  // the camera sits on +x, 0.6 m from the centre
+  for (const auto& p : view.points) EXPECT_GT(p.x(), -0.01);  // only the +x side is seen
+  r = run_cli("compute " + dir.file("view.pcd") + " --resolution 0.01 -q -o " + dir.file("view.h5"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("graspable"), std::string::npos);
+
+  r = run_cli("scan " + mesh + " --views 2 --no-noise -o " + dir.file("v.pcd"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir.file("v-000.pcd")));
+  EXPECT_TRUE(std::filesystem::exists(dir.file("v-001.pcd")));
+
+  r = run_cli("scan " + mesh + " --fx -1 -o " + dir.file("bad.pcd"), dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("fx"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("bad.pcd")));
+}
+
+}  // namespace
+}  // namespace graspmap

@@ -14,3 +14,4 @@
 #include "graspmap/map_builder.hpp"
 #include "graspmap/map.hpp"
 #include "graspmap/queries.hpp"
+#include "graspmap/sensor.hpp"
