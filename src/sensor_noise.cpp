@@ -9,20 +9,13 @@
 
 #include "graspmap/error.hpp"
 #include "graspmap/sensor.hpp"
+#include "parameter_check.hpp"
 
 namespace graspmap {
 namespace {
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(9);
-  s << v;
-  return s.str();
-}
-
 void require(bool ok, const char* field, const char* what, double got) {
-  if (!ok)
-    throw Error(std::string("sensor noise: '") + field + "' must be " + what + ", got " + num(got));
+  require_parameter(ok, "sensor noise", field, what, got);
 }
 
 /// θ / (π/2 − θ), the incidence factor of both Nguyen terms (θ clamped just below π/2).

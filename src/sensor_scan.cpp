@@ -21,6 +21,7 @@
 
 #include "graspmap/error.hpp"
 #include "graspmap/sensor.hpp"
+#include "parameter_check.hpp"
 
 namespace graspmap {
 namespace {
@@ -28,15 +29,8 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kMaxPixels = 1e8;
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(9);
-  s << v;
-  return s.str();
-}
-
 void require_camera(bool ok, const char* field, const char* what, double got) {
-  if (!ok) throw Error(std::string("camera: '") + field + "' must be " + what + ", got " + num(got));
+  require_parameter(ok, "camera", field, what, got);
 }
 
 const char* embree_error_name(RTCError e) {
@@ -307,7 +301,7 @@ View view_from_direction(const Eigen::Vector3d& direction, double distance,
   if (!direction.allFinite() || !(direction.norm() > 0))
     throw Error("view: 'direction' must be a finite non-zero vector");
   if (!std::isfinite(distance) || !(distance > 0))
-    throw Error("view: 'distance' must be finite and > 0, got " + num(distance));
+    throw Error("view: 'distance' must be finite and > 0, got " + format_parameter(distance));
   return look_at(target + distance * direction.normalized(), target);
 }
 
