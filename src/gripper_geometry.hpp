@@ -29,9 +29,6 @@ struct FingerGeometry {
   LocalBox link;            ///< open link from the palm face to the pad (may be empty)
   Eigen::Vector2d half_face;  ///< pad half width (y) and half height (z)
 
-  bool body_contains(const Eigen::Vector3d& p, double margin) const {
-    return pad.contains(p, margin) || (link.hi.z() > link.lo.z() && link.contains(p, margin));
-  }
   /// In the volume swept by the pad face from x = start (exclusive; negative: behind the open
   /// face) to x = length, within the face's cross-section.
   bool in_sweep(const Eigen::Vector3d& p, double start, double length) const {

@@ -9,7 +9,6 @@
 
 #include "graspmap/error.hpp"
 #include "graspmap/map_builder.hpp"
-#include "point_index.hpp"
 
 #ifndef GRASPMAP_VERSION
 #define GRASPMAP_VERSION "0.0.0"

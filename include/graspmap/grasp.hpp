@@ -36,8 +36,7 @@ struct GraspResult {
 
 /// Per-thread scratch memory, so repeated simulations do not allocate (Model/Data split).
 struct SimulationWorkspace {
-  std::vector<int> neighbours;
-  std::vector<double> depth;
+  std::vector<double> depth;  ///< closing-axis depth of each swept point found
 };
 
 struct GripperGeometry;  // boxes derived from the gripper model (src/gripper_geometry.hpp)
