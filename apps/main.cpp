@@ -26,8 +26,9 @@ void add_compute(CLI::App& app, graspmap::cli::ComputeOptions& o, std::string& f
       ->check(CLI::IsMember({"surface", "volume"}))->default_val("surface");
   c->add_option("--resolution", o.map.resolution, "Voxel size (m)")->default_val(0.005)
       ->check(CLI::PositiveNumber);
-  c->add_option("--orientations", o.map.orientations, "Orientations per voxel: 72, 576, 4608, ...")
-      ->default_val(72);
+  c->add_option("--orientations", o.map.orientations,
+                "Orientations per voxel: Hopf grid 72, 576, 4608, ...; with the axis-aligned ones 88, 600, 4632, ...")
+      ->default_val(88);
   c->add_option("--threads", o.map.threads, "Worker threads (0 = all cores)")->default_val(0)
       ->check(CLI::Range(0, 4096));
   c->add_option("--frame", frame, "Object frame axes: input or pca")
@@ -51,8 +52,19 @@ void add_compute(CLI::App& app, graspmap::cli::ComputeOptions& o, std::string& f
       ->check(CLI::NonNegativeNumber);
   c->add_option("--compliance", o.map.simulation.compliance, "Pad compliance depth (m)")
       ->default_val(0.002)->check(CLI::NonNegativeNumber);
-  c->add_option("--clearance", o.map.simulation.clearance, "Collision clearance tolerance (m)")
-      ->default_val(0.001)->check(CLI::NonNegativeNumber);
+  c->add_option("--collision-margin", o.map.simulation.collision_margin,
+                "Gap the open gripper must keep from every point (m); negative: tolerated depth")
+      ->default_val(0.002)->check(CLI::Range(-0.05, 0.05));
+  c->add_option("--min-support", o.map.acceptance.min_support,
+                "Keep grasps whose worst finger rests on at least this share of a full pad (0-1)")
+      ->default_val(0.1)->check(CLI::Range(0.0, 1.0));
+  c->add_option("--max-centroid-distance", o.map.acceptance.max_centroid_distance,
+                "Keep grasps whose contacts' centroid is within this many object radii of its centroid (>= 1: all)")
+      ->default_val(0.5)->check(CLI::NonNegativeNumber);
+  c->add_flag("--keep-outside-friction-cone{false}", o.map.acceptance.friction_cone,
+              "Keep grasps that fail the friction-cone test too");
+  c->add_flag("--accept-single-view", o.map.acceptance.single_view,
+              "Apply --min-support, --max-centroid-distance and the friction-cone test to single-view clouds too");
   c->add_option("--normal-cone", cone_deg, "Surface scan: finger/normal cone half-angle (degrees)")
       ->default_val(75.0)->check(CLI::Range(0.0, 90.0));
   c->add_option("--sample-spacing", o.map.surface.sample_spacing,

@@ -42,7 +42,10 @@ CLI::App* add_validate_command(CLI::App& app, ValidateOptions& o) {
       ->default_val(200)->check(CLI::Range(0, 100000000));
   c->add_option("--top-k", o.params.selection.top_k, "Plus the map's k best cells")
       ->default_val(20)->check(CLI::Range(0, 100000000));
-  c->add_option("--seed", o.params.selection.seed, "Seed of the stratified draw")->default_val(1);
+  c->add_option("--top10-sample", o.params.selection.top10_sample,
+                "Plus this many cells drawn uniformly from the rest of the map's top 10 %")
+      ->default_val(50)->check(CLI::Range(0, 100000000));
+  c->add_option("--seed", o.params.selection.seed, "Seed of the random draws")->default_val(1);
   c->add_option("--threads", o.params.threads, "Worker threads (0 = all cores); results do not depend on it")
       ->default_val(0)->check(CLI::Range(0, 4096));
   c->add_option("--mass", p.object_mass, "Object mass (kg)")->default_val(0.2)->check(CLI::PositiveNumber);
@@ -225,7 +228,10 @@ int run_validate(ValidateOptions options) {
     if (s.deciles[std::size_t(d)].trials > 0)
       fmt::print(" [{:.1f},{:.1f}{} {};", d / 10.0, (d + 1) / 10.0, d == 9 ? "]" : ")",
                  rate_text(s.deciles[std::size_t(d)]));
-  fmt::print("\ntop 10% cells: {}; top-k: {}\n", rate_text(s.top10_percent), rate_text(s.top_k));
+  const auto estimate = [](const std::optional<double>& v) { return v ? fmt::format("{:.3f}", *v) : std::string("n/a"); };
+  fmt::print("\ntop 10% cells ({}): estimated success {} (feasible {}; top-k and sampled trials {}); top-k: {}\n",
+             s.top10_percent_cells, estimate(s.top10_success_estimate), estimate(s.top10_feasible_estimate),
+             rate_text(s.top10_percent), rate_text(s.top_k));
   fmt::print("wall time {:.2f} s, {:.2f} trials/s\n", run.wall_time, run.trials_per_second);
   fmt::print("written: {0}/trials.csv {0}/trials.json {0}/summary.json {0}/report.html\n", options.output);
   return 0;

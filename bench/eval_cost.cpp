@@ -46,18 +46,18 @@ Frame frame_of(const Eigen::Isometry3d& object_from_wrist, const Eigen::Isometry
   return {t.linear(), t.translation()};
 }
 
-bool any_point_inside(const PointGrid& grid, const Frame& f, const LocalBox& box, double clearance,
+bool any_point_inside(const PointGrid& grid, const Frame& f, const LocalBox& box, double margin,
                       Touched& n) {
   ++n.queries;
-  return !grid.visit_box(f.rotation, f.origin, box, [&](int, const Eigen::Vector3d& p) {
+  return !grid.visit_box(f.rotation, f.origin, box.grown(std::max(0.0, margin)), [&](int, const Eigen::Vector3d& p) {
     ++n.points;
-    return !box.contains(p, -clearance);
+    return !box.contains(p, margin);
   });
 }
 
 void sweep_finger(const PointGrid& grid, const Frame& f, const FingerGeometry& finger,
                   const SimulationParams& params, FingerContact& contact, Touched& n) {
-  const double start = -params.clearance, end = finger.sweep_length;
+  const double start = std::min(0.0, params.collision_margin), end = finger.sweep_length;
   const double segment = std::max(2 * finger.half_face.maxCoeff(), 1e-3);
   std::vector<double> depth;
   contact.patch.clear();
@@ -93,11 +93,11 @@ bool counted_simulation(const PointGrid& grid, const GripperGeometry& g, const S
   fingers.resize(g.fingers.size());
   for (const FingerGeometry& finger : g.fingers) {
     const Frame f = frame_of(pose, finger.wrist_from_local);
-    if (any_point_inside(grid, f, finger.pad, params.clearance, n)) return false;
-    if (finger.link.hi.z() > finger.link.lo.z() && any_point_inside(grid, f, finger.link, params.clearance, n))
+    if (any_point_inside(grid, f, finger.pad, params.collision_margin, n)) return false;
+    if (finger.link.hi.z() > finger.link.lo.z() && any_point_inside(grid, f, finger.link, params.collision_margin, n))
       return false;
   }
-  if (any_point_inside(grid, frame_of(pose, Eigen::Isometry3d::Identity()), g.palm, params.clearance, n))
+  if (any_point_inside(grid, frame_of(pose, Eigen::Isometry3d::Identity()), g.palm, params.collision_margin, n))
     return false;
   for (std::size_t k = 0; k < g.fingers.size(); ++k)
     sweep_finger(grid, frame_of(pose, g.fingers[k].wrist_from_local), g.fingers[k], params, fingers[k], n);

@@ -103,7 +103,8 @@ int main(int argc, char** argv) {
         !object.input_from_object().matrix().isApprox(full.input_from_object, 1e-12))
       throw Error(fmt::format("{}: not a map of {} sampled to {} points", full_file, mesh, points));
     SimulationParams sim_params;
-    if (full.parameters.count("clearance")) sim_params.clearance = full.parameters.at("clearance");
+    if (full.parameters.count("collision_margin"))
+      sim_params.collision_margin = full.parameters.at("collision_margin");
     if (full.parameters.count("compliance")) sim_params.compliance = full.parameters.at("compliance");
     const GraspSimulator sim(object, gripper, sim_params);
 

@@ -12,7 +12,8 @@ CellEvaluator::CellEvaluator(const ObjectModel& object, const GripperModel& grip
                              const GridSpec& grid, const MapParams& params)
     : object_(object), grid_(grid), params_(params),
       simulator_(object, gripper, params.simulation),
-      orientations_(hopf_grid(grid.orientation_count)) {
+      orientations_(orientation_grid(grid.orientation_count)),
+      check_acceptance_(!object.viewpoint() || params.acceptance.single_view) {
   rotations_.reserve(orientations_.size());
   for (const auto& q : orientations_) rotations_.push_back(q.toRotationMatrix());
   if (object.viewpoint() && params.observation.enabled) {
@@ -52,6 +53,11 @@ void path_lengths(const ObjectModel& object, const GripperModel& gripper,
 }  // namespace
 
 CellEvaluator::~CellEvaluator() = default;
+
+bool accepted(const MeasureValues& m, const AcceptanceParams& a) {
+  return m[kSupport] >= a.min_support && (!a.friction_cone || m[kFrictionCone] == 1.0) &&
+         (a.max_centroid_distance >= 1 || m[kCentroidDistance] <= a.max_centroid_distance);
+}
 
 bool CellEvaluator::evaluate(std::int64_t cell_id, SimulationWorkspace& workspace,
                              GraspResult& grasp, MapCell& cell, bool& collision_free) const {
@@ -96,6 +102,7 @@ bool CellEvaluator::evaluate(std::int64_t cell_id, SimulationWorkspace& workspac
   cell.position = object_from_wrist.translation();
   cell.rotation = orientations_[orientation];
   cell.measures = evaluate_measures(patches, context, params_.measures, params_.weights);
+  if (check_acceptance_ && !accepted(cell.measures, params_.acceptance)) return false;
   cell.unobserved = 0;
   if (observation_) {
     thread_local std::vector<double> lengths;

@@ -26,12 +26,12 @@ double normalised_measure(Measure m, double x) {
 GradeWeights GradeWeights::defaults() {
   GradeWeights g;
   g.weights[kAlignmentMean] = 0.05;
-  g.weights[kAlignmentMin] = 0.25;
-  g.weights[kFrictionCone] = 0.15;
-  g.weights[kCentroidDistance] = 0.20;
-  g.weights[kPolygonArea] = 0.10;
-  g.weights[kPolygonShape] = 0.05;
-  g.weights[kSupport] = 0.20;
+  g.weights[kAlignmentMin] = 0.15;
+  g.weights[kFrictionCone] = 0.0;  // a requirement of every kept grasp (AcceptanceParams)
+  g.weights[kCentroidDistance] = 0.40;
+  g.weights[kPolygonArea] = 0.20;
+  g.weights[kPolygonShape] = 0.10;
+  g.weights[kSupport] = 0.10;
   return g;
 }
 
@@ -44,9 +44,12 @@ double combine_grade(const MeasureValues& values, const GradeWeights& weights) {
     num += w * normalised_measure(Measure(k), values[std::size_t(k)]);
     den += w;
   }
-  // The weighted mean is gated by the worst finger's alignment: a finger whose force misses
-  // the surface normal slips, whatever the grasp's other merits (docs/measures.md, "Grade").
-  const double gate = normalised_measure(kAlignmentMin, values[kAlignmentMin]);
+  // The weighted mean is gated by the worst finger's alignment (a finger whose force misses the
+  // surface normal slips, whatever the grasp's other merits) and by the contacts' nearness to
+  // the centroid (the farther out, the more the object's weight turns it in the pads):
+  // docs/measures.md, "Grade".
+  const double gate = normalised_measure(kAlignmentMin, values[kAlignmentMin]) *
+                      normalised_measure(kCentroidDistance, values[kCentroidDistance]);
   return den > 0 ? std::clamp(gate * num / den, 0.0, 1.0) : 0.0;
 }
 

@@ -35,12 +35,12 @@ Frame frame_of(const Eigen::Isometry3d& object_from_wrist, const Eigen::Isometry
   return {object_from_local.linear(), object_from_local.translation()};
 }
 
-// True when a cloud point lies inside `box` shrunk by `clearance` on every side; the search
-// stops at the first such point.
-bool any_point_inside(const PointGrid& points, const Frame& frame, const LocalBox& box,
-                      double clearance) {
-  return !points.visit_box(frame.rotation, frame.origin, box, [&](int, const Eigen::Vector3d& p) {
-    return !box.contains(p, -clearance);
+// True when a cloud point lies inside `box` grown by `margin` on every side (shrunk when it is
+// negative); the search stops at the first such point.
+bool any_point_inside(const PointGrid& points, const Frame& frame, const LocalBox& box, double margin) {
+  const LocalBox query = box.grown(std::max(0.0, margin));
+  return !points.visit_box(frame.rotation, frame.origin, query, [&](int, const Eigen::Vector3d& p) {
+    return !box.contains(p, margin);
   });
 }
 
@@ -49,7 +49,7 @@ bool any_point_inside(const PointGrid& points, const Frame& frame, const LocalBo
 // once the slabs beyond the first contact plus the compliance depth are reached.
 void sweep_finger(const PointGrid& points, const Frame& frame, const FingerGeometry& finger,
                   const SimulationParams& params, SimulationWorkspace& ws, FingerContact& contact) {
-  const double start = -params.clearance, end = finger.sweep_length;
+  const double start = std::min(0.0, params.collision_margin), end = finger.sweep_length;
   const double segment = std::max(2 * finger.half_face.maxCoeff(), 1e-3);
   ws.depth.clear();
   contact.patch.clear();
@@ -109,13 +109,13 @@ void GraspSimulator::simulate(const Eigen::Isometry3d& object_from_wrist,
   result.status = GraspStatus::Collision;
   for (const FingerGeometry& finger : geometry.fingers) {
     const Frame frame = frame_of(object_from_wrist, finger.wrist_from_local);
-    if (any_point_inside(points, frame, finger.pad, params_.clearance)) return;
+    if (any_point_inside(points, frame, finger.pad, params_.collision_margin)) return;
     if (finger.link.hi.z() > finger.link.lo.z() &&
-        any_point_inside(points, frame, finger.link, params_.clearance))
+        any_point_inside(points, frame, finger.link, params_.collision_margin))
       return;
   }
   if (any_point_inside(points, frame_of(object_from_wrist, Eigen::Isometry3d::Identity()),
-                       geometry.palm, params_.clearance))
+                       geometry.palm, params_.collision_margin))
     return;
   for (std::size_t f = 0; f < geometry.fingers.size(); ++f) {
     const FingerGeometry& finger = geometry.fingers[f];

@@ -56,13 +56,9 @@ GridSpec make_grid(const Eigen::AlignedBox3d& bounds, double margin, double reso
                    int orientation_count, std::int64_t max_cells) {
   if (!std::isfinite(resolution) || resolution <= 0)
     throw Error("--resolution: must be > 0, got " + fmt_shortest(resolution));
-  if (!is_valid_orientation_count(orientation_count)) {
-    std::string valid;
-    for (std::int64_t n = 72; n <= std::numeric_limits<int>::max(); n *= 8)
-      valid += (valid.empty() ? "" : ", ") + std::to_string(n);
-    throw Error("--orientations: must be 72 * 8^l, one of " + valid + "; got " +
-                std::to_string(orientation_count));
-  }
+  if (!is_valid_orientation_count(orientation_count))
+    throw Error("--orientations: must be 72 * 8^l, or that plus the axis-aligned rotations: one of " +
+                valid_orientation_counts() + "; got " + std::to_string(orientation_count));
   if (!std::isfinite(margin) || margin < 0)
     throw Error("grid margin (gripper reach): must be >= 0, got " + fmt_shortest(margin));
   if (bounds.isEmpty() || !bounds.min().allFinite() || !bounds.max().allFinite())

@@ -17,6 +17,8 @@ struct LocalBox {
   bool contains(const Eigen::Vector3d& p, double margin) const {
     return (p.array() > lo.array() - margin).all() && (p.array() < hi.array() + margin).all();
   }
+  /// The box grown by `by` on every side (shrunk when `by` is negative).
+  LocalBox grown(double by) const { return {lo.array() - by, hi.array() + by}; }
 };
 
 /// One finger in its local frame: x = closing direction u (0 at the open pad face),

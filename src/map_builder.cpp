@@ -11,6 +11,7 @@
 
 #include "graspmap/error.hpp"
 #include "graspmap/map_builder.hpp"
+#include "parameter_check.hpp"
 #include "graspmap/so3_grid.hpp"
 
 #ifndef GRASPMAP_VERSION
@@ -98,6 +99,19 @@ void collect(std::vector<BlockOutput>& outputs, GraspMap& map) {
   map.counts.cells_graspable = std::int64_t(map.cells.size());
 }
 
+void check_map_params(const MapParams& p) {
+  const double margin = p.simulation.collision_margin, compliance = p.simulation.compliance;
+  require_parameter(std::isfinite(margin) && std::abs(margin) <= 0.05, "map parameters", "collision_margin",
+                    "finite and within [-0.05, 0.05] m", margin);
+  require_parameter(std::isfinite(compliance) && compliance >= 0, "map parameters", "compliance",
+                    "finite and >= 0", compliance);
+  const AcceptanceParams& a = p.acceptance;
+  require_parameter(a.min_support >= 0 && a.min_support <= 1, "map parameters", "min_support",
+                    "within [0, 1]", a.min_support);
+  require_parameter(a.max_centroid_distance >= 0 && !std::isnan(a.max_centroid_distance), "map parameters",
+                    "max_centroid_distance", ">= 0", a.max_centroid_distance);
+}
+
 }  // namespace
 
 GridSpec map_grid(const ObjectModel& object, const GripperModel& gripper, const MapParams& params) {
@@ -110,7 +124,8 @@ GridSpec map_grid(const ObjectModel& object, const GripperModel& gripper, const 
       throw Error("grid: dims must be >= 1, got " + std::to_string(g.dims.x()) + " x " +
                   std::to_string(g.dims.y()) + " x " + std::to_string(g.dims.z()));
     if (!is_valid_orientation_count(g.orientation_count))
-      throw Error("grid: orientation_count must be 72 * 8^l, got " + std::to_string(g.orientation_count));
+      throw Error("grid: orientation_count must be one of " + valid_orientation_counts() + ", got " +
+                  std::to_string(g.orientation_count));
     if (double(g.voxel_count()) * g.orientation_count > double(params.max_cells))
       throw Error("grid of " + std::to_string(g.cell_count()) + " cells exceeds the limit of " +
                   std::to_string(params.max_cells) + " cells");
@@ -129,6 +144,7 @@ GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const
       if (params.weights.weights[m] > 0)
         throw Error(std::string("grade weights: '") + std::string(measure_names()[m]) +
                     "' is weighted but the wrench measures are not computed (pass --wrench)");
+  check_map_params(params);
   GraspMap map;
   map.grid = map_grid(object, gripper, params);
   map.method = params.method == ScanMethod::Surface ? "surface" : "volume";
@@ -177,10 +193,14 @@ GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const
   map.parameters["orientations"] = map.grid.orientation_count;
   map.parameters["friction"] = params.measures.friction;
   map.parameters["cone_edges"] = params.measures.cone_edges;
-  map.parameters["clearance"] = params.simulation.clearance;
+  map.parameters["collision_margin"] = params.simulation.collision_margin;
   map.parameters["compliance"] = params.simulation.compliance;
   map.parameters["normal_cone"] = params.surface.normal_cone;
   map.parameters["threads"] = params.threads;
+  map.parameters["min_support"] = params.acceptance.min_support;
+  map.parameters["require_friction_cone"] = params.acceptance.friction_cone ? 1.0 : 0.0;
+  map.parameters["max_centroid_distance"] = params.acceptance.max_centroid_distance;
+  map.parameters["acceptance_applied"] = !object.viewpoint() || params.acceptance.single_view ? 1.0 : 0.0;
   if (const ObservationModel* obs = evaluator.observation()) {
     map.parameters["observation_tolerance"] = obs->tolerance();
     map.parameters["observation_bin"] = obs->bin_size();

@@ -183,7 +183,7 @@ std::vector<std::string> measure_name_list() {
 std::vector<const MapCell*> checked_cells(const GraspMap& map, const std::string& path) {
   const GridSpec& g = map.grid;
   if (!is_valid_orientation_count(g.orientation_count))
-    throw Error(path + ": cannot write: grid orientation_count must be 72 * 8^l, got " +
+    throw Error(path + ": cannot write: grid orientation_count must be one of " + valid_orientation_counts() + ", got " +
                 std::to_string(g.orientation_count));
   if ((g.dims.array() < 0).any()) throw Error(path + ": cannot write: grid dims must be >= 0");
   if (map.finger_count < 0) throw Error(path + ": cannot write: finger_count must be >= 0");
@@ -248,7 +248,7 @@ void write_contents(hid_t file, const GraspMap& map, const std::vector<const Map
     put_scalar(grid.get(), "resolution", F64, NF64, g.resolution);
     put_vector(grid.get(), "dims", I32, NI32, std::vector<std::int32_t>{g.dims.x(), g.dims.y(), g.dims.z()});
     put_scalar(grid.get(), "orientation_count", I32, NI32, std::int32_t(g.orientation_count));
-    const std::vector<Eigen::Quaterniond> rots = hopf_grid(g.orientation_count);
+    const std::vector<Eigen::Quaterniond> rots = orientation_grid(g.orientation_count);
     std::vector<double> q;
     q.reserve(rots.size() * 4);
     for (const Eigen::Quaterniond& rot : rots) q.insert(q.end(), {rot.w(), rot.x(), rot.y(), rot.z()});

@@ -66,13 +66,64 @@ int level_of(int n) {
   return r == 1 ? level : -1;
 }
 
+bool same_rotation(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
+  return std::abs(std::abs(a.dot(b)) - 1.0) < 1e-12;
+}
+
+/// w >= 0, and for w = 0 the first non-zero of (x, y, z) > 0: one of q, -q, the same on every
+/// platform.
+Eigen::Quaterniond canonical(Eigen::Quaterniond q) {
+  q.normalize();
+  const double c[4] = {q.w(), q.x(), q.y(), q.z()};
+  for (double v : c) {
+    if (std::abs(v) < 1e-12) continue;
+    if (v < 0) q.coeffs() = -q.coeffs();
+    break;
+  }
+  return q;
+}
+
+/// The axis-aligned rotations missing from the Hopf grid of a level, in axis_aligned_rotations()
+/// order.
+std::vector<Eigen::Quaterniond> aligned_extras(const std::vector<Eigen::Quaterniond>& hopf) {
+  std::vector<Eigen::Quaterniond> extras;
+  for (const Eigen::Quaterniond& a : axis_aligned_rotations()) {
+    bool present = false;
+    for (const Eigen::Quaterniond& h : hopf) present = present || same_rotation(a, h);
+    if (!present) extras.push_back(a);
+  }
+  return extras;
+}
+
+/// Number of axis-aligned rotations the Hopf grid of `level` lacks (computed once per level).
+int extra_count(int level) {
+  static const int counts[] = {int(aligned_extras(hopf_grid(72)).size()),
+                               int(aligned_extras(hopf_grid(576)).size())};
+  // From level 1 on the equatorial HEALPix ring is shifted by half a pixel and no pixel is a
+  // pole, so no Hopf rotation has its approach axis along a coordinate axis (tested).
+  return counts[std::min(level, 1)];
+}
+
+/// Level of a grid size: Hopf grid (aligned = false) or Hopf grid plus the axis-aligned rotations
+/// it lacks (aligned = true); -1 if n is neither.
+int level_of_size(int n, bool& aligned) {
+  aligned = false;
+  if (const int l = level_of(n); l >= 0) return l;
+  for (std::int64_t base = 72, l = 0; base < n; base *= 8, ++l)
+    if (base + extra_count(int(l)) == n) {
+      aligned = true;
+      return int(l);
+    }
+  return -1;
+}
+
 std::string valid_counts_text() {
   std::string s;
-  for (std::int64_t n = 72; n <= std::numeric_limits<int>::max(); n *= 8) {
+  for (std::int64_t n = 72, l = 0; l < 5; n *= 8, ++l) {
     if (!s.empty()) s += ", ";
-    s += std::to_string(n);
+    s += std::to_string(n) + " (+ axes: " + std::to_string(n + extra_count(int(l))) + ")";
   }
-  return s;
+  return s + ", ...";
 }
 
 /// 53 random bits as a double in [0, 1): portable across standard libraries.
@@ -80,13 +131,53 @@ double uniform01(std::mt19937_64& rng) { return double(rng() >> 11) * 0x1.0p-53;
 
 }  // namespace
 
-bool is_valid_orientation_count(int n) { return level_of(n) >= 0; }
+bool is_valid_orientation_count(int n) {
+  bool aligned = false;
+  return level_of_size(n, aligned) >= 0;
+}
+
+std::string valid_orientation_counts() { return valid_counts_text(); }
+
+std::vector<Eigen::Quaterniond> axis_aligned_rotations() {
+  // Approach (wrist z) along +z, -z, +x, -x, +y, -y; for each, the closing axis (wrist x) along
+  // the remaining signed axes in the order +x, -x, +y, -y, +z, -z; wrist y = z x x.
+  std::vector<Eigen::Quaterniond> out;
+  out.reserve(24);
+  const Eigen::Vector3d axes[6] = {Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitX(),
+                                   Eigen::Vector3d::UnitY(), -Eigen::Vector3d::UnitY(),
+                                   Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitZ()};
+  const int approach_order[6] = {4, 5, 0, 1, 2, 3};
+  for (int a : approach_order) {
+    for (int c = 0; c < 6; ++c) {
+      if (c / 2 == a / 2) continue;
+      Eigen::Matrix3d r;
+      r.col(0) = axes[c];
+      r.col(2) = axes[a];
+      r.col(1) = axes[a].cross(axes[c]);
+      out.push_back(canonical(Eigen::Quaterniond(r)));
+    }
+  }
+  return out;
+}
+
+std::vector<Eigen::Quaterniond> orientation_grid(int n) {
+  bool aligned = false;
+  const int level = level_of_size(n, aligned);
+  if (level < 0)
+    throw Error("orientation count must be 72 * 8^l, or that plus the axis-aligned rotations (one of " +
+                valid_counts_text() + "), got " + std::to_string(n));
+  std::vector<Eigen::Quaterniond> grid = hopf_grid(72 << (3 * level));
+  if (aligned) {
+    const std::vector<Eigen::Quaterniond> extras = aligned_extras(grid);
+    grid.insert(grid.end(), extras.begin(), extras.end());
+  }
+  return grid;
+}
 
 std::vector<Eigen::Quaterniond> hopf_grid(int n) {
   const int level = level_of(n);
   if (level < 0)
-    throw Error("orientation count must be 72 * 8^l (one of " + valid_counts_text() + "), got " +
-                std::to_string(n));
+    throw Error("Hopf grid size must be 72 * 8^l, got " + std::to_string(n));
   const int nside = 1 << level;
   const int m = 6 << level;
   const std::vector<Direction> pixels = healpix_ring_centres(nside);

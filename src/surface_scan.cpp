@@ -21,10 +21,6 @@ namespace {
 
 constexpr std::uint32_t kCollisionBit = 1u << 31;
 
-LocalBox shrunk(const LocalBox& box, double by) {
-  return {box.lo.array() + by, box.hi.array() - by};
-}
-
 // Samples 1.5 voxels apart, but no farther than half the smallest pad side, so that every pad
 // position on the surface has a sample within the margin (docs/benchmarks.md: the spacing
 // trades candidate time against recall).
@@ -68,7 +64,7 @@ std::vector<std::int64_t> surface_scan_cells(const CellEvaluator& evaluator,
   const Cloud palm_samples = downsample(samples, 3 * spacing);
   const double cos_cone = std::cos(params.normal_cone);
   const double margin = params.margin_factor * spacing;  // a skipped point is near a sample
-  const double start = -simulator.params().clearance;
+  const double start = std::min(0.0, simulator.params().collision_margin);
   const int needed = std::min<int>(2, int(fingers.size()));
   const int n_orient = grid.orientation_count;
   std::vector<std::vector<std::int64_t>> per_orientation(static_cast<std::size_t>(n_orient));
@@ -100,15 +96,15 @@ std::vector<std::int64_t> surface_scan_cells(const CellEvaluator& evaluator,
       // Lossless pruning: a sample (a real cloud point) inside the palm or an open finger body
       // makes the pose a collision, so those voxels need no simulation.
       const auto mark_collision = [&](std::int64_t v) { mask[std::size_t(v)] |= kCollisionBit; };
-      const double shrink = simulator.params().clearance + 1e-9;
-      const LocalBox palm = shrunk(simulator.geometry().palm, shrink);
+      const double grow = simulator.params().collision_margin - 1e-9;
+      const LocalBox palm = simulator.geometry().palm.grown(grow);
       for (const Eigen::Vector3d& p : palm_samples.points)
         rasterise_box(grid, rotation, p, palm, mark_collision);
       for (const FingerGeometry& finger : fingers) {
         const Eigen::Matrix3d object_from_local = rotation * finger.wrist_from_local.linear();
         const Eigen::Vector3d pad_center_object = rotation * finger.wrist_from_local.translation();
         for (const LocalBox& body : {finger.pad, finger.link}) {
-          const LocalBox inner = shrunk(body, shrink);
+          const LocalBox inner = body.grown(grow);
           if ((inner.hi.array() <= inner.lo.array()).any()) continue;
           for (const Eigen::Vector3d& p : samples.points)
             rasterise_box(grid, object_from_local, p - pad_center_object, inner, mark_collision);

@@ -173,6 +173,13 @@ json summary_json(const GraspMap& map, const ValidationRun& run, const Validatio
   j["deciles"] = deciles;
   j["top10_percent"] = rate_json(s.top10_percent);
   j["top10_percent"]["map_cells"] = s.top10_percent_cells;
+  j["top10_percent"]["success_rate_estimate"] = opt(s.top10_success_estimate);
+  j["top10_percent"]["feasible_rate_estimate"] = opt(s.top10_feasible_estimate);
+  j["top10_percent"]["success_rate_feasible_estimate"] =
+      opt(s.top10_success_estimate && s.top10_feasible_estimate && *s.top10_feasible_estimate > 0
+              ? std::optional<double>(*s.top10_success_estimate / *s.top10_feasible_estimate)
+              : std::nullopt);
+  j["top10_sample"] = rate_json(s.top10_sample);
   j["top_k"] = rate_json(s.top_k);
   j["stratified"] = rate_json(s.stratified);
   j["wall_time_s"] = run.wall_time;
@@ -180,6 +187,7 @@ json summary_json(const GraspMap& map, const ValidationRun& run, const Validatio
   j["parameters"] = {{"physics", physics_json(params.physics)},
                      {"stratified_trials", params.selection.stratified},
                      {"top_k", params.selection.top_k},
+                     {"top10_sample", params.selection.top10_sample},
                      {"seed", params.selection.seed},
                      {"threads", params.threads},
                      {"record_all", params.record_all},
@@ -316,14 +324,18 @@ std::string report_html(const GraspMap& map, const ValidationRun& run, const Val
   row("object", info.object_file);
   row("collision geometry", info.geometry);
   row("gripper", info.gripper_name);
-  row("trials", fmt::format("{} ({} stratified by grade decile, {} top-k), seed {}", s.all.trials, s.stratified.trials,
-                            s.top_k.trials, params.selection.seed));
+  row("trials", fmt::format("{} ({} stratified by grade decile, {} top-k, {} sampled from the top 10 %), seed {}",
+                            s.all.trials, s.stratified.trials, s.top_k.trials, s.top10_sample.trials,
+                            params.selection.seed));
   row("feasible", fmt::format("{}", s.all.feasible));
   row("successes", fmt::format("{} (rate {} of all trials, {} of feasible)", s.all.successes, fmt_opt(s.all.rate()),
                                fmt_opt(s.all.feasible_rate())));
   row("ROC AUC of the grade", fmt_opt(s.auc.empty() ? std::nullopt : s.auc[kGrade].auc));
-  row("map's top 10% cells", fmt::format("{} of {} trials succeeded ({})", s.top10_percent.successes,
-                                         s.top10_percent.trials, fmt_opt(s.top10_percent.rate())));
+  row("map's top 10% cells", fmt::format("{} cells; estimated success rate {} (feasible {}), from {} of {} "
+                                         "top-k and sampled trials succeeding",
+                                         s.top10_percent_cells, fmt_opt(s.top10_success_estimate),
+                                         fmt_opt(s.top10_feasible_estimate), s.top10_percent.successes,
+                                         s.top10_percent.trials));
   row("top-k cells", fmt::format("{} of {} trials succeeded ({})", s.top_k.successes, s.top_k.trials,
                                  fmt_opt(s.top_k.rate())));
   row("wall time", fmt::format("{:.2f} s ({:.1f} trials/s, {} threads)", run.wall_time, run.trials_per_second,

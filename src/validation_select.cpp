@@ -1,8 +1,10 @@
-// Trial selection for `graspmap validate`: the top-k cells plus a grade-stratified random draw.
+// Trial selection for `graspmap validate`: the top-k cells, a uniform sample of the rest of the
+// top 10 %, and a grade-stratified random draw.
 #include <fmt/core.h>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <unordered_set>
 
 #include "graspmap/error.hpp"
@@ -12,7 +14,18 @@
 namespace graspmap {
 
 const char* to_string(TrialSource source) {
-  return source == TrialSource::TopK ? "top_k" : "stratified";
+  switch (source) {
+    case TrialSource::TopK: return "top_k";
+    case TrialSource::Top10Sample: return "top10_sample";
+    case TrialSource::Stratified: break;
+  }
+  return "stratified";
+}
+
+std::vector<const MapCell*> top10_percent_cells(const GraspMap& map) {
+  if (map.cells.empty()) return {};
+  const std::size_t n = std::max<std::size_t>(1, (map.cells.size() + 9) / 10);
+  return best_cells(map, int(std::min<std::size_t>(n, std::size_t(std::numeric_limits<int>::max()))));
 }
 
 int grade_decile(double grade) {
@@ -78,6 +91,8 @@ std::vector<SelectedCell> select_trial_cells(const GraspMap& map, const TrialSel
   if (params.stratified < 0)
     throw Error(fmt::format("trial selection: stratified trials must be >= 0, got {}", params.stratified));
   if (params.top_k < 0) throw Error(fmt::format("trial selection: top_k must be >= 0, got {}", params.top_k));
+  if (params.top10_sample < 0)
+    throw Error(fmt::format("trial selection: top10_sample must be >= 0, got {}", params.top10_sample));
 
   std::vector<SelectedCell> out;
   std::unordered_set<std::int64_t> taken;
@@ -85,6 +100,19 @@ std::vector<SelectedCell> select_trial_cells(const GraspMap& map, const TrialSel
     if (std::isnan(c->measures[kGrade])) continue;  // NaN grades rank last: not a "top" cell
     out.push_back({c, TrialSource::TopK, grade_decile(c->measures[kGrade])});
     taken.insert(c->cell_id);
+  }
+
+  std::mt19937_64 rng(params.seed);
+  // A uniform sample of the other top 10 % cells, in best_cells order before the draw.
+  std::vector<const MapCell*> top;
+  for (const MapCell* c : top10_percent_cells(map))
+    if (!std::isnan(c->measures[kGrade]) && !taken.count(c->cell_id)) top.push_back(c);
+  const std::size_t n_top = std::min(top.size(), std::size_t(params.top10_sample));
+  for (std::size_t i = 0; i < n_top; ++i) {
+    const std::size_t j = i + std::size_t(uniform_index(rng, top.size() - i));
+    std::swap(top[i], top[j]);
+    out.push_back({top[i], TrialSource::Top10Sample, grade_decile(top[i]->measures[kGrade])});
+    taken.insert(top[i]->cell_id);
   }
 
   // The pool, by decile, in cell_id order (map.cells is sorted by cell_id).
@@ -98,7 +126,6 @@ std::vector<SelectedCell> select_trial_cells(const GraspMap& map, const TrialSel
   for (int b = 0; b < 10; ++b) capacity[b] = bins[b].size();
   const std::array<std::size_t, 10> quota = allocate(std::size_t(params.stratified), capacity);
 
-  std::mt19937_64 rng(params.seed);
   for (int b = 0; b < 10; ++b) {
     std::vector<const MapCell*>& pool = bins[b];
     // Partial Fisher-Yates: the first quota[b] entries become a uniform sample without replacement.

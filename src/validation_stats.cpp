@@ -98,10 +98,10 @@ ValidationSummary summarize_validation(const GraspMap& map, const std::vector<Va
     const int d = grade_decile(c.measures[kGrade]);
     if (d >= 0) ++sum.map_cells_per_decile[std::size_t(d)];
   }
-  const std::size_t top_count = map.cells.empty() ? 0 : std::max<std::size_t>(1, (map.cells.size() + 9) / 10);
   std::unordered_set<std::int64_t> top_ids;
-  for (const MapCell* c : best_cells(map, int(std::min<std::size_t>(top_count, 2147483647u)))) top_ids.insert(c->cell_id);
+  for (const MapCell* c : top10_percent_cells(map)) top_ids.insert(c->cell_id);
   sum.top10_percent_cells = std::int64_t(top_ids.size());
+  RateStats census;  // top-k trials among the top 10 %
 
   for (const char* name : {"success", "infeasible", "no_grasp", "dropped_lift", "dropped_hold", "dropped_shake",
                            "slipped"})
@@ -111,8 +111,25 @@ ValidationSummary summarize_validation(const GraspMap& map, const std::vector<Va
     ++sum.outcomes[to_string(t.result.outcome)];
     const int d = grade_decile(t.cell.measures[kGrade]);
     if (d >= 0) add(sum.deciles[std::size_t(d)], t.result);
-    if (top_ids.count(t.cell.cell_id)) add(sum.top10_percent, t.result);
-    add(t.source == TrialSource::TopK ? sum.top_k : sum.stratified, t.result);
+    const bool in_top = top_ids.count(t.cell.cell_id) > 0;
+    switch (t.source) {
+      case TrialSource::TopK:
+        add(sum.top_k, t.result);
+        if (in_top) add(census, t.result);
+        break;
+      case TrialSource::Top10Sample: add(sum.top10_sample, t.result); break;
+      case TrialSource::Stratified: add(sum.stratified, t.result); break;
+    }
+    if (in_top && t.source != TrialSource::Stratified) add(sum.top10_percent, t.result);
+  }
+  // Two strata: the top-k cells of the top 10 % (all tried) and the others (sampled).
+  const std::int64_t rest = sum.top10_percent_cells - census.trials;
+  const RateStats& sample = sum.top10_sample;
+  if (sum.top10_percent_cells > 0 && (rest == 0 || sample.trials > 0)) {
+    const double n = double(sum.top10_percent_cells);
+    const double f = rest == 0 ? 0.0 : double(rest) / double(sample.trials);
+    sum.top10_success_estimate = (double(census.successes) + f * double(sample.successes)) / n;
+    sum.top10_feasible_estimate = (double(census.feasible) + f * double(sample.feasible)) / n;
   }
 
   std::vector<bool> success;

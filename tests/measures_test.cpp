@@ -230,7 +230,14 @@ TEST(MeasuresGrade, InUnitRangeAndMonotoneInAlignment) {
   slipping[kAlignmentMin] = 0;
   EXPECT_EQ(combine_grade(slipping, w), 0.0);
   slipping[kAlignmentMin] = 0.5;
-  EXPECT_NEAR(combine_grade(slipping, w), 0.5 * (1 - 0.25 * 0.5), 1e-12);  // w(alignment_min) = 0.25
+  EXPECT_NEAR(combine_grade(slipping, w), 0.5 * (1 - 0.15 * 0.5), 1e-12);  // w(alignment_min) = 0.15
+  // So does the contacts' distance from the centroid: at d = 0.4 rho the gate is 0.6 and the
+  // weighted mean loses w(centroid_distance) * 0.4 = 0.16; at d >= rho the grade is 0.
+  MeasureValues off_centre = best;
+  off_centre[kCentroidDistance] = 0.4;
+  EXPECT_NEAR(combine_grade(off_centre, w), 0.6 * (1 - 0.40 * 0.4), 1e-12);
+  off_centre[kCentroidDistance] = 1.2;
+  EXPECT_EQ(combine_grade(off_centre, w), 0.0);
   EXPECT_EQ(normalised_measure(kCentroidDistance, 0.25), 0.75);
   EXPECT_EQ(normalised_measure(kEpsilonL1, 0.1), 0.5);
 }
@@ -240,7 +247,8 @@ TEST(MeasuresGrade, DefaultWeightsEqualTheConfigFile) {
   const GradeWeights def = GradeWeights::defaults();
   for (int k = 1; k < kMeasureCount; ++k) EXPECT_EQ(file.weights[k], def.weights[k]) << measure_names()[k];
   EXPECT_GT(def.weights[kAlignmentMin], 0);
-  EXPECT_GT(def.weights[kFrictionCone], 0);
+  // The friction-cone test is a requirement of every kept grasp (AcceptanceParams), not a weight.
+  EXPECT_EQ(def.weights[kFrictionCone], 0);
   EXPECT_GT(def.weights[kSupport], 0);
   EXPECT_GT(def.weights[kCentroidDistance], 0);
 }

@@ -205,6 +205,9 @@ class ObservationBoxView : public ::testing::Test {
     p.resolution = 0.005;
     p.orientations = 72;
     p.threads = threads;
+    // Tolerate pads touching the faces (the pre-margin rule): more cells near the seen faces,
+    // so that both kinds of cells below are plentiful.
+    p.simulation.collision_margin = -0.001;
     return p;
   }
   static GripperModel* gripper_;
@@ -231,7 +234,7 @@ TEST_F(ObservationBoxView, FlagsMatchTheGeometry) {
 
   Eigen::Isometry3d input_from_object = object_->input_from_object();
   std::int64_t must_flag = 0, must_not = 0, flagged = 0, literal = 0;
-  const GraspSimulator simulator(*object_, *gripper_);
+  const GraspSimulator simulator(*object_, *gripper_, params(1).simulation);  // as the map was built
   SimulationWorkspace workspace;
   GraspResult grasp;
   for (const MapCell& cell : map.cells) {

@@ -80,7 +80,7 @@ TEST(ReferenceMap, OwnFrameAndGridReproduceTheMapBitForBit) {
   for (std::size_t i = 0; i < copy.cells.size(); ++i)
     ASSERT_EQ(copy.cells[i].unobserved, original.cells[i].unobserved) << "cell " << copy.cells[i].cell_id;
   EXPECT_EQ(copy.parameters.at("resolution"), original.grid.resolution);
-  EXPECT_EQ(copy.parameters.at("orientations"), 72);
+  EXPECT_EQ(copy.parameters.at("orientations"), MapParams{}.orientations);
 }
 
 TEST(ReferenceMap, PartialViewInTheFullMapsFrameCompares) {

@@ -106,13 +106,25 @@ TEST_F(SimulationBox, OpenFingerInsideTheObjectIsACollision) {
   EXPECT_EQ(result.status, GraspStatus::Collision);
 }
 
-TEST_F(SimulationBox, ClearanceToleratesPointsTouchingTheOpenPad) {
-  // Box exactly as wide as the aperture: pads rest on its faces, within the clearance.
+TEST_F(SimulationBox, CollisionMarginKeepsTheOpenPadsClearOrToleratesTouching) {
+  // Box exactly as wide as the aperture: the open pads rest on its faces. The default margin
+  // (2 mm) wants a gap, so that is a collision; a negative margin tolerates the touching points.
   ObjectModel tight{box_cloud({0.085, 0.06, 0.08}, 0.0025)};
-  GraspSimulator sim(tight, gripper);
-  sim.simulate(top_down_pose({0, 0, 0.06}), ws, result);
+  SimulationParams tolerant;
+  tolerant.collision_margin = -0.001;
+  GraspSimulator strict(tight, gripper), lenient(tight, gripper, tolerant);
+  strict.simulate(top_down_pose({0, 0, 0.06}), ws, result);
+  EXPECT_EQ(result.status, GraspStatus::Collision);
+  lenient.simulate(top_down_pose({0, 0, 0.06}), ws, result);
   ASSERT_EQ(result.status, GraspStatus::Grasp);
   EXPECT_NEAR(result.fingers[0].travel, 0.0, 1e-9);
+  // 1 mm narrower on each side: a 1 mm gap, still inside the 2 mm margin; 3 mm: clear.
+  for (auto [half_gap, expected] : {std::pair{0.001, GraspStatus::Collision}, std::pair{0.003, GraspStatus::Grasp}}) {
+    ObjectModel narrower{box_cloud({0.085 - 2 * half_gap, 0.06, 0.08}, 0.0025)};
+    GraspSimulator sim(narrower, gripper);
+    sim.simulate(top_down_pose({0, 0, 0.06}), ws, result);
+    EXPECT_EQ(result.status, expected) << half_gap;
+  }
 }
 
 TEST_F(SimulationBox, FarAwayPoseTouchesNothing) {

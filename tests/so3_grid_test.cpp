@@ -29,8 +29,66 @@ double min_pairwise_angle(const std::vector<Eigen::Quaterniond>& g) {
 
 TEST(So3Grid, ValidCounts) {
   for (int n : {72, 576, 4608, 36864, 294912}) EXPECT_TRUE(is_valid_orientation_count(n)) << n;
-  for (int n : {0, 1, -72, 71, 73, 100, 144, 288, 1152, 2304, 9216})
+  for (int n : {0, 1, -72, 71, 73, 96, 100, 144, 288, 1152, 2304, 9216})
     EXPECT_FALSE(is_valid_orientation_count(n)) << n;
+}
+
+// ------------------------------------------------------------------------------------------
+// Aligned grids: the Hopf grid plus the axis-aligned rotations it lacks
+// ------------------------------------------------------------------------------------------
+
+// True when every entry of R is 0 or +-1 (to 1e-12): its columns are signed coordinate axes.
+bool axis_aligned(const Eigen::Quaterniond& q) {
+  const Eigen::Matrix3d r = q.toRotationMatrix();
+  for (int i = 0; i < 9; ++i) {
+    const double v = std::abs(r(i / 3, i % 3));
+    if (v > 1e-12 && std::abs(v - 1) > 1e-12) return false;
+  }
+  return true;
+}
+
+TEST(So3Grid, AxisAlignedRotationsAreTheCubeGroup) {
+  const auto rots = axis_aligned_rotations();
+  ASSERT_EQ(rots.size(), 24u);
+  EXPECT_GT(min_pairwise_angle(rots), std::numbers::pi / 2 - 1e-9);  // the 24 are distinct
+  for (const auto& q : rots) {
+    EXPECT_TRUE(axis_aligned(q));
+    EXPECT_NEAR(q.norm(), 1.0, 1e-14);
+    EXPECT_GE(q.w(), 0.0);
+  }
+  // Documented order: approach +z first, closing +x first: the identity; the second has the
+  // closing axis along -x (a half turn about z).
+  EXPECT_LT(angle(rots[0], Eigen::Quaterniond::Identity()), 1e-12);
+  EXPECT_TRUE((rots[1].toRotationMatrix() * Eigen::Vector3d::UnitX()).isApprox(-Eigen::Vector3d::UnitX()));
+  // Approach axis (z column) of rotation 8: +x; of 23: -y.
+  EXPECT_TRUE((rots[8].toRotationMatrix().col(2)).isApprox(Eigen::Vector3d::UnitX()));
+  EXPECT_TRUE((rots[23].toRotationMatrix().col(2)).isApprox(-Eigen::Vector3d::UnitY()));
+}
+
+TEST(So3Grid, AlignedGridAddsTheMissingAxisRotations) {
+  // The 72-grid's four horizontal approach directions lie along +-x, +-y, and two of the six roll
+  // angles point the closing axis along +-z: 8 of the 24 axis rotations are in it. From level 1
+  // on the equatorial ring is shifted by half a pixel: none are.
+  for (auto [hopf, aligned] : {std::pair{72, 88}, std::pair{576, 600}, std::pair{4608, 4632}}) {
+    EXPECT_TRUE(is_valid_orientation_count(aligned)) << aligned;
+    const auto base = hopf_grid(hopf);
+    const auto grid = orientation_grid(aligned);
+    ASSERT_EQ(grid.size(), std::size_t(aligned));
+    for (int i = 0; i < hopf; ++i) EXPECT_EQ(grid[std::size_t(i)].coeffs(), base[std::size_t(i)].coeffs());
+    int in_base = 0;
+    for (const auto& q : base) in_base += axis_aligned(q);
+    EXPECT_EQ(in_base, hopf == 72 ? 8 : 0) << hopf;
+    for (int i = hopf; i < aligned; ++i) EXPECT_TRUE(axis_aligned(grid[std::size_t(i)])) << i;
+    // All 24 axis rotations are now present, each once.
+    for (const auto& a : axis_aligned_rotations()) {
+      int found = 0;
+      for (const auto& q : grid) found += angle(a, q) < 1e-9;
+      EXPECT_EQ(found, 1);
+    }
+    EXPECT_EQ(orientation_grid(hopf).size(), std::size_t(hopf));
+  }
+  EXPECT_THROW(orientation_grid(96), Error);  // 72 + 24 double-counts the 8 shared rotations
+  EXPECT_THROW(hopf_grid(88), Error);  // hopf_grid itself stays the pure Hopf grid
 }
 
 TEST(So3Grid, Sizes) {
@@ -40,8 +98,8 @@ TEST(So3Grid, Sizes) {
 }
 
 TEST(So3Grid, InvalidCountListsValidOnes) {
-  const std::string msg = test::error_message([] { hopf_grid(100); });
-  EXPECT_NE(msg.find("72, 576, 4608"), std::string::npos) << msg;
+  const std::string msg = test::error_message([] { orientation_grid(100); });
+  EXPECT_NE(msg.find("72 (+ axes: 88), 576 (+ axes: 600), 4608 (+ axes: 4632)"), std::string::npos) << msg;
   EXPECT_NE(msg.find("got 100"), std::string::npos) << msg;
   EXPECT_THROW(hopf_grid(0), Error);
   EXPECT_THROW(hopf_grid(144), Error);
@@ -213,7 +271,7 @@ TEST(GridMake, BadOrientationCountListsValidOnes) {
   const Eigen::AlignedBox3d box(Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones());
   const std::string msg = test::error_message([&] { make_grid(box, 0.1, 0.01, 100); });
   EXPECT_EQ(msg.rfind("--orientations:", 0), 0u) << msg;
-  EXPECT_NE(msg.find("72, 576, 4608"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("72 * 8^l"), std::string::npos) << msg;
   EXPECT_NE(msg.find("got 100"), std::string::npos) << msg;
 }
 

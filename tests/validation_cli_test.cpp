@@ -87,7 +87,7 @@ TEST(ValidationCli, BadInputsAreOneLineAndExitOne) {
   EXPECT_NE(r.err.find("nohulls"), std::string::npos) << r.err;
 
   r = run_cli("validate " + box.map + " --object " + box.cloud + " --collision " + box.hulls +
-                  " --trials 2 --top-k 0 --record-trial 5 -q -o " + dir.file("out"),
+                  " --trials 2 --top-k 0 --top10-sample 0 --record-trial 5 -q -o " + dir.file("out"),
               dir);
   EXPECT_EQ(r.code, 1);
   EXPECT_EQ(lines(r.err), 1) << r.err;
@@ -110,7 +110,7 @@ TEST(ValidationCli, EndToEndOnABoxAnyThreadCount) {
   const BoxFiles box = write_box_files(dir);
   ASSERT_EQ(run_cli("compute " + box.cloud + " --gripper " + kRobotiq + " --resolution 0.01 -q -o " + box.map, dir).code, 0);
   const std::string common = "validate " + box.map + " --object " + box.cloud + " --collision " + box.hulls +
-                             " --trials 6 --top-k 2 --seed 3 -q";
+                             " --trials 6 --top-k 2 --top10-sample 3 --seed 3 -q";
   CliRun r = run_cli(common + " --threads 1 --record-trial 1 -o " + dir.file("out1"), dir);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err, "");  // no warnings: same object file and the map's gripper
@@ -119,9 +119,25 @@ TEST(ValidationCli, EndToEndOnABoxAnyThreadCount) {
             (std::vector<std::string>{"records", "report.html", "summary.json", "trials.csv", "trials.json"}));
   EXPECT_EQ(test::TempDir::entries_of(dir.file("out1/records")), std::vector<std::string>{"trial_1.json"});
   const auto summary = nlohmann::json::parse(slurp(dir.file("out1/summary.json")));
-  EXPECT_EQ(summary["trials"], 8);
+  EXPECT_EQ(summary["trials"], 11);
   EXPECT_EQ(summary["stratified"]["trials"], 6);
   EXPECT_EQ(summary["top_k"]["trials"], 2);
+  EXPECT_EQ(summary["top10_sample"]["trials"], 3);
+  // The top 10 % estimate: the 2 top-k cells are a census, the 3 samples stand for the rest.
+  const auto& top = summary["top10_percent"];
+  EXPECT_EQ(top["trials"], 5);
+  const double cells = top["map_cells"].get<double>();
+  ASSERT_GE(cells, 5.0);
+  // Recompute the estimate from the trials themselves.
+  const auto trials_json = nlohmann::json::parse(slurp(dir.file("out1/trials.json")))["trials"];
+  double census = 0, sample = 0;
+  int census_n = 0;
+  for (const auto& t : trials_json) {
+    if (t["source"] == "top10_sample") sample += t["success"].get<bool>();
+    if (t["source"] == "top_k") census += t["success"].get<bool>(), ++census_n;
+  }
+  ASSERT_EQ(census_n, 2);  // both top-k cells lie in the top 10 % of this map
+  EXPECT_NEAR(top["success_rate_estimate"].get<double>(), (census + (cells - 2) * sample / 3) / cells, 1e-12);
   for (const char* key : {"feasible", "successes", "success_rate", "auc", "deciles", "top10_percent", "top_k",
                           "wall_time_s", "trials_per_second", "parameters", "geometry", "warnings"})
     EXPECT_TRUE(summary.contains(key)) << key;
@@ -141,7 +157,7 @@ TEST(ValidationCli, EndToEndOnABoxAnyThreadCount) {
   edited += "0 0 0.03 0 0 1\n";
   const std::string copy = dir.write("box-edited.xyz", edited);
   r = run_cli("validate " + box.map + " --object " + copy + " --collision " + box.hulls +
-                  " --trials 6 --top-k 2 --seed 3 -q --json --threads 2 --gripper " + kRobotiq + " -o " +
+                  " --trials 6 --top-k 2 --top10-sample 3 --seed 3 -q --json --threads 2 --gripper " + kRobotiq + " -o " +
                   dir.file("out2"),
               dir);
   ASSERT_EQ(r.code, 0) << r.err;
@@ -149,14 +165,14 @@ TEST(ValidationCli, EndToEndOnABoxAnyThreadCount) {
   EXPECT_NE(r.err.find("warning"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("input hash"), std::string::npos) << r.err;
   const auto printed = nlohmann::json::parse(r.out);
-  EXPECT_EQ(printed["trials"], 8);
+  EXPECT_EQ(printed["trials"], 11);
   EXPECT_EQ(printed["warnings"].size(), 1u);
   EXPECT_EQ(slurp(dir.file("out1/trials.csv")), slurp(dir.file("out2/trials.csv")));
   EXPECT_EQ(slurp(dir.file("out1/trials.json")), slurp(dir.file("out2/trials.json")));
 
   // Another gripper than the map's: a warning (and it runs).
   r = run_cli("validate " + box.map + " --object " + box.cloud + " --collision " + box.hulls +
-                  " --trials 1 --top-k 0 -q --gripper franka-hand -o " + dir.file("out3"),
+                  " --trials 1 --top-k 0 --top10-sample 0 -q --gripper franka-hand -o " + dir.file("out3"),
               dir);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("differs from the gripper the map was built with"), std::string::npos) << r.err;
@@ -167,7 +183,7 @@ TEST(ValidationCli, SpheresWithoutCollisionHulls) {
   const BoxFiles box = write_box_files(dir);
   ASSERT_EQ(run_cli("compute " + box.cloud + " --gripper " + kRobotiq + " --resolution 0.01 -q -o " + box.map, dir).code, 0);
   // --object defaults to the map's input file (it still exists)
-  CliRun r = run_cli("validate " + box.map + " --trials 2 --top-k 1 -q --sphere-radius 0.005 -o " + dir.file("out"), dir);
+  CliRun r = run_cli("validate " + box.map + " --trials 2 --top-k 1 --top10-sample 0 -q --sphere-radius 0.005 -o " + dir.file("out"), dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto summary = nlohmann::json::parse(slurp(dir.file("out/summary.json")));
   EXPECT_EQ(summary["trials"], 3);

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -106,6 +107,7 @@ TEST(ValidationSelection, StratifiedSharesAndTopK) {
   TrialSelectionParams p;
   p.stratified = 50;
   p.top_k = 5;
+  p.top10_sample = 0;
   const std::vector<SelectedCell> sel = select_trial_cells(map, p);
   ASSERT_EQ(sel.size(), 55u);
   // 9 nonempty deciles: decile 1 gives its 2 cells, the other 8 share 48 = 6 each.
@@ -143,12 +145,54 @@ TEST(ValidationSelection, StratifiedSharesAndTopK) {
   EXPECT_EQ(count_deciles(all, TrialSource::Stratified), (std::array<int, 10>{40, 2, 0, 30, 30, 30, 30, 30, 30, 15}));
 }
 
+TEST(ValidationSelection, TopTenPercentSampleIsUniformOverTheRestOfTheTopTenPercent) {
+  // 200 cells: the top 10 % are 20 cells; the top 3 are top-k, 5 are drawn from the other 17.
+  const GraspMap map = decile_map({20, 20, 20, 20, 20, 20, 20, 20, 20, 20});
+  const std::vector<const MapCell*> top = top10_percent_cells(map);
+  ASSERT_EQ(top.size(), 20u);
+  EXPECT_EQ(top10_percent_cells(GraspMap{}).size(), 0u);
+  std::set<std::int64_t> top_ids;
+  for (const MapCell* c : top) top_ids.insert(c->cell_id);
+  TrialSelectionParams p;
+  p.stratified = 30;
+  p.top_k = 3;
+  p.top10_sample = 5;
+  std::map<std::int64_t, int> drawn;  // how often each top-10 % cell is sampled over 2000 seeds
+  for (std::uint64_t seed = 1; seed <= 2000; ++seed) {
+    p.seed = seed;
+    const auto sel = select_trial_cells(map, p);
+    ASSERT_EQ(sel.size(), 38u);
+    const auto v = ids(sel);
+    ASSERT_EQ(std::set<std::int64_t>(v.begin(), v.end()).size(), v.size()) << "no duplicates";
+    int n = 0;
+    for (const SelectedCell& c : sel) {
+      if (c.source != TrialSource::Top10Sample) continue;
+      ++n;
+      ASSERT_EQ(top_ids.count(c.cell->cell_id), 1u);
+      ++drawn[c.cell->cell_id];
+    }
+    ASSERT_EQ(n, 5);
+  }
+  // The 3 top-k cells are never sampled; each of the other 17 is drawn with p = 5/17.
+  ASSERT_EQ(drawn.size(), 17u);
+  for (const MapCell* c : best_cells(map, 3)) EXPECT_EQ(drawn.count(c->cell_id), 0u);
+  for (const auto& [id, count] : drawn) EXPECT_NEAR(count / 2000.0, 5.0 / 17, 0.05) << id;
+  // Fewer candidates than asked: all of them.
+  p.top10_sample = 100;
+  int n = 0;
+  for (const SelectedCell& c : select_trial_cells(map, p)) n += c.source == TrialSource::Top10Sample;
+  EXPECT_EQ(n, 17);
+  p.top10_sample = -1;
+  EXPECT_GRASPMAP_ERROR(select_trial_cells(map, p), "top10_sample");
+}
+
 TEST(ValidationSelection, EveryNonemptyDecileIsCovered) {
   // Very uneven map: 500 cells in decile 0, one in each of 5 and 8.
   const GraspMap map = decile_map({500, 0, 0, 0, 0, 1, 0, 0, 1, 0});
   TrialSelectionParams p;
   p.stratified = 10;
   p.top_k = 0;
+  p.top10_sample = 0;
   const auto n = count_deciles(select_trial_cells(map, p), TrialSource::Stratified);
   EXPECT_EQ(n, (std::array<int, 10>{8, 0, 0, 0, 0, 1, 0, 0, 1, 0}));
 }
@@ -266,11 +310,16 @@ ValidationTrial fake_trial(const GraspMap& map, std::size_t cell, TrialOutcome o
   return t;
 }
 
+// n cells whose grades rise with the index: (i + 0.5) / n.
+GraspMap rising_grades_map(int n) {
+  std::vector<double> grades;
+  for (int i = 0; i < n; ++i) grades.push_back((i + 0.5) / n);
+  return make_map(grades);
+}
+
 TEST(ValidationSummary, RatesDecilesTopTenPercentAndAuc) {
   // 20 cells, grades 0.025, 0.075, ..., 0.975 (two per decile); the top 10 % = the 2 best cells.
-  std::vector<double> grades;
-  for (int i = 0; i < 20; ++i) grades.push_back(0.025 + 0.05 * i);
-  const GraspMap map = make_map(grades);
+  const GraspMap map = rising_grades_map(20);
   using O = TrialOutcome;
   std::vector<ValidationTrial> trials = {
       fake_trial(map, 0, O::Infeasible, TrialSource::Stratified),   // decile 0
@@ -300,6 +349,8 @@ TEST(ValidationSummary, RatesDecilesTopTenPercentAndAuc) {
   EXPECT_EQ(s.top10_percent_cells, 2);
   EXPECT_EQ(s.top10_percent.trials, 2);
   EXPECT_EQ(s.top10_percent.successes, 2);
+  EXPECT_DOUBLE_EQ(*s.top10_success_estimate, 1.0);  // both top 10 % cells tried (census)
+  EXPECT_DOUBLE_EQ(*s.top10_feasible_estimate, 1.0);
   EXPECT_EQ(s.top_k.trials, 2);
   EXPECT_EQ(s.stratified.trials, 5);
   ASSERT_EQ(s.auc.size(), std::size_t(kMeasureCount));
@@ -313,6 +364,34 @@ TEST(ValidationSummary, RatesDecilesTopTenPercentAndAuc) {
   EXPECT_DOUBLE_EQ(*s.auc[kAlignmentMean].auc, 0.5);
   EXPECT_FALSE(s.auc[kEpsilonL1].auc.has_value());  // NaN everywhere
   EXPECT_EQ(s.auc[kEpsilonL1].positives, 0);
+}
+
+TEST(ValidationSummary, TopTenPercentEstimateWeighsTheSampleByTheCellsItStandsFor) {
+  // 100 cells: the top 10 % are cells 90..99 (grade rises with the index). Top-k: 99, 98 (one
+  // success, one infeasible); the sample: 4 of the other 8 (2 successes, 1 infeasible, 1 drop).
+  const GraspMap map = rising_grades_map(100);
+  using O = TrialOutcome;
+  std::vector<ValidationTrial> trials = {
+      fake_trial(map, 5, O::Success, TrialSource::Stratified),     // not in the top 10 %: ignored
+      fake_trial(map, 91, O::Success, TrialSource::Stratified),    // stratified: not in the estimate
+      fake_trial(map, 92, O::Success, TrialSource::Top10Sample),
+      fake_trial(map, 93, O::Infeasible, TrialSource::Top10Sample),
+      fake_trial(map, 95, O::Success, TrialSource::Top10Sample),
+      fake_trial(map, 96, O::DroppedShake, TrialSource::Top10Sample),
+      fake_trial(map, 98, O::Infeasible, TrialSource::TopK),
+      fake_trial(map, 99, O::Success, TrialSource::TopK),
+  };
+  const ValidationSummary s = summarize_validation(map, trials);
+  EXPECT_EQ(s.top10_percent_cells, 10);
+  EXPECT_EQ(s.top10_percent.trials, 6);
+  EXPECT_EQ(s.top10_percent.successes, 3);
+  EXPECT_EQ(s.top10_sample.trials, 4);
+  // (1 + 8 * 2/4) / 10 = 0.5 successes; (1 + 8 * 3/4) / 10 = 0.7 feasible.
+  EXPECT_DOUBLE_EQ(*s.top10_success_estimate, 0.5);
+  EXPECT_DOUBLE_EQ(*s.top10_feasible_estimate, 0.7);
+  // No sample and top-k short of the top 10 %: no estimate.
+  trials.erase(trials.begin() + 2, trials.begin() + 6);
+  EXPECT_FALSE(summarize_validation(map, trials).top10_success_estimate.has_value());
 }
 
 // ---- the runner, with a fake trial
@@ -425,6 +504,7 @@ TEST(ValidationRunner, OutputsIdenticalForAnyThreadCount) {
   ValidationParams params;
   params.selection.stratified = 40;
   params.selection.top_k = 5;
+  params.selection.top10_sample = 10;
   params.record_trial = 3;
   ValidationInfo info;
   info.map_file = "fake.h5";
@@ -437,7 +517,7 @@ TEST(ValidationRunner, OutputsIdenticalForAnyThreadCount) {
     params.threads = k == 0 ? 1 : 3;
     const std::string out = dir.file("out" + std::to_string(k));
     const ValidationRun run = run_validation(map, fake_factory(), params, out + "/records");
-    ASSERT_EQ(run.trials.size(), 45u);
+    ASSERT_EQ(run.trials.size(), 55u);
     for (std::size_t i = 0; i < run.trials.size(); ++i) {
       EXPECT_EQ(run.trials[i].index, i);
       if (i > 0) EXPECT_LT(run.trials[i - 1].cell.cell_id, run.trials[i].cell.cell_id);
@@ -450,7 +530,8 @@ TEST(ValidationRunner, OutputsIdenticalForAnyThreadCount) {
     trials_json[k] = slurp(out + "/trials.json");
 
     const auto summary = nlohmann::json::parse(slurp(out + "/summary.json"));
-    EXPECT_EQ(summary["trials"], 45);
+    EXPECT_EQ(summary["trials"], 55);
+    EXPECT_EQ(summary["top10_sample"]["trials"], 10);
     EXPECT_EQ(summary["successes"].get<int>(), run.summary.all.successes);
     for (const char* key : {"feasible", "success_rate", "success_rate_feasible", "auc", "deciles", "top10_percent",
                             "top_k", "wall_time_s", "trials_per_second", "parameters", "outcomes"})
@@ -484,7 +565,8 @@ TEST(ValidationRunner, OutputsIdenticalForAnyThreadCount) {
   std::getline(lines, header);
   EXPECT_EQ(header.rfind("trial,cell_id,source,decile,pos_x,pos_y,pos_z,quat_w,quat_x,quat_y,quat_z,grade,", 0), 0u);
   EXPECT_NE(header.find(",outcome,detail,slip,pads_in_contact,sim_time"), std::string::npos);
-  EXPECT_EQ(std::count(csv[0].begin(), csv[0].end(), '\n'), 46);
+  EXPECT_EQ(std::count(csv[0].begin(), csv[0].end(), '\n'), 56);
+  EXPECT_NE(csv[0].find(",top10_sample,"), std::string::npos);
   EXPECT_NE(csv[0].find("\"fake, with a comma\""), std::string::npos);
   EXPECT_NE(csv[0].find(",,"), std::string::npos);
   // the quaternion written is the cell's, w first
@@ -498,8 +580,8 @@ TEST(ValidationRunner, OutputsIdenticalForAnyThreadCount) {
 
   // bad inputs
   EXPECT_GRASPMAP_ERROR(run_validation(GraspMap{}, fake_factory(), params), "no graspable cells");
-  params.record_trial = 45;
-  EXPECT_GRASPMAP_ERROR(run_validation(map, fake_factory(), params), "--record-trial", "45");
+  params.record_trial = 55;
+  EXPECT_GRASPMAP_ERROR(run_validation(map, fake_factory(), params), "--record-trial", "55");
 }
 
 }  // namespace

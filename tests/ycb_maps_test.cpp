@@ -3,6 +3,8 @@
 // it reports, on opposite sides of the object for the parallel jaws.
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include <filesystem>
 
 #include "graspmap/gripper.hpp"
@@ -35,10 +37,11 @@ std::vector<fs::path> ycb_meshes() {
   return meshes;
 }
 
-TEST(YcbMaps, EveryScanIsGraspableByEveryShippedGripper) {
+TEST(YcbMaps, EveryScanIsGraspableByEveryShippedGripperThatFitsIt) {
   const auto meshes = ycb_meshes();
   if (meshes.empty()) GTEST_SKIP() << "no YCB scans at " << test::shared_data() << " (../shared absent)";
   ASSERT_GE(meshes.size(), 10u);
+  std::set<std::string> empty_maps;
   for (const char* name : {"robotiq-2f85", "franka-hand", "radial-3f"}) {
     const GripperModel gripper =
         load_gripper(std::string(GRASPMAP_SOURCE_DIR) + "/grippers/" + name + ".yaml");
@@ -50,7 +53,10 @@ TEST(YcbMaps, EveryScanIsGraspableByEveryShippedGripper) {
       MapParams params;
       params.resolution = 0.01;
       const GraspMap map = build_map(object, gripper, params);
-      ASSERT_GT(map.cells.size(), 0u);
+      if (map.cells.empty()) {
+        empty_maps.insert(std::string(name) + " " + mesh.filename().string());
+        continue;
+      }
       const MapCell& best = *best_cells(map, 1).front();
       // The best grasp's pads are well aligned with the surface (within about 45 degrees: the
       // 72-rotation grid is up to ~56 degrees from any rotation, docs/so3-grid.md).
@@ -60,6 +66,14 @@ TEST(YcbMaps, EveryScanIsGraspableByEveryShippedGripper) {
       EXPECT_GE(touching, 2);
     }
   }
+  // The master chef can (10.2 cm across) is wider than both parallel grippers' apertures (85 and
+  // 80 mm): no grasp. The bowl's only grasps are on its rim, at the object's radius from its
+  // centroid: rejected by max_centroid_distance (its weight would turn it in the pads; in the
+  // MuJoCo trials of docs/validation.md its rim grasps fail too).
+  const std::set<std::string> expected = {
+      "franka-hand 002_master_chef_can_converted.ply", "robotiq-2f85 002_master_chef_can_converted.ply",
+      "franka-hand bowl_visual.obj", "robotiq-2f85 bowl_visual.obj", "radial-3f bowl_visual.obj"};
+  EXPECT_EQ(empty_maps, expected);
 }
 
 TEST(YcbMaps, SurfaceScanIsASubsetOfTheVolumeScanOnARealScan) {

@@ -13,7 +13,9 @@
 namespace graspmap {
 
 struct SimulationParams {
-  double clearance = 0.001;   ///< points this deep inside palm/finger boxes count as collisions (m)
+  /// The open gripper's palm and finger boxes, grown by this on every side, must hold no cloud
+  /// point (m). A negative margin tolerates points up to that deep inside them (noisy clouds).
+  double collision_margin = 0.002;
   double compliance = 0.002;  ///< pad compliance depth: the patch is the points within this of first contact (m)
 };
 

@@ -31,15 +31,39 @@ struct SurfaceScanParams {
   double margin_factor = 0.5;
 };
 
+/// Which simulated grasps a map keeps, besides needing a collision-free open gripper and at least
+/// two touching fingers (docs/map-builder.md, "Which grasps a map keeps"). The defaults come from
+/// the physics trials of docs/validation.md.
+struct AcceptanceParams {
+  /// The support measure (the worst finger's share of a fully supported pad) must reach this: a
+  /// pad on a few points is grazing an edge or a corner (0 = off).
+  double min_support = 0.1;
+  /// The friction-cone test must pass (measure friction_cone = 1).
+  bool friction_cone = true;
+  /// The centroid_distance measure (contacts' centroid from the object's, over its radius) must
+  /// not exceed this: farther out, the object's weight turns it in the pads (>= 1 = off).
+  double max_centroid_distance = 0.5;
+  /// Apply these tests to single-view clouds (objects with a viewpoint) too. Off by default: the
+  /// far side is missing and the silhouette points a pad rests on are sparse, so support and the
+  /// friction-cone test cannot certify such grasps; their unobserved flags carry the doubt.
+  bool single_view = false;
+};
+
+/// True when a grasp with these measures passes the tests of `acceptance`.
+bool accepted(const MeasureValues& measures, const AcceptanceParams& acceptance);
+
 struct MapParams {
   ScanMethod method = ScanMethod::Surface;
   double resolution = 0.005;       ///< voxel side (m)
-  int orientations = 72;           ///< size of the SO(3) Hopf grid (72 * 8^l)
+  /// Orientations per voxel: a Hopf grid (72 * 8^l) or an aligned grid, the Hopf grid plus the
+  /// rotations that align the wrist with the object frame's axes (88, 600, ...; so3_grid.hpp).
+  int orientations = 88;
   int threads = 0;                 ///< 0 = all hardware threads
   SimulationParams simulation;
   MeasureParams measures;
   GradeWeights weights = GradeWeights::defaults();
   SurfaceScanParams surface;
+  AcceptanceParams acceptance;
   /// Unobserved-space flags for single-view clouds (object.viewpoint() set); skipped otherwise.
   ObservationParams observation;
   /// The grid to use instead of the one sized from the object (e.g. another map's grid, so that
@@ -59,8 +83,8 @@ class CellEvaluator {
   ~CellEvaluator();
 
   /// Fills `cell` (with its unobserved flags when observation() is set) and returns true when the
-  /// cell is graspable (collision-free, >= 2 fingers touching). `collision_free` reports whether
-  /// the open gripper fits.
+  /// cell is graspable (collision-free, >= 2 fingers touching, accepted by params.acceptance).
+  /// `collision_free` reports whether the open gripper fits.
   bool evaluate(std::int64_t cell_id, SimulationWorkspace& workspace, GraspResult& scratch,
                 MapCell& cell, bool& collision_free) const;
 
@@ -76,6 +100,7 @@ class CellEvaluator {
   MapParams params_;
   GraspSimulator simulator_;
   std::vector<Eigen::Quaterniond> orientations_;
+  bool check_acceptance_ = true;  ///< false for single-view objects unless acceptance.single_view
   std::vector<Eigen::Matrix3d> rotations_;
   std::unique_ptr<ObservationModel> observation_;
 };

@@ -24,11 +24,14 @@ namespace graspmap {
 struct TrialSelectionParams {
   int stratified = 200;    ///< cells drawn across the grade range (stratified by grade decile)
   int top_k = 20;          ///< plus the map's top-k cells (best_cells order)
+  /// plus this many cells drawn uniformly from the map's top ceil(10 %) cells that are not top-k
+  /// (with the top-k: an unbiased estimate of the top 10 %'s success rate)
+  int top10_sample = 50;
   std::uint64_t seed = 1;  ///< the draw is a pure function of (map, stratified, top_k, seed)
 };
 
-enum class TrialSource { Stratified, TopK };
-const char* to_string(TrialSource source);  ///< "stratified", "top_k"
+enum class TrialSource { Stratified, TopK, Top10Sample };
+const char* to_string(TrialSource source);  ///< "stratified", "top_k", "top10_sample"
 
 struct SelectedCell {
   const MapCell* cell = nullptr;  ///< points into the map's cells
@@ -40,13 +43,18 @@ struct SelectedCell {
 /// end bin (the same bins as MapSummary::grade_histogram); -1 for a NaN grade.
 int grade_decile(double grade);
 
-/// The cells to try: the top_k best cells, plus `stratified` other cells drawn without
+/// The map's top ceil(10 %) cells (at least one; none for an empty map), best first
+/// (best_cells order; cells with a NaN grade rank last).
+std::vector<const MapCell*> top10_percent_cells(const GraspMap& map);
+
+/// The cells to try: the top_k best cells, then `top10_sample` cells drawn without replacement
+/// from the rest of top10_percent_cells (all of them when fewer), plus `stratified` other cells drawn without
 /// replacement with an equal share per nonempty grade decile (a decile with fewer cells than its
 /// share gives all of them and the rest is shared among the others; leftover units of an uneven
 /// split go to the lowest deciles). Cells with a NaN grade are never drawn. No duplicates; sorted
 /// by cell_id. Deterministic: std::mt19937_64(seed) with an unbiased rejection draw of its own
 /// (not std::uniform_int_distribution, whose output is implementation-defined).
-/// Throws graspmap::Error when stratified or top_k is negative.
+/// Throws graspmap::Error when stratified, top_k or top10_sample is negative.
 std::vector<SelectedCell> select_trial_cells(const GraspMap& map, const TrialSelectionParams& params);
 
 /// Uniform integer in [0, n) from the generator's raw 64-bit output (rejection of the biased
@@ -131,9 +139,16 @@ struct ValidationSummary {
   std::vector<MeasureAuc> auc;                     ///< in Measure order (grade first)
   std::array<RateStats, 10> deciles{};             ///< every trial, by grade decile of its cell
   std::array<std::int64_t, 10> map_cells_per_decile{};
-  /// Trials whose cell is one of the map's top ceil(10%) cells (best_cells order, at least 1).
+  /// Trials of the top-k and top10_sample sources whose cell is one of the map's
+  /// top10_percent_cells (stratified trials are left out: they are not a uniform sample of them).
   RateStats top10_percent;
-  std::int64_t top10_percent_cells = 0;  ///< how many cells that is
+  std::int64_t top10_percent_cells = 0;  ///< how many cells the map's top 10 % are
+  /// Estimated rates over all the top 10 % cells: the top-k cells among them are a census, the
+  /// top10_sample trials a uniform sample of the others, so
+  /// rate = (top-k successes + (cells - top-k cells) * sample rate) / cells. nullopt when some
+  /// top 10 % cells are neither top-k nor represented by a sample trial.
+  std::optional<double> top10_success_estimate, top10_feasible_estimate;
+  RateStats top10_sample;                ///< trials of source top10_sample
   RateStats top_k;                       ///< trials of source top_k
   RateStats stratified;                  ///< trials of source stratified
 };
