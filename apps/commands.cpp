@@ -186,6 +186,9 @@ int run_compute(const ComputeOptions& options) {
                map.counts.cells_graspable, map.timings["total"]);
     if (map.observation == "single_view") fmt::print("{}\n", observation_text(map, count_unobserved(map)));
     if (!best.empty()) print_cell_text(map, *best.front(), 1);
+    if (map.cells.empty() && map.counts.cells_collision_free > 0)
+      fmt::print("no grasp passed the acceptance tests (docs/map-builder.md); --min-support 0 "
+                 "--max-centroid-distance 1 --keep-outside-friction-cone keeps every touching cell\n");
     fmt::print("map written to {}\n", options.output);
   }
   return 0;

@@ -2,12 +2,14 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "analytic_shapes.hpp"
 #include "cli_runner.hpp"
+#include "graspmap/map.hpp"
 #include "test_util.hpp"
 
 namespace graspmap {
@@ -147,6 +149,39 @@ TEST(Cli, ComputeInfoBestCompareEndToEnd) {
   r = run_cli("compare " + surface + " " + surface, dir);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("identical:             yes"), std::string::npos) << r.out;
+}
+
+TEST(Cli, AcceptanceAndMarginOptions) {
+  test::TempDir dir;
+  const std::string box = write_box(dir);
+  const std::string common = "compute " + box + " --gripper " + kGripper + " --resolution 0.01 -q";
+  // Out of range: usage errors naming the option.
+  for (const char* bad : {" --min-support 1.5", " --min-support -0.1", " --max-centroid-distance -1",
+                          " --collision-margin 0.2", " --orientations 96"}) {
+    const CliRun r = run_cli(common + bad + " -o " + dir.file("bad.h5"), dir);
+    EXPECT_NE(r.code, 0) << bad;
+    EXPECT_EQ(lines(r.err), 1) << bad << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir.file("bad.h5"))) << bad;
+  }
+  // Defaults, then every test off: the loose map holds the default one and more.
+  ASSERT_EQ(run_cli(common + " -o " + dir.file("strict.h5"), dir).code, 0);
+  const CliRun loose = run_cli(common + " --min-support 0 --max-centroid-distance 1 --keep-outside-friction-cone"
+                                        " --collision-margin -0.001 --orientations 72 --json -o " + dir.file("loose.h5"),
+                               dir);
+  ASSERT_EQ(loose.code, 0) << loose.err;
+  const CliRun strict_info = run_cli("info " + dir.file("strict.h5") + " --json", dir);
+  const auto strict_counts = nlohmann::json::parse(strict_info.out)["counts"];
+  const auto loose_counts = nlohmann::json::parse(loose.out)["counts"];
+  EXPECT_GT(strict_counts["cells_graspable"].get<long>(), 0);
+  EXPECT_GT(loose_counts["cells_graspable"].get<long>(), 2 * strict_counts["cells_graspable"].get<long>());
+  // The settings are stored in the map.
+  const GraspMap m = read_map(dir.file("loose.h5"));
+  EXPECT_EQ(m.parameters.at("min_support"), 0.0);
+  EXPECT_EQ(m.parameters.at("require_friction_cone"), 0.0);
+  EXPECT_EQ(m.parameters.at("max_centroid_distance"), 1.0);
+  EXPECT_EQ(m.parameters.at("collision_margin"), -0.001);
+  EXPECT_EQ(m.grid.orientation_count, 72);
+  EXPECT_EQ(read_map(dir.file("strict.h5")).grid.orientation_count, 88);
 }
 
 TEST(Cli, QualityPrintsEveryWrenchMeasure) {

@@ -66,9 +66,10 @@ TEST(So3Grid, AxisAlignedRotationsAreTheCubeGroup) {
 }
 
 TEST(So3Grid, AlignedGridAddsTheMissingAxisRotations) {
-  // The 72-grid's four horizontal approach directions lie along +-x, +-y, and two of the six roll
-  // angles point the closing axis along +-z: 8 of the 24 axis rotations are in it. From level 1
-  // on the equatorial ring is shifted by half a pixel: none are.
+  // The 72-grid's four horizontal approach directions lie along +-x, +-y, and two of their six
+  // roll angles put the closing axis on an axis too (approach +-x closing +-y, approach +-y
+  // closing +-z): 8 of the 24 axis rotations are in it. From level 1 on the equatorial ring is
+  // shifted by half a pixel: none are.
   for (auto [hopf, aligned] : {std::pair{72, 88}, std::pair{576, 600}, std::pair{4608, 4632}}) {
     EXPECT_TRUE(is_valid_orientation_count(aligned)) << aligned;
     const auto base = hopf_grid(hopf);
@@ -79,6 +80,15 @@ TEST(So3Grid, AlignedGridAddsTheMissingAxisRotations) {
     for (const auto& q : base) in_base += axis_aligned(q);
     EXPECT_EQ(in_base, hopf == 72 ? 8 : 0) << hopf;
     for (int i = hopf; i < aligned; ++i) EXPECT_TRUE(axis_aligned(grid[std::size_t(i)])) << i;
+    if (hopf == 72) {  // which 8: approach (z column) +-x with closing (x column) +-y, +-y with +-z
+      for (const auto& q : base) {
+        if (!axis_aligned(q)) continue;
+        const Eigen::Matrix3d r = q.toRotationMatrix();
+        const bool x_then_y = std::abs(r(0, 2)) > 1 - 1e-12 && std::abs(r(1, 0)) > 1 - 1e-12;
+        const bool y_then_z = std::abs(r(1, 2)) > 1 - 1e-12 && std::abs(r(2, 0)) > 1 - 1e-12;
+        EXPECT_TRUE(x_then_y || y_then_z) << q.coeffs().transpose();
+      }
+    }
     // All 24 axis rotations are now present, each once.
     for (const auto& a : axis_aligned_rotations()) {
       int found = 0;

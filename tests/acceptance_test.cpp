@@ -1,0 +1,179 @@
+// Which grasps a map keeps (AcceptanceParams, docs/map-builder.md) and the aligned orientation
+// grid they need on boxes (docs/so3-grid.md).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <unordered_map>
+
+#include "analytic_shapes.hpp"
+#include "graspmap/error.hpp"
+#include "graspmap/map_builder.hpp"
+#include "test_util.hpp"
+
+namespace graspmap {
+namespace {
+
+AcceptanceParams keep_everything() {
+  AcceptanceParams a;
+  a.min_support = 0;
+  a.friction_cone = false;
+  a.max_centroid_distance = 1;
+  return a;
+}
+
+MapParams box_params(const AcceptanceParams& acceptance, int orientations = 88) {
+  MapParams p;
+  p.resolution = 0.01;
+  p.orientations = orientations;
+  p.threads = 2;
+  p.acceptance = acceptance;
+  return p;
+}
+
+std::unordered_map<std::int64_t, const MapCell*> by_id(const GraspMap& map) {
+  std::unordered_map<std::int64_t, const MapCell*> out;
+  for (const MapCell& c : map.cells) out[c.cell_id] = &c;
+  return out;
+}
+
+class AcceptanceBox : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    // 10 cm along y and z: the 85 mm aperture closes only along x.
+    object_ = new ObjectModel(test::box_cloud({0.04, 0.10, 0.10}, 0.0025));
+    gripper_ = new GripperModel(test::parallel_gripper());
+    all_ = new GraspMap(build_map(*object_, *gripper_, box_params(keep_everything())));
+  }
+  static void TearDownTestSuite() {
+    delete all_;
+    delete gripper_;
+    delete object_;
+  }
+  static ObjectModel* object_;
+  static GripperModel* gripper_;
+  static GraspMap* all_;  ///< every touching cell
+};
+ObjectModel* AcceptanceBox::object_ = nullptr;
+GripperModel* AcceptanceBox::gripper_ = nullptr;
+GraspMap* AcceptanceBox::all_ = nullptr;
+
+TEST_F(AcceptanceBox, KeptCellsAreExactlyTheTouchingCellsThatPassEveryTest) {
+  const GraspMap kept = build_map(*object_, *gripper_, box_params(AcceptanceParams{}));
+  ASSERT_GT(kept.cells.size(), 50u);
+  ASSERT_LT(kept.cells.size(), all_->cells.size());
+  const auto kept_ids = by_id(kept);
+  std::size_t passing = 0;
+  for (const MapCell& c : all_->cells) {
+    const bool pass = accepted(c.measures, AcceptanceParams{});
+    passing += pass;
+    const auto it = kept_ids.find(c.cell_id);
+    ASSERT_EQ(it != kept_ids.end(), pass) << "cell " << c.cell_id;
+    if (pass)  // the same evaluation, bit for bit
+      EXPECT_EQ(std::memcmp(it->second->measures.data(), c.measures.data(), sizeof(double) * kMeasureCount), 0);
+  }
+  EXPECT_EQ(passing, kept.cells.size());
+  EXPECT_EQ(kept.counts.cells_graspable, std::int64_t(kept.cells.size()));
+  EXPECT_EQ(kept.counts.cells_collision_free, all_->counts.cells_collision_free);
+  EXPECT_EQ(kept.parameters.at("min_support"), 0.1);
+  EXPECT_EQ(kept.parameters.at("require_friction_cone"), 1.0);
+  EXPECT_EQ(kept.parameters.at("max_centroid_distance"), 0.5);
+  EXPECT_EQ(kept.parameters.at("acceptance_applied"), 1.0);
+}
+
+TEST_F(AcceptanceBox, EachTestRejectsCellsTheOthersKeep) {
+  // Each test rejects touching cells; the friction-cone and centroid tests some that pass the
+  // other two. (On this clean box every grazing pad also fails the friction-cone test.)
+  int fails_support = 0, only_cone = 0, only_centroid = 0;
+  const AcceptanceParams d;
+  for (const MapCell& c : all_->cells) {
+    const bool support = c.measures[kSupport] >= d.min_support;
+    const bool cone = c.measures[kFrictionCone] == 1.0;
+    const bool centroid = c.measures[kCentroidDistance] <= d.max_centroid_distance;
+    fails_support += !support;
+    only_cone += support && !cone && centroid;
+    only_centroid += support && cone && !centroid;
+  }
+  EXPECT_GT(fails_support, 0);
+  EXPECT_GT(only_cone, 0);
+  EXPECT_GT(only_centroid, 0);
+  // accepted() follows each field.
+  MeasureValues m{};
+  m[kSupport] = 0.5;
+  m[kFrictionCone] = 1;
+  m[kCentroidDistance] = 0.2;
+  EXPECT_TRUE(accepted(m, d));
+  m[kSupport] = 0.05;
+  EXPECT_FALSE(accepted(m, d));
+  AcceptanceParams loose = d;
+  loose.min_support = 0;
+  EXPECT_TRUE(accepted(m, loose));
+  m[kFrictionCone] = 0;
+  EXPECT_FALSE(accepted(m, loose));
+  loose.friction_cone = false;
+  EXPECT_TRUE(accepted(m, loose));
+  m[kCentroidDistance] = 0.7;
+  EXPECT_FALSE(accepted(m, loose));
+  loose.max_centroid_distance = 1;  // >= 1: off, even past the radius
+  m[kCentroidDistance] = 1.3;
+  EXPECT_TRUE(accepted(m, loose));
+}
+
+TEST_F(AcceptanceBox, SingleViewCloudsAreExemptUnlessAsked) {
+  Cloud view = test::box_cloud({0.04, 0.10, 0.10}, 0.0025);
+  view.viewpoint = Eigen::Vector3d(0.5, 0.1, 0.2);  // the flags need one; all faces are kept
+  const ObjectModel seen(view);
+  const GraspMap exempt = build_map(seen, *gripper_, box_params(AcceptanceParams{}));
+  EXPECT_EQ(exempt.cells.size(), all_->cells.size());
+  EXPECT_EQ(exempt.parameters.at("acceptance_applied"), 0.0);
+  AcceptanceParams asked;
+  asked.single_view = true;
+  const GraspMap applied = build_map(seen, *gripper_, box_params(asked));
+  EXPECT_EQ(applied.parameters.at("acceptance_applied"), 1.0);
+  ASSERT_LT(applied.cells.size(), exempt.cells.size());
+  for (const MapCell& c : applied.cells) EXPECT_TRUE(accepted(c.measures, asked)) << c.cell_id;
+}
+
+TEST_F(AcceptanceBox, AlignedGridGraspsTheBoxSquarely) {
+  // The 72 Hopf rotations close squarely only along y (approach +-x) and z (approach +-y), too
+  // long here, and along x at best 30 degrees off the face normal (beyond the 26.6 degree
+  // friction cone at mu = 0.5); the aligned grid adds approach +-y, +-z closing along x.
+  const GraspMap hopf = build_map(*object_, *gripper_, box_params(keep_everything(), 72));
+  double best_hopf = 0, best_aligned = 0;
+  for (const MapCell& c : hopf.cells) best_hopf = std::max(best_hopf, c.measures[kAlignmentMin]);
+  for (const MapCell& c : all_->cells) best_aligned = std::max(best_aligned, c.measures[kAlignmentMin]);
+  EXPECT_LT(best_hopf, 0.9);
+  EXPECT_GT(best_aligned, 0.999);
+  // The Hopf cells are the aligned grid's first 72 orientations of every voxel, bit for bit.
+  const auto aligned = by_id(*all_);
+  for (const MapCell& c : hopf.cells) {
+    const std::int64_t voxel = c.cell_id / 72, orientation = c.cell_id % 72;
+    const auto it = aligned.find(voxel * 88 + orientation);
+    ASSERT_NE(it, aligned.end()) << c.cell_id;
+    EXPECT_EQ(it->second->measures[kGrade], c.measures[kGrade]);
+  }
+}
+
+TEST(Acceptance, BadParametersNameTheField) {
+  const ObjectModel object(test::box_cloud({0.04, 0.06, 0.08}, 0.005));
+  const GripperModel gripper = test::parallel_gripper();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  MapParams p = box_params(AcceptanceParams{});
+  p.simulation.collision_margin = nan;
+  EXPECT_GRASPMAP_ERROR(build_map(object, gripper, p), "collision_margin");
+  p.simulation.collision_margin = 0.2;
+  EXPECT_GRASPMAP_ERROR(build_map(object, gripper, p), "collision_margin", "0.2");
+  p = box_params(AcceptanceParams{});
+  p.acceptance.min_support = 1.5;
+  EXPECT_GRASPMAP_ERROR(build_map(object, gripper, p), "min_support", "1.5");
+  p = box_params(AcceptanceParams{});
+  p.acceptance.max_centroid_distance = -1;
+  EXPECT_GRASPMAP_ERROR(build_map(object, gripper, p), "max_centroid_distance");
+  p = box_params(AcceptanceParams{});
+  p.simulation.compliance = -0.001;
+  EXPECT_GRASPMAP_ERROR(build_map(object, gripper, p), "compliance");
+}
+
+}  // namespace
+}  // namespace graspmap
