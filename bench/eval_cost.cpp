@@ -56,14 +56,14 @@ bool any_point_inside(const PointGrid& grid, const Frame& f, const LocalBox& box
 }
 
 void sweep_finger(const PointGrid& grid, const Frame& f, const FingerGeometry& finger,
-                  const SimulationParams& params, FingerContact& contact, Touched& n) {
+                  const SimulationParams& params, double band, FingerContact& contact, Touched& n) {
   const double start = std::min(0.0, params.collision_margin), end = finger.sweep_length;
   const double segment = std::max(2 * finger.half_face.maxCoeff(), 1e-3);
   std::vector<double> depth;
   contact.patch.clear();
   double first = std::numeric_limits<double>::infinity();
   for (double x0 = start; x0 < end; x0 += segment) {
-    if (x0 > first + params.compliance) break;
+    if (x0 > first + band) break;
     const double x1 = std::min(end, x0 + segment);
     const LocalBox slab{{x0, -finger.half_face.x(), -finger.half_face.y()},
                         {x1, finger.half_face.x(), finger.half_face.y()}};
@@ -80,7 +80,7 @@ void sweep_finger(const PointGrid& grid, const Frame& f, const FingerGeometry& f
   }
   contact.touching = std::isfinite(first);
   contact.travel = contact.touching ? std::max(0.0, first) : finger.travel;
-  const double limit = first + params.compliance;
+  const double limit = first + band;
   std::size_t kept = 0;
   for (std::size_t k = 0; k < contact.patch.size(); ++k)
     if (depth[k] <= limit) contact.patch[kept++] = contact.patch[k];
@@ -89,7 +89,8 @@ void sweep_finger(const PointGrid& grid, const Frame& f, const FingerGeometry& f
 
 // Returns false on a collision (the real simulation's early exit), true when it swept.
 bool counted_simulation(const PointGrid& grid, const GripperGeometry& g, const SimulationParams& params,
-                        const Eigen::Isometry3d& pose, std::vector<FingerContact>& fingers, Touched& n) {
+                        double band, const Eigen::Isometry3d& pose, std::vector<FingerContact>& fingers,
+                        Touched& n) {
   fingers.resize(g.fingers.size());
   for (const FingerGeometry& finger : g.fingers) {
     const Frame f = frame_of(pose, finger.wrist_from_local);
@@ -100,7 +101,7 @@ bool counted_simulation(const PointGrid& grid, const GripperGeometry& g, const S
   if (any_point_inside(grid, frame_of(pose, Eigen::Isometry3d::Identity()), g.palm, params.collision_margin, n))
     return false;
   for (std::size_t k = 0; k < g.fingers.size(); ++k)
-    sweep_finger(grid, frame_of(pose, g.fingers[k].wrist_from_local), g.fingers[k], params, fingers[k], n);
+    sweep_finger(grid, frame_of(pose, g.fingers[k].wrist_from_local), g.fingers[k], params, band, fingers[k], n);
   return true;
 }
 
@@ -174,7 +175,7 @@ double gather_points_per_s(const std::vector<Eigen::Vector3d>& pts, int reps) {
 int main(int argc, char** argv) {
   std::string mesh = GRASPMAP_SOURCE_DIR "/examples/005_tomato_soup_can.obj";
   std::string gripper_file = bench::default_gripper(), json_file;
-  int points = 5000, orientations = 72, max_cells = 40000, repeat = 3, stream_mib = 128;
+  int points = 5000, orientations = MapParams{}.orientations, max_cells = 40000, repeat = 3, stream_mib = 128;
   double resolution = 0.005;
   const bool parsed = bench::parse_options(argc, argv, [&](const std::string& a, bench::Args& args) {
     if (a == "--mesh") mesh = args.next();
@@ -224,7 +225,7 @@ int main(int argc, char** argv) {
     std::vector<FingerContact> mine;
     for (const auto& pose : poses) {
       Touched n;
-      const bool swept = counted_simulation(point_grid, sim.geometry(), sim.params(), pose, mine, n);
+      const bool swept = counted_simulation(point_grid, sim.geometry(), sim.params(), sim.contact_band(), pose, mine, n);
       sim.simulate(pose, ws, real);
       bool same = swept == (real.status != GraspStatus::Collision);
       // Symmetric jaws are re-centred afterwards, which may drop a contact reachable only by

@@ -34,7 +34,7 @@ struct Options {
   std::string data = bench::default_data_dir();
   std::string gripper = bench::default_gripper();
   double resolution = 0.005;
-  int orientations = 72;
+  int orientations = MapParams{}.orientations;
   int points = 5000;
   int threads = 0;
   int volume_repeat = 1, surface_repeat = 1;

@@ -500,10 +500,10 @@ class Study:
         resolutions = [0.01, 0.005] if self.a.quick else [0.01, 0.0075, 0.005, 0.0035]
         res["resolution"] = {r: self.repeated("2", can, f"{d}/resolution-{r * 1000:g}mm.h5", ["--resolution", r])
                              for r in resolutions}
-        # orientations (72 is the 5 mm run above)
-        res["orientations"] = {72: res["resolution"][0.005]}
+        # orientations (the default aligned grid, 88, is the 5 mm run above; 600 is the next level)
+        res["orientations"] = {88: res["resolution"][0.005]}
         if not self.a.quick:
-            res["orientations"][576] = self.repeated("2", can, f"{d}/orientations-576.h5", ["--orientations", 576])
+            res["orientations"][600] = self.repeated("2", can, f"{d}/orientations-600.h5", ["--orientations", 600])
         # evaluation cost vs memory
         ec = f"{d}/eval_cost.json"
         self.r.run("2", [f"{self.bench}/eval_cost", "--mesh", can, "--max-cells", 20000, "--json", ec])
@@ -557,7 +557,7 @@ class Study:
         a_t, _ = loglog_fit(inv, [rr[r]["map_s"] for r in rs])
         a_c, _ = loglog_fit(inv, [rr[r]["counts"]["cells_evaluated"] for r in rs])
         a_g, _ = loglog_fit(inv, [rr[r]["counts"]["cells_in_grid"] for r in rs])
-        md.append("**Resolution** (`--resolution R`, 72 orientations).\n")
+        md.append("**Resolution** (`--resolution R`, 88 orientations).\n")
         md.append(table(["voxel mm", "runs", "cells in grid", "cells evaluated", "graspable", "candidates s",
                          "evaluation s", "map s"],
                         [[f"{r * 1000:g}", rr[r]["repeat"], rr[r]["counts"]["cells_in_grid"],
@@ -568,17 +568,19 @@ class Study:
                   "cells in a volume as R^−3).\n")
 
         oo = res["orientations"]
-        if 576 in oo:
-            o72, o576 = oo[72], oo[576]
-            e_t = math.log(o576["map_s"] / o72["map_s"]) / math.log(8)
-            e_c = math.log(o576["counts"]["cells_evaluated"] / o72["counts"]["cells_evaluated"]) / math.log(8)
-            md.append("**Orientations** (`--orientations 576`, 5 mm).\n")
+        if 600 in oo:
+            o_lo, o_hi = oo[88], oo[600]
+            k_ratio = math.log(600 / 88)
+            e_t = math.log(o_hi["map_s"] / o_lo["map_s"]) / k_ratio
+            e_c = math.log(o_hi["counts"]["cells_evaluated"] / o_lo["counts"]["cells_evaluated"]) / k_ratio
+            md.append("**Orientations** (`--orientations 600`, 5 mm; 88 and 600 are the aligned grids of "
+                      "levels 0 and 1, docs/so3-grid.md).\n")
             md.append(table(["orientations", "runs", "cells evaluated", "graspable", "map s"],
                             [[k, oo[k]["repeat"], oo[k]["counts"]["cells_evaluated"], oo[k]["counts"]["cells_graspable"],
-                              fs(oo[k]["map_s"])] for k in (72, 576)]))
+                              fs(oo[k]["map_s"])] for k in (88, 600)]))
             md.append(f"\nFrom the two points: cells evaluated ∝ K^{e_c:.2f}, map time ∝ K^{e_t:.2f} in the "
                       "orientation count K (every orientation of a candidate voxel is its own cell, so the cells "
-                      f"grow linearly; the 576 map is {'one run' if o576['repeat'] == 1 else 'a median'}, on a machine "
+                      f"grow linearly; the 600 map is {'one run' if o_hi['repeat'] == 1 else 'a median'}, on a machine "
                       "whose load varies, so the time exponent carries that noise).\n")
 
         ec = res["eval_cost"]

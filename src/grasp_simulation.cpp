@@ -18,6 +18,7 @@ GraspSimulator::GraspSimulator(const ObjectModel& object, const GripperModel& gr
                                const SimulationParams& params)
     : object_(object), gripper_(gripper), params_(params),
       geometry_(std::make_unique<GripperGeometry>(gripper)), reach_(geometry_->reach()),
+      contact_band_(params.compliance + params.noise_band * object.noise()),
       points_(std::make_unique<PointGrid>(object.points(), object.spacing())) {}
 
 GraspSimulator::~GraspSimulator() = default;
@@ -48,14 +49,15 @@ bool any_point_inside(const PointGrid& points, const Frame& frame, const LocalBo
 // is searched in slabs about as long as the pad is wide, nearest first, and the search stops
 // once the slabs beyond the first contact plus the compliance depth are reached.
 void sweep_finger(const PointGrid& points, const Frame& frame, const FingerGeometry& finger,
-                  const SimulationParams& params, SimulationWorkspace& ws, FingerContact& contact) {
+                  const SimulationParams& params, double band, SimulationWorkspace& ws,
+                  FingerContact& contact) {
   const double start = std::min(0.0, params.collision_margin), end = finger.sweep_length;
   const double segment = std::max(2 * finger.half_face.maxCoeff(), 1e-3);
   ws.depth.clear();
   contact.patch.clear();
   double first = std::numeric_limits<double>::infinity();
   for (double x0 = start; x0 < end; x0 += segment) {
-    if (x0 > first + params.compliance) break;
+    if (x0 > first + band) break;
     const double x1 = std::min(end, x0 + segment);
     const LocalBox slab{{x0, -finger.half_face.x(), -finger.half_face.y()},
                         {x1, finger.half_face.x(), finger.half_face.y()}};
@@ -71,8 +73,8 @@ void sweep_finger(const PointGrid& points, const Frame& frame, const FingerGeome
   }
   contact.touching = std::isfinite(first);
   contact.travel = contact.touching ? std::max(0.0, first) : finger.travel;
-  // Keep the points within the compliance depth of the first contact, in the order found.
-  const double limit = first + params.compliance;
+  // Keep the points within the contact band of the first contact, in the order found.
+  const double limit = first + band;
   std::size_t kept = 0;
   for (std::size_t k = 0; k < contact.patch.size(); ++k)
     if (ws.depth[k] <= limit) contact.patch[kept++] = contact.patch[k];
@@ -120,7 +122,7 @@ void GraspSimulator::simulate(const Eigen::Isometry3d& object_from_wrist,
   for (std::size_t f = 0; f < geometry.fingers.size(); ++f) {
     const FingerGeometry& finger = geometry.fingers[f];
     sweep_finger(points, frame_of(object_from_wrist, finger.wrist_from_local), finger, params_,
-                 workspace, result.fingers[f]);
+                 contact_band_, workspace, result.fingers[f]);
   }
   if (geometry.symmetric) centre_symmetric_jaws(geometry.fingers[0].travel, result);
   result.status =

@@ -105,6 +105,8 @@ void check_map_params(const MapParams& p) {
                     "finite and within [-0.05, 0.05] m", margin);
   require_parameter(std::isfinite(compliance) && compliance >= 0, "map parameters", "compliance",
                     "finite and >= 0", compliance);
+  require_parameter(std::isfinite(p.simulation.noise_band) && p.simulation.noise_band >= 0, "map parameters",
+                    "noise_band", "finite and >= 0", p.simulation.noise_band);
   const AcceptanceParams& a = p.acceptance;
   require_parameter(a.min_support >= 0 && a.min_support <= 1, "map parameters", "min_support",
                     "within [0, 1]", a.min_support);
@@ -195,6 +197,9 @@ GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const
   map.parameters["cone_edges"] = params.measures.cone_edges;
   map.parameters["collision_margin"] = params.simulation.collision_margin;
   map.parameters["compliance"] = params.simulation.compliance;
+  map.parameters["noise_band"] = params.simulation.noise_band;
+  map.parameters["surface_noise"] = object.noise();
+  map.parameters["contact_band"] = evaluator.simulator().contact_band();
   map.parameters["normal_cone"] = params.surface.normal_cone;
   map.parameters["threads"] = params.threads;
   map.parameters["min_support"] = params.acceptance.min_support;

@@ -1,4 +1,6 @@
 // ObjectModel: the cloud moved to the object frame (centroid origin; input or principal axes).
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 
@@ -42,6 +44,35 @@ double median_neighbour_distance(const std::vector<Eigen::Vector3d>& pts, const 
   }
   const auto mid = nearest.begin() + std::ptrdiff_t(nearest.size() / 2);
   std::nth_element(nearest.begin(), mid, nearest.end());
+  return *mid;
+}
+
+/// Median over every s-th point (at most ~2000 of them) of the RMS distance of its 10 nearest
+/// neighbours from their least-squares plane: the surface's noise (plus the curvature's share
+/// over that neighbourhood).
+double median_plane_residual(const std::vector<Eigen::Vector3d>& pts, const PointIndex& index) {
+  constexpr int k = 10;
+  if (pts.size() < std::size_t(k)) return 0;
+  const std::size_t step = std::max<std::size_t>(1, pts.size() / 2000);
+  std::vector<double> residual;
+  std::vector<int> ids;
+  std::vector<double> d2;
+  for (std::size_t i = 0; i < pts.size(); i += step) {
+    index.knn(pts[i], k, ids, d2);
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (int j : ids) mean += pts[std::size_t(j)];
+    mean /= double(ids.size());
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (int j : ids) {
+      const Eigen::Vector3d d = pts[std::size_t(j)] - mean;
+      cov += d * d.transpose();
+    }
+    cov /= double(ids.size());
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov, Eigen::EigenvaluesOnly);
+    residual.push_back(std::sqrt(std::max(0.0, eig.eigenvalues()[0])));
+  }
+  const auto mid = residual.begin() + std::ptrdiff_t(residual.size() / 2);
+  std::nth_element(residual.begin(), mid, residual.end());
   return *mid;
 }
 
@@ -99,6 +130,7 @@ ObjectModel::ObjectModel(const Cloud& cloud, const ObjectParams& params) {
   if (cloud.viewpoint) viewpoint_ = R.transpose() * (*cloud.viewpoint - origin);
   index_ = std::make_unique<PointIndex>(points_);
   spacing_ = median_neighbour_distance(points_, *index_);
+  noise_ = median_plane_residual(points_, *index_);
 }
 
 ObjectModel::~ObjectModel() = default;

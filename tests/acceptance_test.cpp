@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <random>
 #include <unordered_map>
 
 #include "analytic_shapes.hpp"
@@ -155,6 +156,32 @@ TEST_F(AcceptanceBox, AlignedGridGraspsTheBoxSquarely) {
   }
 }
 
+TEST(Acceptance, NoisyScansKeepTheirGraspsThroughTheNoiseBand) {
+  // The same box with 2 mm of depth noise along the normals (exact normals kept). With a 2 mm
+  // band behind the first contact, a pad takes in only the points noise moved toward it and
+  // fails the support test; the band widened by 3 x the measured noise keeps the grasps.
+  const Cloud clean = test::box_cloud({0.04, 0.10, 0.10}, 0.0025);
+  Cloud noisy = clean;
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.002);
+  for (std::size_t i = 0; i < noisy.points.size(); ++i) noisy.points[i] += noise(rng) * noisy.normals[i];
+  const ObjectModel clean_model(clean), noisy_model(noisy);
+  EXPECT_LT(clean_model.noise(), 1e-6);  // flat faces: only the edges bend
+  EXPECT_GT(noisy_model.noise(), 0.0012);  // RMS from a 10-point plane fit: about 0.8 sigma
+  EXPECT_LT(noisy_model.noise(), 0.0022);
+  const GripperModel gripper = test::parallel_gripper();
+  const std::size_t n_clean = build_map(clean_model, gripper, box_params(AcceptanceParams{})).cells.size();
+  const GraspMap with_band = build_map(noisy_model, gripper, box_params(AcceptanceParams{}));
+  MapParams no_band = box_params(AcceptanceParams{});
+  no_band.simulation.noise_band = 0;
+  const std::size_t n_no_band = build_map(noisy_model, gripper, no_band).cells.size();
+  ASSERT_GT(n_clean, 50u);
+  EXPECT_GT(with_band.cells.size(), n_clean / 2) << "clean " << n_clean;
+  EXPECT_LT(n_no_band, with_band.cells.size() / 3) << "clean " << n_clean;
+  EXPECT_NEAR(with_band.parameters.at("contact_band"), 0.002 + 3 * noisy_model.noise(), 1e-12);
+  EXPECT_EQ(with_band.parameters.at("surface_noise"), noisy_model.noise());
+}
+
 TEST(Acceptance, BadParametersNameTheField) {
   const ObjectModel object(test::box_cloud({0.04, 0.06, 0.08}, 0.005));
   const GripperModel gripper = test::parallel_gripper();
@@ -173,6 +200,9 @@ TEST(Acceptance, BadParametersNameTheField) {
   p = box_params(AcceptanceParams{});
   p.simulation.compliance = -0.001;
   EXPECT_GRASPMAP_ERROR(build_map(object, gripper, p), "compliance");
+  p = box_params(AcceptanceParams{});
+  p.simulation.noise_band = -1;
+  EXPECT_GRASPMAP_ERROR(build_map(object, gripper, p), "noise_band");
 }
 
 }  // namespace

@@ -17,6 +17,10 @@ struct SimulationParams {
   /// point (m). A negative margin tolerates points up to that deep inside them (noisy clouds).
   double collision_margin = 0.002;
   double compliance = 0.002;  ///< pad compliance depth: the patch is the points within this of first contact (m)
+  /// The patch band is compliance + noise_band x the object's surface noise (ObjectModel::noise):
+  /// on a noisy scan the first point a pad meets lies in front of the surface by up to about
+  /// twice the noise, and the band must still reach the surface's points behind it.
+  double noise_band = 3.0;
 };
 
 /// One finger's outcome.
@@ -57,6 +61,8 @@ class GraspSimulator {
   void simulate(const Eigen::Isometry3d& object_from_wrist, SimulationWorkspace& workspace,
                 GraspResult& result) const;
 
+  /// Depth of the contact patch behind the first contact: compliance + noise_band x noise (m).
+  double contact_band() const { return contact_band_; }
   /// No cloud point farther than this from the wrist origin can influence a grasp (m).
   double reach() const { return reach_; }
   const ObjectModel& object() const { return object_; }
@@ -70,6 +76,7 @@ class GraspSimulator {
   SimulationParams params_;
   std::unique_ptr<GripperGeometry> geometry_;
   double reach_ = 0;
+  double contact_band_ = 0;
   std::unique_ptr<PointGrid> points_;
 };
 

@@ -46,6 +46,10 @@ class ObjectModel {
   double radius() const { return radius_; }
   /// Median nearest-neighbour distance: the cloud's typical point spacing.
   double spacing() const { return spacing_; }
+  /// Surface noise: the median, over up to ~2000 evenly spread points, of the RMS distance of a
+  /// point's 10 nearest neighbours from their least-squares plane (m). About 0.1-0.2 mm on a
+  /// sampled mesh (curvature), about the sensor's depth noise on a scan.
+  double noise() const { return noise_; }
   Eigen::AlignedBox3d bounds() const { return bounds_; }
   /// Sensor viewpoint in the object frame, when the cloud was a single view.
   const std::optional<Eigen::Vector3d>& viewpoint() const { return viewpoint_; }
@@ -55,7 +59,7 @@ class ObjectModel {
  private:
   std::vector<Eigen::Vector3d> points_, normals_;
   Eigen::Isometry3d input_from_object_ = Eigen::Isometry3d::Identity();
-  double radius_ = 0, spacing_ = 0;
+  double radius_ = 0, spacing_ = 0, noise_ = 0;
   Eigen::AlignedBox3d bounds_;
   std::optional<Eigen::Vector3d> viewpoint_;
   std::unique_ptr<PointIndex> index_;
