@@ -374,17 +374,23 @@ class Study:
             if not objs:
                 continue
             worst_ratio = max(objs, key=lambda o: o["time_ratio"])
-            worst_rec = min(objs, key=lambda o: o["weighted_recall"])
+            # A map with no graspable cells has a vacuous recall of 1: leave it out of the recalls.
+            empty = [o["object"] for o in objs if o["volume"]["cells_graspable"] == 0]
+            with_cells = [o for o in objs if o["volume"]["cells_graspable"] > 0] or objs
+            worst_rec = min(with_cells, key=lambda o: o["weighted_recall"])
             over = [o for o in objs if o["time_ratio"] > RATIO_MUST]
-            under = [o for o in objs if o["weighted_recall"] < RECALL_MUST]
+            under = [o for o in with_cells if o["weighted_recall"] < RECALL_MUST]
             aim_r = sum(o["time_ratio"] <= RATIO_AIM for o in objs)
-            aim_w = sum(o["weighted_recall"] >= RECALL_AIM for o in objs)
+            aim_w = sum(o["weighted_recall"] >= RECALL_AIM for o in with_cells)
             ident = all(o["shared_identical"] for o in objs)
             s = (f"* **{res_mm:g} mm**: worst time ratio {worst_ratio['time_ratio']:.4f} "
                  f"({worst_ratio['object']}); worst grade-weighted recall "
                  f"{worst_rec['weighted_recall']:.4f} ({worst_rec['object']}); top-10 % recall ≥ "
-                 f"{min(o['top10_recall'] for o in objs):.4f}; shared cells identical: "
+                 f"{min(o['top10_recall'] for o in with_cells):.4f}; shared cells identical: "
                  f"{'yes, on every object' if ident else 'NO'}. ")
+            if empty:
+                s += (f"No graspable cells in either scan (the recalls are over the other objects): "
+                      f"{', '.join(empty)}. ")
             if over:
                 s += (f"Time ratio above the {RATIO_MUST} bound on {len(over)} of {len(objs)} objects: "
                       + ", ".join(f"{o['object']} {o['time_ratio']:.4f} (CPU {o['cpu_ratio']:.4f})" for o in over)
@@ -397,7 +403,7 @@ class Study:
             else:
                 s += f"Grade-weighted recall ≥ {RECALL_MUST} on every object. "
             s += (f"Aims: ratio ≤ {RATIO_AIM} on {aim_r} of {len(objs)}, weighted recall ≥ {RECALL_AIM} "
-                  f"on {aim_w} of {len(objs)}.")
+                  f"on {aim_w} of {len(with_cells)}.")
             lines.append(s)
         # Why the time ratio is far above the cells ratio: per-cell costs differ.
         run = runs[0]
@@ -809,11 +815,23 @@ class Study:
             md.append("\n**Two and three views** are merged into one cloud with no single viewpoint, so the map has "
                       "no unobserved flags (`observation` = " + ", ".join(sorted({f'`{r["observation"]}`' for r in multi})) +
                       "; the observation model is of one view, docs/observation.md).")
-        by_k = {k: median([r["weighted_recall"] for r in rows if r["views"] == k]) for k in (1, 2, 3)}
-        rho_k = {k: median([r["spearman"] for r in rows if r["views"] == k]) for k in (1, 2, 3)}
+        def finite(v):
+            return [x for x in v if x is not None and math.isfinite(x)]
+
+        def f3n(x):
+            return "n/a" if not math.isfinite(x) else f"{x:.3f}"
+
+        by_k = {k: median(finite([r["weighted_recall"] for r in rows if r["views"] == k])) for k in (1, 2, 3)}
+        rho_k = {k: median(finite([r["spearman"] for r in rows if r["views"] == k])) for k in (1, 2, 3)}
+        no_side = sorted({r["object"] for r in rows if r["views"] == 1 and not r["observed_side"]})
         md.append(f"\n**Recall and rank agreement.** Median grade-weighted recall of the observed-side cells: "
-                  f"{by_k[1]:.3f} / {by_k[2]:.3f} / {by_k[3]:.3f} for 1 / 2 / 3 views; median Spearman ρ of the grades: "
-                  f"{rho_k[1]:.3f} / {rho_k[2]:.3f} / {rho_k[3]:.3f}. Three views cover the whole model, so their shortfall "
+                  f"{f3n(by_k[1])} / {f3n(by_k[2])} / {f3n(by_k[3])} for 1 / 2 / 3 views; median Spearman ρ of the grades: "
+                  f"{f3n(rho_k[1])} / {f3n(rho_k[2])} / {f3n(rho_k[3])}"
+                  + (f" (one view: over the objects with observed-side cells; {', '.join(no_side)} have none, as a "
+                     "full-model grasp kept by the acceptance tests needs contacts on opposite sides, docs/map-builder.md)"
+                     if no_side else "") + ". With sensor noise, merged views keep fewer of the full model's grasps "
+                  "than noise-free ones: their normals and patches are noisier, and the friction-cone and support tests "
+                  "reject more. Three views cover the whole model, so their shortfall "
                   "from 1 is what a different cloud of the same surface changes (a scan's density, noise and silhouette "
                   "points instead of the evenly sampled mesh): grades move, and cells near the recall boundary come "
                   "and go.")
