@@ -422,15 +422,18 @@ class Study:
                 "physics-simulated map does, the ratio would be the cells ratio.")
             if len(runs) > 1 and runs[1]["objects"]:
                 r2 = runs[1]
-                worst = min(r2["objects"], key=lambda o: o["weighted_recall"])
+                r2_cells = [o for o in r2["objects"] if o["volume"]["cells_graspable"] > 0] or r2["objects"]
+                worst = min(r2_cells, key=lambda o: o["weighted_recall"])
+                r1_cells = [o for o in run["objects"] if o["volume"]["cells_graspable"] > 0] or run["objects"]
+                worst_r1 = min(r1_cells, key=lambda o: o["weighted_recall"])
                 lines.append(
                     f"At {r2['resolution'] * 1000:g} mm the median cells ratio is "
                     f"{median([o['cells_ratio'] for o in r2['objects']]):.4f} and the median time ratio "
                     f"{median([o['time_ratio'] for o in r2['objects']]):.4f} (at {run['resolution'] * 1000:g} mm: "
                     f"{cells:.4f} and {median([o['time_ratio'] for o in run['objects']]):.4f}); the worst grade-weighted "
                     f"recall is {worst['weighted_recall']:.4f} ({worst['object']}; at {run['resolution'] * 1000:g} mm: "
-                    f"{min(o['weighted_recall'] for o in run['objects']):.4f}).")
-                if worst["weighted_recall"] < min(o["weighted_recall"] for o in run["objects"]):
+                    f"{worst_r1['weighted_recall']:.4f}).")
+                if worst["weighted_recall"] < worst_r1["weighted_recall"]:
                     lines.append(
                         f"With surface samples {1000 * min(1.5 * r2['resolution'], PAD_HALF_SIDE_2F85):g} mm apart on "
                         "the coarse grid (1.5 voxels, at most half the pad's smaller side), pads that overlap an edge by "
@@ -898,7 +901,7 @@ class Study:
                         pooled_fc[m][1].append(e)
             heat.append(rho)
             b10 = o.get("best10", [])
-            rows.append([o["object"], o["samples"], f"{100 * np.mean(fc):.0f} %",
+            rows.append([o["object"], o["samples"], f"{100 * np.mean(fc):.0f} %" if fc else "—",
                          f"{sum(b['force_closure'] > 0 for b in b10)} of {len(b10)}",
                          f"{1e3 * o['wrench_seconds'] * o['threads'] / max(1, o['samples']):.0f}"] + [f3(x) for x in rho])
         pooled_rho = [spearman(*pooled[m]) for m in measures]
@@ -917,7 +920,18 @@ class Study:
               "measure correlates negatively there. *ms/cell* = wrench measures per cell per thread.\n"]
         md.append(table(["object", "cells", "force closure", "10 best: force closure", "ms/cell"] +
                         [f"`{m}`" for m in measures], rows))
-        no_fc = [o["object"] for o in j["objects"] if not any(c["measures"]["force_closure"] > 0 for c in o["cells"])]
+        empty = [o["object"] for o in j["objects"] if not o["cells"]]
+        if empty:
+            md.append(f"\n{', '.join(empty)}: no graspable cells (docs/map-builder.md, \"Which grasps a map keeps\"), "
+                      "so nothing to correlate.")
+        no_fc = [o["object"] for o in j["objects"]
+                 if o["cells"] and not any(c["measures"]["force_closure"] > 0 for c in o["cells"])]
+        all_fc = [o["object"] for o in j["objects"]
+                  if o["cells"] and all(c["measures"]["force_closure"] > 0 for c in o["cells"])]
+        if all_fc and len(all_fc) == len(j["objects"]) - len(empty):
+            md.append("\nEvery sampled cell of every map is force closure: the acceptance tests (support, the "
+                      "friction-cone test, centroid distance) keep no grasp without it, so the two pooled rows "
+                      "coincide and the correlations say how well each measure orders ε among holding grasps.")
         if no_fc:
             md.append(f"\nNo sampled cell of {', '.join(no_fc)} is force closure (ε = 0 for all of them), so "
                       f"{'its row has' if len(no_fc) == 1 else 'their rows have'} no correlation; the *10 best* column "
