@@ -250,16 +250,11 @@ int main(int argc, char** argv) {
                               mismatches, poses.size()));
 
     // (1) evaluations per second on one thread. evaluate() keeps the touching grasps that pass
-    // the acceptance tests: a subset of simulate()'s grasps.
+    // the acceptance tests: a subset of simulate()'s grasps, the same in every repeat.
     std::vector<double> t_eval, t_sim;
     GraspResult scratch;
     MapCell cell;
-    std::int64_t kept = 0;
-    {
-      bool free = false;
-      for (std::int64_t id : cells) kept += evaluator.evaluate(id, ws, scratch, cell, free);
-    }
-    if (kept > grasps) throw Error("evaluate keeps more cells than simulate finds grasps");
+    std::int64_t kept = -1;
     for (int r = 0; r < repeat; ++r) {
       double t0 = bench::wall_seconds();
       bool free = false;
@@ -269,7 +264,9 @@ int main(int argc, char** argv) {
       t0 = bench::wall_seconds();
       for (const auto& pose : poses) sim.simulate(pose, ws, scratch);
       t_sim.push_back(bench::wall_seconds() - t0);
+      if (kept < 0) kept = ok;
       if (ok != kept) throw Error("evaluate kept a different number of cells in another repeat");
+      if (kept > grasps) throw Error("evaluate keeps more cells than simulate finds grasps");
     }
     const double evals_per_s = double(cells.size()) / bench::median(t_eval);
     const double sims_per_s = double(cells.size()) / bench::median(t_sim);

@@ -205,7 +205,7 @@ GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const
   map.parameters["min_support"] = params.acceptance.min_support;
   map.parameters["require_friction_cone"] = params.acceptance.friction_cone ? 1.0 : 0.0;
   map.parameters["max_centroid_distance"] = params.acceptance.max_centroid_distance;
-  map.parameters["acceptance_applied"] = !object.viewpoint() || params.acceptance.single_view ? 1.0 : 0.0;
+  map.parameters["acceptance_applied"] = evaluator.applies_acceptance() ? 1.0 : 0.0;
   if (const ObservationModel* obs = evaluator.observation()) {
     map.parameters["observation_tolerance"] = obs->tolerance();
     map.parameters["observation_bin"] = obs->bin_size();

@@ -5,7 +5,6 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "analytic_shapes.hpp"
 #include "cli_runner.hpp"
@@ -23,13 +22,7 @@ using test::write_xyz;
 
 // A 40 x 50 x 60 mm box with exact normals as an "x y z nx ny nz" file.
 std::string write_box(const test::TempDir& dir) {
-  const Cloud box = test::box_cloud({0.04, 0.05, 0.06}, 0.0025);
-  std::ostringstream text;
-  text.precision(17);
-  for (std::size_t i = 0; i < box.points.size(); ++i)
-    text << box.points[i].x() << ' ' << box.points[i].y() << ' ' << box.points[i].z() << ' '
-         << box.normals[i].x() << ' ' << box.normals[i].y() << ' ' << box.normals[i].z() << '\n';
-  return dir.write("box.xyz", text.str());
+  return write_xyz(dir, "box.xyz", test::box_cloud({0.04, 0.05, 0.06}, 0.0025));
 }
 
 const std::string kGripper = std::string(GRASPMAP_SOURCE_DIR) + "/grippers/robotiq-2f85.yaml";

@@ -91,6 +91,9 @@ class CellEvaluator {
   const GridSpec& grid() const { return grid_; }
   const GraspSimulator& simulator() const { return simulator_; }
   const std::vector<Eigen::Quaterniond>& orientations() const { return orientations_; }
+  /// Whether params.acceptance is applied: always for complete objects, for single views only
+  /// with acceptance.single_view.
+  bool applies_acceptance() const { return check_acceptance_; }
   /// The observation model of a single-view object, or nullptr (no viewpoint, or switched off).
   const ObservationModel* observation() const { return observation_.get(); }
 
