@@ -14,25 +14,19 @@
 #include "graspmap/error.hpp"
 #include "graspmap/gripper.hpp"
 #include "graspmap/queries.hpp"
-#include "graspmap/quality.hpp"
+#include "quality_report.hpp"
 #include "progress_bar.hpp"
-#include "../src/hash.hpp"
-
-#ifndef GRASPMAP_GRIPPER_DIR
-#define GRASPMAP_GRIPPER_DIR "grippers"
-#endif
+#include "shipped_grippers.hpp"
+#include "graspmap/file_hash.hpp"
+#include "graspmap/cloud_io.hpp"
+#include "graspmap/gripper_io.hpp"
+#include "graspmap/map_io.hpp"
+#include "graspmap/grade_weights_io.hpp"
 
 namespace graspmap::cli {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-std::string resolve_gripper(const std::string& name_or_path) {
-  if (fs::exists(name_or_path)) return name_or_path;
-  const fs::path shipped = fs::path(GRASPMAP_GRIPPER_DIR) / (name_or_path + ".yaml");
-  if (name_or_path.find('/') == std::string::npos && fs::exists(shipped)) return shipped.string();
-  return name_or_path;  // load_gripper reports the missing file
-}
 
 Eigen::Vector3d parse_vector3(const std::string& text, const std::string& option) {
   Eigen::Vector3d v;

@@ -48,8 +48,6 @@ int run_best(const ViewOptions& options);
 int run_compare(const ViewOptions& options);
 int run_quality(const std::string& contacts_file);
 
-/// Resolves a gripper argument: a path, or the name of a shipped gripper ("franka-hand").
-std::string resolve_gripper(const std::string& name_or_path);
 /// Parses "x,y,z" (the --pick/--viewpoint syntax); throws graspmap::Error naming the option.
 Eigen::Vector3d parse_vector3(const std::string& text, const std::string& option);
 

@@ -8,6 +8,7 @@
 #include "commands.hpp"
 #include "validate_command.hpp"
 #include "graspmap/error.hpp"
+#include "graspmap/version.hpp"
 
 namespace {
 
@@ -96,7 +97,7 @@ void add_view(CLI::App& app, const std::string& name, const std::string& help,
 int main(int argc, char** argv) {
   CLI::App app{"graspmap: graspability maps from object point clouds", "graspmap"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string(GRASPMAP_VERSION_STRING));
+  app.set_version_flag("--version", std::string(graspmap::version()));
 
   graspmap::cli::ComputeOptions compute;
   std::string frame, method, pick, viewpoint;

@@ -9,13 +9,18 @@
 #include <filesystem>
 #include <iostream>
 
-#include "../src/hash.hpp"
+#include "graspmap/file_hash.hpp"
 #include "commands.hpp"
 #include "graspmap/cloud.hpp"
 #include "graspmap/error.hpp"
 #include "graspmap/gripper.hpp"
 #include "graspmap/preprocess.hpp"
+#include "graspmap/cloud_io.hpp"
+#include "graspmap/gripper_io.hpp"
+#include "graspmap/map_io.hpp"
 #include "progress_bar.hpp"
+#include "shipped_grippers.hpp"
+#include "validation_report.hpp"
 
 namespace graspmap::cli {
 
@@ -199,7 +204,9 @@ int run_validate(ValidateOptions options) {
   ValidationRun run;
   {
     ProgressBar bar("graspmap validate", !options.quiet);
-    run = run_validation(map, physics_trial_factory(trial), options.params, (out / "records").string(),
+    const bool recording = options.params.record_all || options.params.record_trial;
+    run = run_validation(map, physics_trial_factory(trial), options.params,
+                         recording ? trial_record_writer((out / "records").string()) : TrialRecordFn{},
                          [&](std::int64_t done, std::int64_t total) { bar.update(done, total); });
   }
   write_validation_outputs(map, run, options.params, info, options.output);

@@ -2,8 +2,10 @@
 # the library and may use its private headers (src/) to measure what the CLI cannot.
 function(graspmap_study_program name)
   add_executable(${name} ${name}.cpp)
-  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src)
-  target_link_libraries(${name} PRIVATE graspmap_lib fmt::fmt nlohmann_json::nlohmann_json TBB::tbb)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(${name} PRIVATE graspmap::core graspmap::io graspmap::sensor fmt::fmt
+                        nlohmann_json::nlohmann_json TBB::tbb)
+  graspmap_warnings(${name})
   target_compile_definitions(${name} PRIVATE GRASPMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endfunction()
 
@@ -16,4 +18,5 @@ graspmap_study_program(captures)            # part 5: segmentation of the real c
 # Google Benchmark micro-benchmarks.
 add_executable(micro_bench micro_bench.cpp)
 target_include_directories(micro_bench PRIVATE ${CMAKE_SOURCE_DIR}/tests ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(micro_bench PRIVATE graspmap_lib benchmark::benchmark)
+target_link_libraries(micro_bench PRIVATE graspmap::core graspmap::io benchmark::benchmark)
+graspmap_warnings(micro_bench)

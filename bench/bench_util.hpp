@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "atomic_file.hpp"
+#include "graspmap/atomic_file.hpp"
 #include "graspmap/error.hpp"
 
 namespace graspmap::bench {

@@ -11,6 +11,7 @@
 #include "bench_util.hpp"
 #include "graspmap/cloud.hpp"
 #include "graspmap/preprocess.hpp"
+#include "graspmap/cloud_io.hpp"
 
 using namespace graspmap;
 using nlohmann::json;

@@ -21,8 +21,9 @@
 #include "graspmap/gripper.hpp"
 #include "graspmap/map_builder.hpp"
 #include "graspmap/object_input.hpp"
-#include "gripper_geometry.hpp"
-#include "point_grid.hpp"
+#include "graspmap/gripper_io.hpp"
+#include "gripper/gripper_geometry.hpp"
+#include "geometry/point_grid.hpp"
 
 using namespace graspmap;
 using nlohmann::json;

@@ -21,6 +21,7 @@
 #include "graspmap/map_builder.hpp"
 #include "graspmap/object_input.hpp"
 #include "graspmap/queries.hpp"
+#include "graspmap/gripper_io.hpp"
 
 using namespace graspmap;
 using nlohmann::json;

@@ -10,8 +10,8 @@
 #include "analytic_shapes.hpp"
 #include "graspmap/map_builder.hpp"
 #include "graspmap/wrench.hpp"
-#include "gripper_geometry.hpp"
-#include "point_grid.hpp"
+#include "gripper/gripper_geometry.hpp"
+#include "geometry/point_grid.hpp"
 
 namespace {
 

@@ -24,6 +24,9 @@
 #include "graspmap/map.hpp"
 #include "graspmap/object_input.hpp"
 #include "graspmap/queries.hpp"
+#include "graspmap/cloud_io.hpp"
+#include "graspmap/gripper_io.hpp"
+#include "graspmap/map_io.hpp"
 
 using namespace graspmap;
 using nlohmann::json;

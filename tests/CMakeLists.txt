@@ -1,16 +1,31 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
-file(GLOB GRASPMAP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-add_executable(graspmap_tests ${GRASPMAP_TEST_SOURCES})
-target_include_directories(graspmap_tests PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
-target_include_directories(graspmap_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
-target_link_libraries(graspmap_tests PRIVATE graspmap_lib GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
-target_compile_definitions(graspmap_tests PRIVATE
-  GRASPMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  GRASPMAP_SHARED_DATA="${CMAKE_SOURCE_DIR}/../shared/data"
-  GRASPMAP_CLI="$<TARGET_FILE:graspmap>")
-add_dependencies(graspmap_tests graspmap)
-gtest_discover_tests(graspmap_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# Three executables so that ctest can pick by label: `ctest -L unit` runs the fast library tests,
+# `-L cli` the ones that run build/graspmap, `-L data` the maps of the YCB scans in ../shared.
+set(GRASPMAP_UNIT_TESTS
+  so3_grid_test.cpp cloud_io_test.cpp preprocess_test.cpp object_model_test.cpp gripper_test.cpp
+  simulation_test.cpp wrench_test.cpp measures_test.cpp quality_test.cpp acceptance_test.cpp
+  map_builder_test.cpp map_io_test.cpp queries_test.cpp sensor_test.cpp physics_test.cpp
+  validation_test.cpp)
+set(GRASPMAP_CLI_TESTS cli_test.cpp validation_cli_test.cpp reference_map_test.cpp observation_test.cpp)
+set(GRASPMAP_DATA_TESTS ycb_maps_test.cpp)
+
+function(graspmap_test_program name label)
+  add_executable(${name} ${ARGN})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(${name} SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+  target_link_libraries(${name} PRIVATE graspmap_cli ${HDF5_C_LIBRARIES} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    GRASPMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    GRASPMAP_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+    GRASPMAP_CLI="$<TARGET_FILE:graspmap>")
+  graspmap_warnings(${name})
+  add_dependencies(${name} graspmap)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${label})
+endfunction()
+graspmap_test_program(graspmap_unit_tests unit ${GRASPMAP_UNIT_TESTS})
+graspmap_test_program(graspmap_cli_tests cli ${GRASPMAP_CLI_TESTS})
+graspmap_test_program(graspmap_data_tests data ${GRASPMAP_DATA_TESTS})
 
 # Python-side checks (independent implementation of the wrench conventions, h5py reader).
 find_program(SYSTEM_PYTHON3 /usr/bin/python3)
@@ -18,5 +33,9 @@ if(SYSTEM_PYTHON3)
   add_test(NAME python_checks
            COMMAND ${SYSTEM_PYTHON3} -m pytest -q ${CMAKE_CURRENT_SOURCE_DIR}/python
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-  set_tests_properties(python_checks PROPERTIES ENVIRONMENT "GRASPMAP_CLI=$<TARGET_FILE:graspmap>")
+  set_tests_properties(python_checks PROPERTIES ENVIRONMENT "GRASPMAP_CLI=$<TARGET_FILE:graspmap>" LABELS cli)
 endif()
+
+# The installed package, used from a project outside the tree (CMake and pkg-config).
+add_test(NAME installed_package COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(installed_package PROPERTIES LABELS install TIMEOUT 300)

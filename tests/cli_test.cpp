@@ -9,6 +9,8 @@
 #include "analytic_shapes.hpp"
 #include "cli_runner.hpp"
 #include "graspmap/map.hpp"
+#include "graspmap/cloud_io.hpp"
+#include "graspmap/map_io.hpp"
 #include "test_util.hpp"
 
 namespace graspmap {

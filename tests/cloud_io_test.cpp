@@ -8,7 +8,8 @@
 #include <set>
 
 #include "graspmap/cloud.hpp"
-#include "point_index.hpp"
+#include "graspmap/cloud_io.hpp"
+#include "geometry/point_index.hpp"
 #include "test_util.hpp"
 
 namespace graspmap {

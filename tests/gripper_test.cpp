@@ -11,6 +11,7 @@
 
 #include "graspmap/error.hpp"
 #include "graspmap/gripper.hpp"
+#include "graspmap/gripper_io.hpp"
 
 namespace graspmap {
 namespace {

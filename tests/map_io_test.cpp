@@ -19,11 +19,12 @@
 #include <limits>
 #include <random>
 
-#include "atomic_file.hpp"
+#include "graspmap/atomic_file.hpp"
 #include "graspmap/error.hpp"
 #include "graspmap/map.hpp"
 #include "graspmap/so3_grid.hpp"
-#include "hash.hpp"
+#include "graspmap/file_hash.hpp"
+#include "graspmap/map_io.hpp"
 #include "test_util.hpp"
 
 namespace graspmap {

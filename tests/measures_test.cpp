@@ -6,6 +6,7 @@
 
 #include "graspmap/error.hpp"
 #include "graspmap/measures.hpp"
+#include "graspmap/grade_weights_io.hpp"
 
 using namespace graspmap;
 

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "graspmap/object_model.hpp"
-#include "point_index.hpp"
+#include "geometry/point_index.hpp"
 #include "test_util.hpp"
 
 namespace graspmap {

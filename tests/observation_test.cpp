@@ -23,6 +23,9 @@
 #include "graspmap/observation.hpp"
 #include "graspmap/queries.hpp"
 #include "graspmap/sensor.hpp"
+#include "graspmap/cloud_io.hpp"
+#include "graspmap/gripper_io.hpp"
+#include "graspmap/map_io.hpp"
 #include "cli_runner.hpp"
 #include "test_util.hpp"
 

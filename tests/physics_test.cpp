@@ -14,8 +14,9 @@
 #include "analytic_shapes.hpp"
 #include "graspmap/gripper.hpp"
 #include "graspmap/physics.hpp"
-#include "physics_hull.hpp"
-#include "physics_overlap.hpp"
+#include "graspmap/gripper_io.hpp"
+#include "physics/physics_hull.hpp"
+#include "physics/physics_overlap.hpp"
 #include "test_util.hpp"
 
 namespace graspmap {

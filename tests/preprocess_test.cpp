@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "graspmap/preprocess.hpp"
+#include "graspmap/cloud_io.hpp"
 #include "test_util.hpp"
 
 namespace graspmap {

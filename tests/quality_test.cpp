@@ -5,9 +5,9 @@
 #include <nlohmann/json.hpp>
 
 #include "graspmap/error.hpp"
-#include "graspmap/quality.hpp"
+#include "quality_report.hpp"
 
-using graspmap::quality_report_json;
+using graspmap::cli::quality_report_json;
 using nlohmann::json;
 
 namespace {

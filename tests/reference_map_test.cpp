@@ -12,6 +12,7 @@
 #include "graspmap/map.hpp"
 #include "graspmap/map_builder.hpp"
 #include "graspmap/queries.hpp"
+#include "graspmap/map_io.hpp"
 #include "cli_runner.hpp"
 #include "test_util.hpp"
 

@@ -10,6 +10,7 @@
 
 #include "graspmap/cloud.hpp"
 #include "graspmap/sensor.hpp"
+#include "graspmap/cloud_io.hpp"
 #include "test_util.hpp"
 
 namespace graspmap {

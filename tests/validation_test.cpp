@@ -16,6 +16,7 @@
 #include "graspmap/map.hpp"
 #include "graspmap/queries.hpp"
 #include "graspmap/validation.hpp"
+#include "validation_report.hpp"
 #include "cli_runner.hpp"
 #include "test_util.hpp"
 
@@ -516,13 +517,13 @@ TEST(ValidationRunner, OutputsIdenticalForAnyThreadCount) {
   for (int k = 0; k < 2; ++k) {
     params.threads = k == 0 ? 1 : 3;
     const std::string out = dir.file("out" + std::to_string(k));
-    const ValidationRun run = run_validation(map, fake_factory(), params, out + "/records");
+    const ValidationRun run = run_validation(map, fake_factory(), params, cli::trial_record_writer(out + "/records"));
     ASSERT_EQ(run.trials.size(), 55u);
     for (std::size_t i = 0; i < run.trials.size(); ++i) {
       EXPECT_EQ(run.trials[i].index, i);
       if (i > 0) EXPECT_LT(run.trials[i - 1].cell.cell_id, run.trials[i].cell.cell_id);
     }
-    write_validation_outputs(map, run, params, info, out);
+    cli::write_validation_outputs(map, run, params, info, out);
     EXPECT_EQ(test::TempDir::entries_of(out),
               (std::vector<std::string>{"records", "report.html", "summary.json", "trials.csv", "trials.json"}));
     EXPECT_EQ(test::TempDir::entries_of(out + "/records"), std::vector<std::string>{"trial_3.json"});

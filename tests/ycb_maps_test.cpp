@@ -11,6 +11,7 @@
 #include "graspmap/map_builder.hpp"
 #include "graspmap/object_input.hpp"
 #include "graspmap/queries.hpp"
+#include "graspmap/gripper_io.hpp"
 #include "test_util.hpp"
 
 namespace graspmap {

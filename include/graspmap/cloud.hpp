@@ -1,9 +1,6 @@
 #pragma once
-// Step 1 of the pipeline: reading an object's points.
-// Point clouds: PCD (ascii, binary, binary_compressed; organised with NaNs), PLY (ascii and
-// binary little/big endian; optional normals and colours), XYZ/TXT ("x y z [nx ny nz]" per line).
-// Meshes: OBJ, STL (ascii and binary), PLY with faces, OFF — sampled evenly over their surface.
-// All coordinates are metres.
+// Step 1 of the pipeline: an object's points in memory (graspmap::core). Reading them from files
+// is graspmap::io (cloud_io.hpp). All coordinates are metres.
 #include <Eigen/Core>
 #include <optional>
 #include <string>
@@ -33,22 +30,9 @@ struct SamplingParams {
   unsigned seed = 1;        ///< the sampler is deterministic for a seed
 };
 
-/// True if the file extension names a mesh format (.obj, .stl, .off) or a .ply that has faces.
-bool is_mesh_file(const std::string& path);
-
-/// Reads a point cloud file (.pcd, .ply, .xyz, .txt, .pts). Non-finite points are dropped
-/// (with their normals). Throws graspmap::Error naming the file and the problem
-/// (unreadable, truncated, malformed header, unknown format, no points).
-Cloud read_cloud(const std::string& path);
-
-/// Reads a mesh (.obj, .stl, .off, .ply with faces). Throws graspmap::Error (no faces, bad index…).
-Mesh read_mesh(const std::string& path);
-
 /// Samples points evenly (area-weighted, then Poisson-disk-like thinning) over the mesh surface,
 /// with outward normals taken from the faces (consistently oriented away from the interior).
 Cloud sample_mesh(const Mesh& mesh, const SamplingParams& params, const std::string& source);
 
-/// Reads either kind of file: meshes are sampled with `params`, clouds are read as they are.
-Cloud read_object_file(const std::string& path, const SamplingParams& params);
 
 }  // namespace graspmap

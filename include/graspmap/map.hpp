@@ -1,6 +1,6 @@
 #pragma once
 // A graspability map: the graspable cells of a grid with every measure, plus the metadata that
-// makes it reproducible. Stored as HDF5 (docs/map-format.md).
+// makes it reproducible. Files: map_io.hpp (HDF5, docs/map-format.md).
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
@@ -60,12 +60,5 @@ struct GraspMap {
   std::optional<Eigen::Vector3d> viewpoint;  ///< sensor position, object frame ("single_view")
 };
 
-/// Writes the map atomically (temporary file in the same folder, then rename). Throws
-/// graspmap::Error naming the file on failure; an existing file is left intact.
-void write_map(const GraspMap& map, const std::string& path);
-
-/// Reads a map written by write_map. Throws graspmap::Error naming the file and the missing or
-/// malformed dataset/attribute.
-GraspMap read_map(const std::string& path);
 
 }  // namespace graspmap

@@ -72,8 +72,6 @@ struct GradeWeights {
   static GradeWeights defaults();
 };
 
-/// Reads weights from YAML ("weights: {alignment_min: 0.3, ...}"); unknown names are errors.
-GradeWeights load_grade_weights(const std::string& path);
 
 /// Bounded contact set of a patch for the wrench measures (docs/measures.md: "patch reduction").
 std::vector<Contact> reduce_patch(const FingerPatch& patch, int max_contacts);

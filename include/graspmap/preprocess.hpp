@@ -1,9 +1,11 @@
 #pragma once
-// Cloud clean-up before the object model is built: downsampling, normals, scene segmentation.
+// Cloud clean-up before the object model is built: downsampling, normals, scene segmentation,
+// and prepare_object, which runs them in order and builds the object model.
 #include <Eigen/Core>
 #include <optional>
 
 #include "graspmap/cloud.hpp"
+#include "graspmap/object_model.hpp"
 
 namespace graspmap {
 
@@ -36,5 +38,21 @@ struct SegmentParams {
 /// clustering), returning the chosen cluster (viewpoint and normals kept).
 /// Throws graspmap::Error when nothing is left.
 Cloud segment_object(const Cloud& scene, const SegmentParams& params);
+
+struct ObjectInputParams {
+  SamplingParams sampling;                    ///< for meshes
+  double downsample = 0;                      ///< voxel spacing (m); 0 = keep every point
+  bool segment = false;                       ///< remove the dominant plane, keep one cluster
+  SegmentParams segmentation;
+  std::optional<Eigen::Vector3d> viewpoint;   ///< overrides the file's VIEWPOINT
+  bool recompute_normals = false;             ///< ignore the file's normals
+  NormalParams normals;
+  ObjectParams object;
+};
+
+/// The cloud -> object-model part of the pipeline, in this order: viewpoint override,
+/// segmentation, downsampling, normals (estimated when missing or when recompute_normals),
+/// ObjectModel. Throws graspmap::Error, prefixed with cloud.source when it is set.
+ObjectModel prepare_object(Cloud cloud, const ObjectInputParams& params);
 
 }  // namespace graspmap

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "graspmap/cloud.hpp"
+#include "graspmap/cloud_io.hpp"
 
 namespace graspmap {
 
@@ -127,21 +128,6 @@ std::vector<DepthScan> scan_mesh(const Mesh& mesh, const std::vector<View>& view
 /// The scan's points with a return (normals and viewpoint kept): an unorganised cloud.
 Cloud finite_cloud(const DepthScan& scan);
 
-/// How write_pcd writes.
-struct PcdWriteOptions {
-  bool binary = true;    ///< DATA binary (else ascii); either way FIELDS are float32
-  bool normals = true;   ///< write normal_x normal_y normal_z when the cloud has normals
-};
-
-/// Writes a PCD file (VERSION 0.7, FIELDS x y z [normal_x normal_y normal_z], SIZE 4, TYPE F),
-/// WIDTH = width, HEIGHT = height (organised when height > 1; NaN points are written as they
-/// are), VIEWPOINT tx ty tz 1 0 0 0 from cloud.viewpoint (0 0 0 1 0 0 0 when unknown). The file
-/// is replaced atomically. Throws graspmap::Error "<path>: ..." when width * height differs from
-/// the point count, the normals do not match the points, or the file cannot be written.
-void write_pcd(const Cloud& cloud, int width, int height, const std::string& path,
-               const PcdWriteOptions& options = {});
-/// An unorganised cloud: WIDTH = point count, HEIGHT = 1.
-void write_pcd(const Cloud& cloud, const std::string& path, const PcdWriteOptions& options = {});
 /// An organised scan: WIDTH = scan.width, HEIGHT = scan.height.
 void write_pcd(const DepthScan& scan, const std::string& path, const PcdWriteOptions& options = {});
 

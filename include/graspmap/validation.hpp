@@ -164,8 +164,8 @@ struct ValidationParams {
   PhysicsParams physics;            ///< the trial protocol (friction: the map's by default)
   TrialSelectionParams selection;
   int threads = 0;                  ///< 0 = all cores
-  bool record_all = false;          ///< OUT/records/trial_<n>.json for every trial
-  std::optional<std::size_t> record_trial;  ///< or for this trial index only
+  bool record_all = false;          ///< record every trial's trajectory (run_validation's on_record)
+  std::optional<std::size_t> record_trial;  ///< or this trial index's only
   int record_stride = 10;
 };
 
@@ -186,25 +186,16 @@ struct ValidationRun {
   double trials_per_second = 0;
 };
 
-/// Selects the cells, runs the trials with `factory` and summarises them. Trajectories asked for
-/// by params.record_all / record_trial are written as OUT/records/trial_<n>.json when
-/// `records_dir` is not empty (the folder is created). Throws graspmap::Error on an empty map,
-/// a record_trial past the last trial, or a failing trial.
+/// Receives a trajectory asked for by ValidationParams::record_all / record_trial, with the
+/// trial's result filled in, from the worker thread that ran it (so possibly concurrently).
+using TrialRecordFn = std::function<void(const ValidationTrial& trial, const TrialRecord& record)>;
+
+/// Selects the cells, runs the trials with `factory` and summarises them; recorded trajectories
+/// go to `on_record` (none are recorded without it). Throws graspmap::Error on an empty map, a
+/// record_trial past the last trial, or a failing trial.
 ValidationRun run_validation(const GraspMap& map, const TrialFunctionFactory& factory,
-                             const ValidationParams& params, const std::string& records_dir = "",
+                             const ValidationParams& params, const TrialRecordFn& on_record = {},
                              const std::function<void(std::int64_t, std::int64_t)>& progress = {});
 
-/// Writes OUT/trials.csv, OUT/trials.json, OUT/summary.json and OUT/report.html, each
-/// atomically; creates `out_dir` when missing. Formats: docs/validation.md.
-void write_validation_outputs(const GraspMap& map, const ValidationRun& run, const ValidationParams& params,
-                              const ValidationInfo& info, const std::string& out_dir);
-
-/// summary.json's text (what `graspmap validate --json` prints).
-std::string validation_summary_json(const GraspMap& map, const ValidationRun& run, const ValidationParams& params,
-                                    const ValidationInfo& info);
-
-/// The JSON of one recorded trajectory (poses as position + quaternion w,x,y,z, object frame).
-/// `trial.result` is the trial's outcome (stored with the trajectory).
-std::string trial_record_json(const ValidationTrial& trial, const TrialRecord& record);
 
 }  // namespace graspmap

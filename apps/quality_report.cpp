@@ -1,0 +1,143 @@
+// `graspmap quality`: wrench measures of point contacts read from JSON (docs/measures.md).
+#include "quality_report.hpp"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "graspmap/error.hpp"
+#include "graspmap/wrench.hpp"
+
+namespace graspmap::cli {
+namespace {
+
+using json = nlohmann::ordered_json;
+
+[[noreturn]] void fail(const std::string& source, const std::string& field, const std::string& what) {
+  throw Error(source + ": " + field + ": " + what);
+}
+
+Eigen::Vector3d vec3(const json& j, const std::string& source, const std::string& field,
+                     const char* requirement) {
+  if (!j.is_array() || j.size() != 3) fail(source, field, requirement);
+  Eigen::Vector3d v;
+  for (int k = 0; k < 3; ++k) {
+    const json& x = j[std::size_t(k)];
+    if (!x.is_number()) fail(source, field, requirement);
+    v(k) = x.get<double>();
+    if (!std::isfinite(v(k))) fail(source, field, requirement);
+  }
+  return v;
+}
+
+void check_keys(const json& obj, const std::set<std::string>& allowed, const std::string& source,
+                const std::string& prefix) {
+  for (auto it = obj.begin(); it != obj.end(); ++it) {
+    if (!allowed.count(it.key())) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      fail(source, prefix + it.key(), "unknown field (expected " + list + ")");
+    }
+  }
+}
+
+}  // namespace
+
+std::string quality_report_json(const std::string& json_text, const std::string& source) {
+  json root;
+  try {
+    root = json::parse(json_text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw Error(source + ": invalid JSON: " + e.what());
+  }
+  if (!root.is_object()) throw Error(source + ": expected a JSON object with the field 'contacts'");
+  check_keys(root, {"contacts", "friction", "cone_edges", "center", "torque_scale"}, source, "");
+
+  if (!root.contains("contacts")) fail(source, "contacts", "missing (an array of contacts)");
+  const json& jc = root["contacts"];
+  if (!jc.is_array()) fail(source, "contacts", "must be an array of {\"position\", \"normal\"}");
+  if (jc.empty()) fail(source, "contacts", "must hold at least 1 contact");
+  std::vector<Contact> contacts;
+  for (std::size_t i = 0; i < jc.size(); ++i) {
+    const std::string name = "contacts[" + std::to_string(i) + "]";
+    const json& c = jc[i];
+    if (!c.is_object()) fail(source, name, "must be an object {\"position\", \"normal\"}");
+    check_keys(c, {"position", "normal"}, source, name + ".");
+    if (!c.contains("position")) fail(source, name + ".position", "missing");
+    if (!c.contains("normal")) fail(source, name + ".normal", "missing");
+    Contact k;
+    k.position = vec3(c["position"], source, name + ".position", "must be a finite 3-vector");
+    k.normal = vec3(c["normal"], source, name + ".normal", "must be a non-zero finite 3-vector");
+    const double len = k.normal.norm();
+    if (!(len > 0) || !std::isfinite(len))
+      fail(source, name + ".normal", "must be a non-zero finite 3-vector");
+    k.normal /= len;
+    contacts.push_back(k);
+  }
+
+  WrenchParams p;
+  if (root.contains("friction")) {
+    const json& f = root["friction"];
+    if (!f.is_number()) fail(source, "friction", "must be a number >= 0");
+    p.friction = f.get<double>();
+    if (!std::isfinite(p.friction) || p.friction < 0)
+      fail(source, "friction", "must be a finite number >= 0, got " + f.dump());
+  }
+  if (root.contains("cone_edges")) {
+    const json& m = root["cone_edges"];
+    bool ok = m.is_number_integer();
+    if (!ok && m.is_number_float()) {
+      const double d = m.get<double>();
+      ok = std::isfinite(d) && d == std::floor(d) && std::abs(d) < 1e9;
+    }
+    if (!ok) fail(source, "cone_edges", "must be an integer in [3, 1024], got " + m.dump());
+    const double d = m.get<double>();
+    if (d < 3 || d > 1024) fail(source, "cone_edges", "must be an integer in [3, 1024], got " + m.dump());
+    p.cone_edges = int(d);
+  }
+  bool default_center = true, default_scale = true;
+  if (root.contains("center")) {
+    p.center = vec3(root["center"], source, "center", "must be a finite 3-vector");
+    default_center = false;
+  } else {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (const auto& k : contacts) c += k.position;
+    p.center = c / double(contacts.size());
+  }
+  if (root.contains("torque_scale")) {
+    const json& t = root["torque_scale"];
+    if (!t.is_number()) fail(source, "torque_scale", "must be a number > 0");
+    p.torque_scale = t.get<double>();
+    if (!std::isfinite(p.torque_scale) || !(p.torque_scale > 0))
+      fail(source, "torque_scale", "must be a finite number > 0, got " + t.dump());
+    default_scale = false;
+  } else {
+    double r = 0;
+    for (const auto& k : contacts) r = std::max(r, (k.position - p.center).norm());
+    p.torque_scale = r >= 1e-12 ? r : 1.0;
+  }
+
+  const WrenchMeasures w = wrench_measures(contacts, p);
+  auto num = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
+  json out = json::object();
+  out["contact_count"] = contacts.size();
+  out["parameters"] = {
+      {"friction", p.friction},
+      {"cone_edges", p.cone_edges},
+      {"center", {p.center.x(), p.center.y(), p.center.z()}},
+      {"center_default", default_center},
+      {"torque_scale", p.torque_scale},
+      {"torque_scale_default", default_scale},
+  };
+  out["force_closure"] = w.force_closure;
+  out["epsilon_l1"] = num(w.epsilon_l1);
+  out["epsilon_linf"] = num(w.epsilon_linf);
+  out["gws_volume_l1"] = num(w.gws_volume_l1);
+  out["min_singular_value"] = num(w.min_singular_value);
+  out["isotropy"] = num(w.isotropy);
+  return out.dump(2) + "\n";
+}
+
+}  // namespace graspmap::cli

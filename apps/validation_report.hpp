@@ -1,0 +1,27 @@
+#pragma once
+// The files `graspmap validate` writes (docs/validation.md): trials.csv, trials.json,
+// summary.json, report.html and records/trial_<n>.json.
+#include <string>
+
+#include "graspmap/validation.hpp"
+
+namespace graspmap::cli {
+
+/// Writes OUT/trials.csv, OUT/trials.json, OUT/summary.json and OUT/report.html, each
+/// atomically; creates `out_dir` when missing. Formats: docs/validation.md.
+void write_validation_outputs(const GraspMap& map, const ValidationRun& run, const ValidationParams& params,
+                              const ValidationInfo& info, const std::string& out_dir);
+
+/// summary.json's text (what `graspmap validate --json` prints).
+std::string validation_summary_json(const GraspMap& map, const ValidationRun& run, const ValidationParams& params,
+                                    const ValidationInfo& info);
+
+/// The JSON of one recorded trajectory (poses as position + quaternion w,x,y,z, object frame).
+/// `trial.result` is the trial's outcome (stored with the trajectory).
+std::string trial_record_json(const ValidationTrial& trial, const TrialRecord& record);
+
+/// A TrialRecordFn that writes each trajectory to DIR/trial_<index>.json atomically (the folder
+/// is created now). Throws graspmap::Error naming the folder when it cannot be created.
+TrialRecordFn trial_record_writer(const std::string& records_dir);
+
+}  // namespace graspmap::cli

@@ -1,0 +1,54 @@
+# The library, one component per dependency line (docs/layout.md). Sources are listed in pipeline
+# order, folder by folder; private headers live beside them, public ones in include/graspmap/.
+
+# graspmap_component(NAME SOURCES...): a library target graspmap_NAME, exported as graspmap::NAME.
+function(graspmap_component name)
+  add_library(graspmap_${name} ${ARGN})
+  add_library(graspmap::${name} ALIAS graspmap_${name})
+  set_target_properties(graspmap_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME graspmap_${name}
+                        VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+  target_include_directories(graspmap_${name}
+    PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  graspmap_warnings(graspmap_${name})
+endfunction()
+
+# core: clouds in memory, object model, gripper, contact simulation, measures, maps, queries.
+graspmap_component(core
+  common/messages.cpp
+  geometry/point_index.cpp geometry/point_grid.cpp geometry/downsample.cpp geometry/normals.cpp
+  geometry/segmentation.cpp geometry/mesh_sampling.cpp geometry/object_model.cpp
+  geometry/prepare_object.cpp
+  gripper/gripper.cpp gripper/gripper_geometry.cpp
+  grasp/grasp_simulation.cpp grasp/wrench.cpp grasp/geometric_measures.cpp grasp/grade.cpp
+  map/grid.cpp map/so3_grid.cpp map/observation.cpp map/cell_evaluator.cpp map/surface_scan.cpp
+  map/map_builder.cpp map/queries.cpp)
+target_include_directories(graspmap_core PRIVATE ${NANOFLANN_INCLUDE_DIR})
+target_link_libraries(graspmap_core PUBLIC Eigen3::Eigen PRIVATE TBB::tbb Qhull::qhull_r)
+
+# io: file formats (clouds, meshes, gripper and weight YAML, HDF5 maps), atomic writes, hashes.
+graspmap_component(io
+  io/io_util.cpp io/lzf.cpp io/cloud_pcd.cpp io/cloud_ply.cpp io/cloud_text.cpp io/mesh_obj.cpp
+  io/mesh_off.cpp io/mesh_stl.cpp io/cloud_read.cpp io/pcd_write.cpp io/object_input.cpp
+  io/gripper_yaml.cpp io/grade_weights_yaml.cpp io/atomic_file.cpp io/file_hash.cpp
+  io/map_write.cpp io/map_read.cpp)
+# HDF5 by its library paths, not FindHDF5's targets: a consumer then needs no find_package(HDF5),
+# which would require the C language in its project.
+target_include_directories(graspmap_io SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(graspmap_io PRIVATE ${HDF5_DEFINITIONS})
+target_link_libraries(graspmap_io PUBLIC graspmap_core PRIVATE yaml-cpp ${HDF5_CXX_LIBRARIES} ${HDF5_C_LIBRARIES})
+
+# sensor: simulated depth views (Embree 3).
+graspmap_component(sensor sensor/sensor_noise.cpp sensor/sensor_scan.cpp)
+target_link_libraries(graspmap_sensor PUBLIC graspmap_core graspmap_io PRIVATE embree TBB::tbb)
+
+# physics: MuJoCo grasp trials, trial selection, running and statistics (graspmap validate).
+graspmap_component(physics
+  physics/physics_hull.cpp physics/physics_overlap.cpp physics/physics_geometry.cpp
+  physics/physics_mjcf.cpp physics/physics_trial.cpp
+  validation/validation_select.cpp validation/validation_physics.cpp validation/validation_run.cpp
+  validation/validation_stats.cpp)
+target_link_libraries(graspmap_physics PUBLIC graspmap_core graspmap_io
+                      PRIVATE mujoco::mujoco Qhull::qhull_r TBB::tbb fmt::fmt)
+
+set(GRASPMAP_COMPONENTS core io sensor physics PARENT_SCOPE)

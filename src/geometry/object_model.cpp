@@ -1,0 +1,140 @@
+// ObjectModel: the cloud moved to the object frame (centroid origin; input or principal axes).
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+
+#include "graspmap/error.hpp"
+#include "graspmap/object_model.hpp"
+#include "common/messages.hpp"
+#include "geometry/point_index.hpp"
+#include "geometry/point_stats.hpp"
+
+namespace graspmap {
+namespace {
+
+/// Principal axes as a right-handed rotation with a deterministic sign: x and y point to the
+/// side where the points' third moment (skew) along them is positive (or, for a symmetric
+/// cloud, where the axis's largest component is positive); z = x cross y.
+Eigen::Matrix3d principal_frame(const std::vector<Eigen::Vector3d>& pts, const PointStats& s) {
+  Eigen::Matrix3d R = s.axes;
+  for (int a = 0; a < 2; ++a) {
+    const Eigen::Vector3d axis = R.col(a);
+    double m3 = 0;
+    for (const auto& p : pts) m3 += std::pow((p - s.centroid).dot(axis), 3);
+    m3 /= double(pts.size());
+    const double sigma = std::sqrt(std::max(s.variances[a], 0.0));
+    const bool skewed = sigma > 0 && std::fabs(m3) > 1e-6 * sigma * sigma * sigma;
+    int big = 0;
+    axis.cwiseAbs().maxCoeff(&big);
+    if (skewed ? m3 < 0 : axis[big] < 0) R.col(a) = -axis;
+  }
+  R.col(2) = R.col(0).cross(R.col(1)).normalized();
+  return R;
+}
+
+double median_neighbour_distance(const std::vector<Eigen::Vector3d>& pts, const PointIndex& index) {
+  if (pts.size() < 2) return 0;
+  std::vector<double> nearest(pts.size());
+  std::vector<int> ids;
+  std::vector<double> d2;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    index.knn(pts[i], 2, ids, d2);
+    nearest[i] = d2.size() > 1 ? std::sqrt(d2[1]) : 0.0;
+  }
+  const auto mid = nearest.begin() + std::ptrdiff_t(nearest.size() / 2);
+  std::nth_element(nearest.begin(), mid, nearest.end());
+  return *mid;
+}
+
+/// Median over every s-th point (at most ~2000 of them) of the RMS distance of its 10 nearest
+/// neighbours from their least-squares plane: the surface's noise (plus the curvature's share
+/// over that neighbourhood).
+double median_plane_residual(const std::vector<Eigen::Vector3d>& pts, const PointIndex& index) {
+  constexpr int k = 10;
+  if (pts.size() < std::size_t(k)) return 0;
+  const std::size_t step = std::max<std::size_t>(1, pts.size() / 2000);
+  std::vector<double> residual;
+  std::vector<int> ids;
+  std::vector<double> d2;
+  for (std::size_t i = 0; i < pts.size(); i += step) {
+    index.knn(pts[i], k, ids, d2);
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (int j : ids) mean += pts[std::size_t(j)];
+    mean /= double(ids.size());
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (int j : ids) {
+      const Eigen::Vector3d d = pts[std::size_t(j)] - mean;
+      cov += d * d.transpose();
+    }
+    cov /= double(ids.size());
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov, Eigen::EigenvaluesOnly);
+    residual.push_back(std::sqrt(std::max(0.0, eig.eigenvalues()[0])));
+  }
+  const auto mid = residual.begin() + std::ptrdiff_t(residual.size() / 2);
+  std::nth_element(residual.begin(), mid, residual.end());
+  return *mid;
+}
+
+}  // namespace
+
+ObjectModel::ObjectModel(const Cloud& cloud, const ObjectParams& params) {
+  const std::size_t n = cloud.points.size();
+  const std::size_t need = std::size_t(std::max(params.min_points, 1));
+  if (n < need)
+    detail::fail(cloud.source, "too few points for an object model: found " + std::to_string(n) +
+                               ", need at least " + std::to_string(need));
+  if (cloud.normals.size() != n)
+    detail::fail(cloud.source, cloud.normals.empty()
+                               ? std::string("the cloud has no normals (estimate them first)")
+                               : "the cloud has " + std::to_string(cloud.normals.size()) +
+                                     " normals for " + std::to_string(n) + " points");
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!cloud.points[i].allFinite())
+      detail::fail(cloud.source, "point " + std::to_string(i) + " is not finite");
+    const double len = cloud.normals[i].norm();
+    if (!std::isfinite(len) || len < 1e-12)
+      detail::fail(cloud.source, "normal " + std::to_string(i) + " is not a finite non-zero vector");
+  }
+
+  Eigen::Matrix3d R;
+  Eigen::Vector3d origin;
+  if (params.input_from_object) {
+    // The same arithmetic as for the centroid frame below, so that a cloud given the frame of its
+    // own map reproduces that map bit for bit.
+    const Eigen::Matrix4d& T = *params.input_from_object;
+    R = T.topLeftCorner<3, 3>();
+    origin = T.topRightCorner<3, 1>();
+    const bool rigid = T.allFinite() && (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-6 &&
+                       R.determinant() > 0 &&
+                       (T.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() < 1e-6;
+    if (!rigid)
+      detail::fail(cloud.source, "the given object frame (input_from_object) is not a rigid transform");
+  } else {
+    const PointStats stats = point_stats(cloud.points);
+    R = params.frame == FrameMode::PCA ? principal_frame(cloud.points, stats) : Eigen::Matrix3d::Identity();
+    origin = stats.centroid;
+  }
+  input_from_object_.linear() = R;
+  input_from_object_.translation() = origin;
+
+  points_.reserve(n);
+  normals_.reserve(n);
+  bounds_.setEmpty();
+  for (std::size_t i = 0; i < n; ++i) {
+    points_.push_back(R.transpose() * (cloud.points[i] - origin));
+    normals_.push_back((R.transpose() * cloud.normals[i]).normalized());
+    radius_ = std::max(radius_, points_.back().norm());
+    bounds_.extend(points_.back());
+  }
+  if (cloud.viewpoint) viewpoint_ = R.transpose() * (*cloud.viewpoint - origin);
+  index_ = std::make_unique<PointIndex>(points_);
+  spacing_ = median_neighbour_distance(points_, *index_);
+  noise_ = median_plane_residual(points_, *index_);
+}
+
+ObjectModel::~ObjectModel() = default;
+ObjectModel::ObjectModel(ObjectModel&&) noexcept = default;
+ObjectModel& ObjectModel::operator=(ObjectModel&&) noexcept = default;
+
+}  // namespace graspmap

@@ -1,0 +1,127 @@
+// segment_object: RANSAC removal of the dominant plane, then Euclidean clustering.
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include <Eigen/Geometry>
+
+#include "graspmap/preprocess.hpp"
+#include "common/messages.hpp"
+#include "geometry/point_index.hpp"
+#include "geometry/point_stats.hpp"
+
+namespace graspmap {
+namespace {
+
+struct Plane {
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  double offset = 0;  // normal . p + offset = 0
+  double distance(const Eigen::Vector3d& p) const { return std::fabs(normal.dot(p) + offset); }
+};
+
+std::size_t count_inliers(const std::vector<Eigen::Vector3d>& pts, const Plane& plane, double tol) {
+  std::size_t n = 0;
+  for (const auto& p : pts) n += plane.distance(p) <= tol;
+  return n;
+}
+
+/// The plane with most inliers among `iterations` random 3-point planes, refitted once to its
+/// inliers by least squares. Deterministic for the seed.
+Plane ransac_plane(const std::vector<Eigen::Vector3d>& pts, const SegmentParams& params) {
+  std::mt19937_64 rng(params.seed);
+  const std::size_t n = pts.size();
+  Plane best;
+  std::size_t best_count = 0;
+  for (int it = 0; it < params.plane_iterations; ++it) {
+    const std::size_t a = rng() % n, b = rng() % n, c = rng() % n;
+    const Eigen::Vector3d normal = (pts[b] - pts[a]).cross(pts[c] - pts[a]);
+    const double len = normal.norm();
+    if (!(len > 1e-12)) continue;
+    Plane plane{normal / len, 0};
+    plane.offset = -plane.normal.dot(pts[a]);
+    const std::size_t count = count_inliers(pts, plane, params.plane_distance);
+    if (count > best_count) best_count = count, best = plane;
+  }
+  if (best_count < 3) return best;
+  std::vector<int> inliers;
+  for (std::size_t i = 0; i < n; ++i)
+    if (best.distance(pts[i]) <= params.plane_distance) inliers.push_back(int(i));
+  const PointStats s = point_stats(pts, &inliers);
+  Plane refined{s.axes.col(2), 0};
+  refined.offset = -refined.normal.dot(s.centroid);
+  return count_inliers(pts, refined, params.plane_distance) >= best_count ? refined : best;
+}
+
+}  // namespace
+
+Cloud segment_object(const Cloud& scene, const SegmentParams& params) {
+  const auto& pts = scene.points;
+  if (pts.size() < 3) detail::fail(scene.source, "segmentation needs at least 3 points");
+  if (!(params.plane_distance >= 0) || !(params.cluster_distance > 0))
+    detail::fail(scene.source, "segmentation distances must be positive");
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (!pts[i].allFinite()) detail::fail(scene.source, "point " + std::to_string(i) + " is not finite");
+
+  const Plane plane = ransac_plane(pts, params);
+  std::vector<int> rest;  // ids of the points off the plane
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    if (plane.distance(pts[i]) > params.plane_distance) rest.push_back(int(i));
+  std::vector<Eigen::Vector3d> rest_pts;
+  rest_pts.reserve(rest.size());
+  for (int i : rest) rest_pts.push_back(pts[std::size_t(i)]);
+
+  // Euclidean clusters of the remaining points (flood fill over radius neighbourhoods).
+  const PointIndex index(rest_pts);
+  std::vector<int> label(rest_pts.size(), -1), stack, near;
+  std::vector<std::vector<int>> clusters;  // ids into rest_pts
+  for (std::size_t s = 0; s < rest_pts.size(); ++s) {
+    if (label[s] >= 0) continue;
+    std::vector<int> cluster;
+    label[s] = int(clusters.size());
+    stack.assign(1, int(s));
+    while (!stack.empty()) {
+      const int i = stack.back();
+      stack.pop_back();
+      cluster.push_back(i);
+      index.radius_search(rest_pts[std::size_t(i)], params.cluster_distance, near);
+      for (int j : near)
+        if (label[std::size_t(j)] < 0) label[std::size_t(j)] = label[s], stack.push_back(j);
+    }
+    clusters.push_back(std::move(cluster));
+  }
+
+  int chosen = -1;
+  double chosen_score = 0;
+  for (int c = 0; c < int(clusters.size()); ++c) {
+    const auto& cl = clusters[std::size_t(c)];
+    if (int(cl.size()) < params.min_cluster_points) continue;
+    double score = -double(cl.size());  // smaller is better
+    if (params.pick) {
+      score = INFINITY;
+      for (int i : cl) score = std::min(score, (rest_pts[std::size_t(i)] - *params.pick).norm());
+    }
+    if (chosen < 0 || score < chosen_score) chosen = c, chosen_score = score;
+  }
+  if (chosen < 0)
+    detail::fail(scene.source, "segmentation found no cluster of at least " +
+                               std::to_string(params.min_cluster_points) + " points (" +
+                               std::to_string(pts.size() - rest.size()) + " of " +
+                               std::to_string(pts.size()) + " points on the dominant plane; " +
+                               std::to_string(clusters.size()) + " clusters, all smaller)");
+
+  std::vector<int> ids;
+  for (int i : clusters[std::size_t(chosen)]) ids.push_back(rest[std::size_t(i)]);
+  std::sort(ids.begin(), ids.end());
+  Cloud out;
+  out.viewpoint = scene.viewpoint;
+  out.from_mesh = scene.from_mesh;
+  out.source = scene.source;
+  const bool normals = scene.normals.size() == pts.size();
+  for (int i : ids) {
+    out.points.push_back(pts[std::size_t(i)]);
+    if (normals) out.normals.push_back(scene.normals[std::size_t(i)]);
+  }
+  return out;
+}
+
+}  // namespace graspmap

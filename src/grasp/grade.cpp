@@ -1,0 +1,54 @@
+// The grade: a weighted combination of the normalised measures (docs/measures.md, "Grade").
+// The weights file is read by io/grade_weights_yaml.cpp.
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "graspmap/error.hpp"
+#include "graspmap/measures.hpp"
+
+namespace graspmap {
+
+double normalised_measure(Measure m, double x) {
+  if (!std::isfinite(x)) return 0.0;
+  switch (m) {
+    case kCentroidDistance: return 1.0 - std::clamp(x, 0.0, 1.0);    // 1 - d / rho
+    case kEpsilonL1: return std::clamp(x / 0.2, 0.0, 1.0);            // saturates at 0.2
+    case kEpsilonLinf: return std::clamp(x / 1.0, 0.0, 1.0);          // saturates at 1
+    case kGwsVolumeL1: return std::clamp(std::cbrt(std::sqrt(std::max(0.0, x))), 0.0, 1.0);  // V^(1/6)
+    case kMinSingularValue: return x > 0 ? x / (1.0 + x) : 0.0;
+    default: return std::clamp(x, 0.0, 1.0);  // already in [0,1]
+  }
+}
+
+GradeWeights GradeWeights::defaults() {
+  GradeWeights g;
+  g.weights[kAlignmentMean] = 0.05;
+  g.weights[kAlignmentMin] = 0.15;
+  g.weights[kFrictionCone] = 0.0;  // a requirement of every kept grasp (AcceptanceParams)
+  g.weights[kCentroidDistance] = 0.40;
+  g.weights[kPolygonArea] = 0.20;
+  g.weights[kPolygonShape] = 0.10;
+  g.weights[kSupport] = 0.10;
+  return g;
+}
+
+double combine_grade(const MeasureValues& values, const GradeWeights& weights) {
+  double num = 0, den = 0;
+  for (int k = 0; k < kMeasureCount; ++k) {
+    if (k == kGrade) continue;
+    const double w = weights.weights[std::size_t(k)];
+    if (!(w > 0) || !std::isfinite(w)) continue;
+    num += w * normalised_measure(Measure(k), values[std::size_t(k)]);
+    den += w;
+  }
+  // The weighted mean is gated by the worst finger's alignment (a finger whose force misses the
+  // surface normal slips, whatever the grasp's other merits) and by the contacts' nearness to
+  // the centroid (the farther out, the more the object's weight turns it in the pads):
+  // docs/measures.md, "Grade".
+  const double gate = normalised_measure(kAlignmentMin, values[kAlignmentMin]) *
+                      normalised_measure(kCentroidDistance, values[kCentroidDistance]);
+  return den > 0 ? std::clamp(gate * num / den, 0.0, 1.0) : 0.0;
+}
+
+}  // namespace graspmap

@@ -1,0 +1,132 @@
+// Contact simulation of one wrist pose (docs/simulation.md).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "graspmap/grasp.hpp"
+#include "gripper/gripper_geometry.hpp"
+#include "geometry/point_grid.hpp"
+
+namespace graspmap {
+
+int GraspResult::touching_fingers() const {
+  return int(std::count_if(fingers.begin(), fingers.end(),
+                           [](const FingerContact& f) { return f.touching; }));
+}
+
+GraspSimulator::GraspSimulator(const ObjectModel& object, const GripperModel& gripper,
+                               const SimulationParams& params)
+    : object_(object), gripper_(gripper), params_(params),
+      geometry_(std::make_unique<GripperGeometry>(gripper)), reach_(geometry_->reach()),
+      contact_band_(params.compliance + params.noise_band * object.noise()),
+      points_(std::make_unique<PointGrid>(object.points(), object.spacing())) {}
+
+GraspSimulator::~GraspSimulator() = default;
+
+namespace {
+
+// A local frame given in the object frame: local = rotation^T (p - origin).
+struct Frame {
+  Eigen::Matrix3d rotation;
+  Eigen::Vector3d origin;
+};
+
+Frame frame_of(const Eigen::Isometry3d& object_from_wrist, const Eigen::Isometry3d& wrist_from_local) {
+  const Eigen::Isometry3d object_from_local = object_from_wrist * wrist_from_local;
+  return {object_from_local.linear(), object_from_local.translation()};
+}
+
+// True when a cloud point lies inside `box` grown by `margin` on every side (shrunk when it is
+// negative); the search stops at the first such point.
+bool any_point_inside(const PointGrid& points, const Frame& frame, const LocalBox& box, double margin) {
+  const LocalBox query = box.grown(std::max(0.0, margin));
+  return !points.visit_box(frame.rotation, frame.origin, query, [&](int, const Eigen::Vector3d& p) {
+    return !box.contains(p, margin);
+  });
+}
+
+// Sweeps one finger along its path: fills `contact` with its first contact and patch. The path
+// is searched in slabs about as long as the pad is wide, nearest first, and the search stops
+// once the slabs beyond the first contact plus the compliance depth are reached.
+void sweep_finger(const PointGrid& points, const Frame& frame, const FingerGeometry& finger,
+                  const SimulationParams& params, double band, SimulationWorkspace& ws,
+                  FingerContact& contact) {
+  const double start = std::min(0.0, params.collision_margin), end = finger.sweep_length;
+  const double segment = std::max(2 * finger.half_face.maxCoeff(), 1e-3);
+  ws.depth.clear();
+  contact.patch.clear();
+  double first = std::numeric_limits<double>::infinity();
+  for (double x0 = start; x0 < end; x0 += segment) {
+    if (x0 > first + band) break;
+    const double x1 = std::min(end, x0 + segment);
+    const LocalBox slab{{x0, -finger.half_face.x(), -finger.half_face.y()},
+                        {x1, finger.half_face.x(), finger.half_face.y()}};
+    points.visit_box(frame.rotation, frame.origin, slab, [&](int i, const Eigen::Vector3d& p) {
+      // Half-open slabs (x0, x1]: each point belongs to exactly one slab.
+      if (p.x() > x0 && p.x() <= x1 && finger.in_sweep(p, start, end)) {
+        first = std::min(first, p.x());
+        ws.depth.push_back(p.x());
+        contact.patch.push_back(i);
+      }
+      return true;
+    });
+  }
+  contact.touching = std::isfinite(first);
+  contact.travel = contact.touching ? std::max(0.0, first) : finger.travel;
+  // Keep the points within the contact band of the first contact, in the order found.
+  const double limit = first + band;
+  std::size_t kept = 0;
+  for (std::size_t k = 0; k < contact.patch.size(); ++k)
+    if (ws.depth[k] <= limit) contact.patch[kept++] = contact.patch[k];
+  contact.patch.resize(kept);
+}
+
+// Symmetric jaws advance together; the first to touch pushes the object along the closing
+// axis until the other touches, so both end at the mean of their first-contact travels.
+void centre_symmetric_jaws(double travel_limit, GraspResult& result) {
+  FingerContact& a = result.fingers[0];
+  FingerContact& b = result.fingers[1];
+  if (a.touching && b.touching && 0.5 * (a.travel + b.travel) <= travel_limit) {
+    result.centring_shift = 0.5 * std::abs(a.travel - b.travel);
+    a.travel = b.travel = 0.5 * (a.travel + b.travel);
+    return;
+  }
+  for (FingerContact* c : {&a, &b}) {
+    if (c->touching && c->travel > travel_limit) {  // reachable only by pushing: did not happen
+      c->touching = false;
+      c->patch.clear();
+      c->travel = travel_limit;
+    }
+  }
+}
+
+}  // namespace
+
+void GraspSimulator::simulate(const Eigen::Isometry3d& object_from_wrist,
+                              SimulationWorkspace& workspace, GraspResult& result) const {
+  const GripperGeometry& geometry = *geometry_;
+  const PointGrid& points = *points_;
+  result.fingers.resize(geometry.fingers.size());
+  result.centring_shift = 0;
+  result.status = GraspStatus::Collision;
+  for (const FingerGeometry& finger : geometry.fingers) {
+    const Frame frame = frame_of(object_from_wrist, finger.wrist_from_local);
+    if (any_point_inside(points, frame, finger.pad, params_.collision_margin)) return;
+    if (finger.link.hi.z() > finger.link.lo.z() &&
+        any_point_inside(points, frame, finger.link, params_.collision_margin))
+      return;
+  }
+  if (any_point_inside(points, frame_of(object_from_wrist, Eigen::Isometry3d::Identity()),
+                       geometry.palm, params_.collision_margin))
+    return;
+  for (std::size_t f = 0; f < geometry.fingers.size(); ++f) {
+    const FingerGeometry& finger = geometry.fingers[f];
+    sweep_finger(points, frame_of(object_from_wrist, finger.wrist_from_local), finger, params_,
+                 contact_band_, workspace, result.fingers[f]);
+  }
+  if (geometry.symmetric) centre_symmetric_jaws(geometry.fingers[0].travel, result);
+  result.status =
+      result.touching_fingers() >= 2 ? GraspStatus::Grasp : GraspStatus::TooFewContacts;
+}
+
+}  // namespace graspmap

@@ -1,0 +1,12 @@
+#include "graspmap/object_input.hpp"
+#include "graspmap/cloud_io.hpp"
+
+namespace graspmap {
+
+ObjectModel load_object(const std::string& path, const ObjectInputParams& params) {
+  Cloud cloud = read_object_file(path, params.sampling);
+  cloud.source = path;
+  return prepare_object(std::move(cloud), params);
+}
+
+}  // namespace graspmap

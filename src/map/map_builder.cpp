@@ -1,0 +1,218 @@
+// build_map: choose cells (volume or surface scan), evaluate them in parallel, assemble the map.
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <string>
+
+#include "graspmap/error.hpp"
+#include "graspmap/map_builder.hpp"
+#include "graspmap/version.hpp"
+#include "common/parameter_check.hpp"
+#include "graspmap/so3_grid.hpp"
+
+
+namespace graspmap {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+struct ThreadState {
+  SimulationWorkspace workspace;
+  GraspResult grasp;
+  MapCell cell;
+};
+
+// Work is cut into fixed blocks whose outputs are concatenated in block order, so the result
+// does not depend on how TBB schedules blocks over threads.
+struct BlockOutput {
+  std::vector<MapCell> cells;
+  std::int64_t evaluated = 0, collision_free = 0;
+};
+
+class Progress {
+ public:
+  Progress(const ProgressFn& fn, std::int64_t total) : fn_(fn), total_(total) {}
+  void add(std::int64_t n) {
+    if (!fn_) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    done_ += n;
+    fn_(done_, total_);
+  }
+
+ private:
+  const ProgressFn& fn_;
+  std::int64_t total_;
+  std::int64_t done_ = 0;
+  std::mutex mutex_;
+};
+
+// Runs `body(item, state, out)` over items [0, n) in fixed blocks; returns the block outputs.
+template <class Body>
+std::vector<BlockOutput> run_blocks(std::int64_t n, std::int64_t block, int threads,
+                                    Progress& progress, const Body& body) {
+  const std::int64_t blocks = (n + block - 1) / block;
+  std::vector<BlockOutput> outputs(std::size_t(std::max<std::int64_t>(blocks, 0)));
+  tbb::enumerable_thread_specific<ThreadState> states;
+  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(std::int64_t(0), blocks, [&](std::int64_t b) {
+      ThreadState& state = states.local();
+      BlockOutput& out = outputs[std::size_t(b)];
+      const std::int64_t end = std::min(n, (b + 1) * block);
+      for (std::int64_t item = b * block; item < end; ++item) body(item, state, out);
+      progress.add(end - b * block);
+    });
+  });
+  return outputs;
+}
+
+void evaluate_into(const CellEvaluator& evaluator, std::int64_t cell_id, ThreadState& state,
+                   BlockOutput& out) {
+  bool collision_free = false;
+  ++out.evaluated;
+  if (evaluator.evaluate(cell_id, state.workspace, state.grasp, state.cell, collision_free))
+    out.cells.push_back(state.cell);
+  out.collision_free += collision_free;
+}
+
+void collect(std::vector<BlockOutput>& outputs, GraspMap& map) {
+  std::size_t total = 0;
+  for (const auto& o : outputs) total += o.cells.size();
+  map.cells.reserve(total);
+  for (auto& o : outputs) {
+    map.counts.cells_evaluated += o.evaluated;
+    map.counts.cells_collision_free += o.collision_free;
+    for (auto& c : o.cells) map.cells.push_back(std::move(c));
+    o.cells.clear();
+  }
+  map.counts.cells_graspable = std::int64_t(map.cells.size());
+}
+
+void check_map_params(const MapParams& p) {
+  const double margin = p.simulation.collision_margin, compliance = p.simulation.compliance;
+  require_parameter(std::isfinite(margin) && std::abs(margin) <= 0.05, "map parameters", "collision_margin",
+                    "finite and within [-0.05, 0.05] m", margin);
+  require_parameter(std::isfinite(compliance) && compliance >= 0, "map parameters", "compliance",
+                    "finite and >= 0", compliance);
+  require_parameter(std::isfinite(p.simulation.noise_band) && p.simulation.noise_band >= 0, "map parameters",
+                    "noise_band", "finite and >= 0", p.simulation.noise_band);
+  const AcceptanceParams& a = p.acceptance;
+  require_parameter(a.min_support >= 0 && a.min_support <= 1, "map parameters", "min_support",
+                    "within [0, 1]", a.min_support);
+  require_parameter(a.max_centroid_distance >= 0 && !std::isnan(a.max_centroid_distance), "map parameters",
+                    "max_centroid_distance", ">= 0", a.max_centroid_distance);
+}
+
+}  // namespace
+
+GridSpec map_grid(const ObjectModel& object, const GripperModel& gripper, const MapParams& params) {
+  if (params.grid) {
+    const GridSpec& g = *params.grid;
+    if (!std::isfinite(g.resolution) || !(g.resolution > 0))
+      throw Error("grid: resolution must be > 0, got " + std::to_string(g.resolution));
+    if (!g.origin.allFinite()) throw Error("grid: origin is not finite");
+    if ((g.dims.array() < 1).any())
+      throw Error("grid: dims must be >= 1, got " + std::to_string(g.dims.x()) + " x " +
+                  std::to_string(g.dims.y()) + " x " + std::to_string(g.dims.z()));
+    if (!is_valid_orientation_count(g.orientation_count))
+      throw Error("grid: orientation_count must be one of " + valid_orientation_counts() + ", got " +
+                  std::to_string(g.orientation_count));
+    if (double(g.voxel_count()) * g.orientation_count > double(params.max_cells))
+      throw Error("grid of " + std::to_string(g.cell_count()) + " cells exceeds the limit of " +
+                  std::to_string(params.max_cells) + " cells");
+    return g;
+  }
+  const GraspSimulator simulator(object, gripper, params.simulation);
+  return make_grid(object.bounds(), std::max(simulator.reach(), gripper.reach()),
+                   params.resolution, params.orientations, params.max_cells);
+}
+
+GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const MapParams& params,
+                   const ProgressFn& progress_fn) {
+  const auto t_start = Clock::now();
+  if (!params.measures.wrench)
+    for (Measure m : {kForceClosure, kEpsilonL1, kEpsilonLinf, kGwsVolumeL1, kMinSingularValue, kIsotropy})
+      if (params.weights.weights[m] > 0)
+        throw Error(std::string("grade weights: '") + std::string(measure_names()[m]) +
+                    "' is weighted but the wrench measures are not computed (pass --wrench)");
+  check_map_params(params);
+  GraspMap map;
+  map.grid = map_grid(object, gripper, params);
+  map.method = params.method == ScanMethod::Surface ? "surface" : "volume";
+  map.version = version();
+  map.gripper_name = gripper.name;
+  map.gripper_yaml = gripper.yaml_text;
+  map.input_from_object = object.input_from_object().matrix();
+  map.object_points = object.size();
+  map.object_radius = object.radius();
+  map.weights = params.weights;
+  map.finger_count = int(gripper.fingers.size());
+  map.counts.cells_in_grid = map.grid.cell_count();
+  const CellEvaluator evaluator(object, gripper, map.grid, params);
+  if (const ObservationModel* obs = evaluator.observation()) {
+    map.observation = "single_view";
+    map.viewpoint = obs->viewpoint();
+  } else {
+    map.observation = object.viewpoint() ? "not_computed" : "complete";
+  }
+  const int orientations = map.grid.orientation_count;
+
+  std::vector<BlockOutput> outputs;
+  if (params.method == ScanMethod::Volume) {
+    // Every cell of the grid, simulated: the exhaustive baseline.
+    Progress progress(progress_fn, map.grid.voxel_count());
+    outputs = run_blocks(map.grid.voxel_count(), 64, params.threads, progress,
+                         [&](std::int64_t voxel, ThreadState& state, BlockOutput& out) {
+      for (int o = 0; o < orientations; ++o)
+        evaluate_into(evaluator, map.grid.cell_id(voxel, o), state, out);
+    });
+    map.timings["candidates"] = 0;
+  } else {
+    const auto t0 = Clock::now();
+    const std::vector<std::int64_t> cells = surface_scan_cells(evaluator, params.surface, params.threads);
+    map.timings["candidates"] = seconds_since(t0);
+    Progress progress(progress_fn, std::int64_t(cells.size()));
+    outputs = run_blocks(std::int64_t(cells.size()), 256, params.threads, progress,
+                         [&](std::int64_t i, ThreadState& state, BlockOutput& out) {
+      evaluate_into(evaluator, cells[std::size_t(i)], state, out);
+    });
+  }
+  collect(outputs, map);
+  map.timings["total"] = seconds_since(t_start);
+  map.timings["evaluation"] = map.timings["total"] - map.timings["candidates"];
+  map.parameters["resolution"] = map.grid.resolution;
+  map.parameters["orientations"] = map.grid.orientation_count;
+  map.parameters["friction"] = params.measures.friction;
+  map.parameters["cone_edges"] = params.measures.cone_edges;
+  map.parameters["collision_margin"] = params.simulation.collision_margin;
+  map.parameters["compliance"] = params.simulation.compliance;
+  map.parameters["noise_band"] = params.simulation.noise_band;
+  map.parameters["surface_noise"] = object.noise();
+  map.parameters["contact_band"] = evaluator.simulator().contact_band();
+  map.parameters["normal_cone"] = params.surface.normal_cone;
+  map.parameters["threads"] = params.threads;
+  map.parameters["min_support"] = params.acceptance.min_support;
+  map.parameters["require_friction_cone"] = params.acceptance.friction_cone ? 1.0 : 0.0;
+  map.parameters["max_centroid_distance"] = params.acceptance.max_centroid_distance;
+  map.parameters["acceptance_applied"] = evaluator.applies_acceptance() ? 1.0 : 0.0;
+  if (const ObservationModel* obs = evaluator.observation()) {
+    map.parameters["observation_tolerance"] = obs->tolerance();
+    map.parameters["observation_bin"] = obs->bin_size();
+    map.parameters["observation_dilation"] = params.observation.dilation;
+    map.parameters["observation_fov_margin"] = obs->fov_margin();
+    map.parameters["observation_face_points"] = obs->face_points();
+    map.parameters["observation_path_step"] = obs->path_step();
+  }
+  return map;
+}
+
+}  // namespace graspmap
