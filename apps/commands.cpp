@@ -74,7 +74,7 @@ json pose_json(const GraspMap& map, const MapCell& cell) {
 
 // The flag column of a cell line: only for maps whose flags were computed.
 std::string unobserved_text(const GraspMap& map, const MapCell& cell) {
-  if (map.observation != "single_view") return "";
+  if (map.observation != Observation::SingleView) return "";
   if (cell.unobserved == 0) return "  observed";
   std::string fingers;
   for (int f = 0; f < 8; ++f)
@@ -85,20 +85,20 @@ std::string unobserved_text(const GraspMap& map, const MapCell& cell) {
 
 // One line on the observation flags (docs/observation.md).
 std::string observation_text(const GraspMap& map, std::int64_t flagged) {
-  if (map.observation == "single_view") {
+  if (map.observation == Observation::SingleView) {
     const double pct = map.cells.empty() ? 0.0 : 100.0 * double(flagged) / double(map.cells.size());
     std::string vp;
     if (map.viewpoint) vp = fmt::format(", viewpoint [{:+.4f} {:+.4f} {:+.4f}] m (object frame)", map.viewpoint->x(), map.viewpoint->y(), map.viewpoint->z());
     return fmt::format("unobserved: {} of {} graspable cells ({:.1f}%) close a finger through space the sensor did not see{}",
                        flagged, map.cells.size(), pct, vp);
   }
-  if (map.observation == "complete") return "unobserved: not computed: complete model (no viewpoint)";
-  if (map.observation == "not_computed") return "unobserved: not computed (switched off)";
+  if (map.observation == Observation::Complete) return "unobserved: not computed: complete model (no viewpoint)";
+  if (map.observation == Observation::NotComputed) return "unobserved: not computed (switched off)";
   return "unobserved: not computed (the map predates observation flags)";
 }
 
 std::string observation_name(const GraspMap& map) {
-  return map.observation.empty() ? std::string("unknown") : map.observation;
+  return map.observation == Observation::Unknown ? std::string("unknown") : to_string(map.observation);
 }
 
 std::int64_t count_unobserved(const GraspMap& map) {
@@ -150,7 +150,7 @@ int run_compute(const ComputeOptions& options) {
   {
     ProgressBar bar("graspmap compute", !options.quiet);
     map = build_map(object, gripper, params,
-                    [&](std::int64_t done, std::int64_t total) { bar.update(done, total); });
+                    [&](std::int64_t done, std::int64_t total) { bar.update(done, total); return true; });
   }
   map.input_file = options.input;
   map.input_hash = file_fnv1a64(options.input);
@@ -158,7 +158,7 @@ int run_compute(const ComputeOptions& options) {
   const auto best = best_cells(map, 1);
   if (options.json) {
     json j = {{"output", options.output},
-              {"method", map.method},
+              {"method", to_string(map.method)},
               {"counts", counts_json(map.counts)},
               {"timings", map.timings},
               {"object_points", map.object_points},
@@ -168,7 +168,7 @@ int run_compute(const ComputeOptions& options) {
     if (!best.empty()) j["best"] = pose_json(map, *best.front());
     std::cout << j.dump(2) << "\n";
   } else {
-    fmt::print("graspmap {}: {} scan of {} ({} points) with {}\n", map.version, map.method,
+    fmt::print("graspmap {}: {} scan of {} ({} points) with {}\n", map.version, to_string(map.method),
                options.input, map.object_points, gripper.name);
     fmt::print("grid: {} x {} x {} voxels of {:.4f} m x {} orientations = {} cells\n",
                map.grid.dims.x(), map.grid.dims.y(), map.grid.dims.z(), map.grid.resolution,
@@ -178,7 +178,7 @@ int run_compute(const ComputeOptions& options) {
     fmt::print("evaluated {} cells, {} collision-free, {} graspable in {:.2f} s\n",
                map.counts.cells_evaluated, map.counts.cells_collision_free,
                map.counts.cells_graspable, map.timings["total"]);
-    if (map.observation == "single_view") fmt::print("{}\n", observation_text(map, count_unobserved(map)));
+    if (map.observation == Observation::SingleView) fmt::print("{}\n", observation_text(map, count_unobserved(map)));
     if (!best.empty()) print_cell_text(map, *best.front(), 1);
     if (map.cells.empty() && map.counts.cells_collision_free > 0)
       fmt::print("no grasp passed the acceptance tests (docs/map-builder.md); --min-support 0 "
@@ -224,7 +224,7 @@ int run_info(const ViewOptions& options) {
   const MapSummary summary = summarize(map, options.k);
   if (options.json) {
     json j = {{"file", options.map},
-              {"method", map.method},
+              {"method", to_string(map.method)},
               {"version", map.version},
               {"gripper", map.gripper_name},
               {"input_file", map.input_file},
@@ -241,7 +241,7 @@ int run_info(const ViewOptions& options) {
     std::cout << j.dump(2) << "\n";
     return 0;
   }
-  fmt::print("map {}: {} scan, graspmap {}, gripper {}\n", options.map, map.method, map.version,
+  fmt::print("map {}: {} scan, graspmap {}, gripper {}\n", options.map, to_string(map.method), map.version,
              map.gripper_name);
   fmt::print("input {} (FNV-1a {}), {} points\n", map.input_file, map.input_hash, map.object_points);
   fmt::print("grid: {} x {} x {} voxels of {:.4f} m x {} orientations = {} cells\n",

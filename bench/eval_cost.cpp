@@ -253,17 +253,17 @@ int main(int argc, char** argv) {
     // (1) evaluations per second on one thread. evaluate() keeps the touching grasps that pass
     // the acceptance tests: a subset of simulate()'s grasps, the same in every repeat.
     std::vector<double> t_eval, t_sim;
-    GraspResult scratch;
+    EvaluationWorkspace ews;
     MapCell cell;
     std::int64_t kept = -1;
     for (int r = 0; r < repeat; ++r) {
       double t0 = bench::wall_seconds();
       bool free = false;
       std::int64_t ok = 0;
-      for (std::int64_t id : cells) ok += evaluator.evaluate(id, ws, scratch, cell, free);
+      for (std::int64_t id : cells) ok += evaluator.evaluate(id, ews, cell, free);
       t_eval.push_back(bench::wall_seconds() - t0);
       t0 = bench::wall_seconds();
-      for (const auto& pose : poses) sim.simulate(pose, ws, scratch);
+      for (const auto& pose : poses) sim.simulate(pose, ws, real);
       t_sim.push_back(bench::wall_seconds() - t0);
       if (kept < 0) kept = ok;
       if (ok != kept) throw Error("evaluate kept a different number of cells in another repeat");

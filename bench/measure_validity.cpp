@@ -87,23 +87,21 @@ int main(int argc, char** argv) {
       std::vector<std::thread> pool;
       for (int t = 0; t < threads; ++t)
         pool.emplace_back([&, t] {
-          SimulationWorkspace ws;
-          GraspResult scratch;
+          EvaluationWorkspace ews;
           bool free = false;
           for (std::size_t i = std::size_t(t); i < k; i += std::size_t(threads))
-            ok[i] = evaluator.evaluate(map.cells[index[i]].cell_id, ws, scratch, out[i], free);
+            ok[i] = evaluator.evaluate(map.cells[index[i]].cell_id, ews, out[i], free);
         });
       for (auto& t : pool) t.join();
       const double seconds = bench::wall_seconds() - t0;
       // The map's 10 best cells (by the geometric grade), for contrast with the random sample.
       json best = json::array();
       {
-        SimulationWorkspace ws;
-        GraspResult scratch;
+        EvaluationWorkspace ews;
         MapCell cell;
         bool free = false;
         for (const MapCell* b : best_cells(map, 10)) {
-          evaluator.evaluate(b->cell_id, ws, scratch, cell, free);
+          evaluator.evaluate(b->cell_id, ews, cell, free);
           best.push_back({{"cell_id", b->cell_id}, {"grade", b->measures[kGrade]},
                           {"force_closure", cell.measures[kForceClosure]},
                           {"epsilon_l1", cell.measures[kEpsilonL1]}});

@@ -45,13 +45,12 @@ void BM_EvaluateCell(benchmark::State& state) {
   const GridSpec grid = map_grid(box(), jaw(), params);
   const CellEvaluator evaluator(box(), jaw(), grid, params);
   const std::vector<std::int64_t> cells = surface_scan_cells(evaluator, params.surface, 1);
-  SimulationWorkspace ws;
-  GraspResult r;
+  EvaluationWorkspace ews;
   MapCell cell;
   bool free = false;
   std::size_t i = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(evaluator.evaluate(cells[i], ws, r, cell, free));
+    benchmark::DoNotOptimize(evaluator.evaluate(cells[i], ews, cell, free));
     i = (i + 7919) % cells.size();
   }
 }

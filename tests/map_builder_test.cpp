@@ -8,6 +8,7 @@
 
 #include "analytic_shapes.hpp"
 #include "graspmap/map_builder.hpp"
+#include "graspmap/queries.hpp"
 
 namespace graspmap {
 namespace {
@@ -102,8 +103,62 @@ TEST_F(MapBuilderBox, ProgressReachesTheTotal) {
     EXPECT_GE(d, last_done);
     last_done = d;
     last_total = t;
+    return true;
   });
   EXPECT_EQ(last_done, last_total);
+}
+
+TEST_F(MapBuilderBox, ProgressCanCancel) {
+  std::int64_t calls = 0, total = 0;
+  const auto stop_at_first = [&](std::int64_t, std::int64_t t) {
+    ++calls;
+    total = t;
+    return false;
+  };
+  for (ScanMethod method : {ScanMethod::Surface, ScanMethod::Volume}) {
+    calls = 0;
+    EXPECT_THROW(build_map(*object_, *gripper_, params(method, 1), stop_at_first), Cancelled);
+    // One thread: the block that reported is the last one run.
+    EXPECT_EQ(calls, 1);
+    EXPECT_GT(total, 1);
+  }
+}
+
+TEST_F(MapBuilderBox, PoseEvaluatorGivesTheMapCellsAtTheirPoses) {
+  const MapParams p = params(ScanMethod::Surface, 1);
+  const GraspMap map = build_map(*object_, *gripper_, p);
+  ASSERT_GT(map.cells.size(), 50u);
+  const CellEvaluator evaluator(*object_, *gripper_, map.grid, p);
+  EvaluationWorkspace workspace;
+  for (std::size_t i = 0; i < map.cells.size(); i += 7) {
+    const MapCell& c = map.cells[i];
+    MapCell at_pose;
+    ASSERT_EQ(evaluator.evaluate_pose(c.position, c.rotation, workspace, at_pose), PoseOutcome::Graspable);
+    EXPECT_EQ(at_pose.cell_id, -1);
+    at_pose.cell_id = c.cell_id;
+    EXPECT_TRUE(same_bits(at_pose, c)) << "cell " << c.cell_id;
+  }
+}
+
+TEST_F(MapBuilderBox, PoseEvaluatorNamesWhyAPoseFails) {
+  const MapParams p = params(ScanMethod::Surface, 1);
+  const CellEvaluator evaluator(*object_, *gripper_, map_grid(*object_, *gripper_, p), p);
+  EvaluationWorkspace workspace;
+  MapCell cell;
+  cell.cell_id = 42;
+  // The wrist at the box's centre: the palm is inside the object.
+  EXPECT_EQ(evaluator.evaluate_pose(Eigen::Isometry3d::Identity(), workspace, cell), PoseOutcome::Collision);
+  // Far from the object: nothing to touch.
+  Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
+  far.translation() = Eigen::Vector3d(1, 0, 0);
+  EXPECT_EQ(evaluator.evaluate_pose(far, workspace, cell), PoseOutcome::TooFewContacts);
+  EXPECT_EQ(cell.cell_id, 42);  // left as it was
+  // The best cell as a rigid transform: graspable, with (to round-off) the cell's grade.
+  const GraspMap map = build_map(*object_, *gripper_, p);
+  const MapCell& best = *best_cells(map, 1).front();
+  ASSERT_EQ(evaluator.evaluate_pose(object_from_wrist(best), workspace, cell), PoseOutcome::Graspable);
+  EXPECT_NEAR(cell.measures[kGrade], best.measures[kGrade], 1e-9);
+  EXPECT_TRUE(cell.position.isApprox(best.position));
 }
 
 }  // namespace

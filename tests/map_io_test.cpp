@@ -49,7 +49,7 @@ GraspMap sample_map(int cells, int fingers = 3, unsigned seed = 7) {
   GraspMap m;
   m.grid = make_grid(Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.03, 0.02, 0.01)),
                      0.005, 0.01, 72);
-  m.method = "surface";
+  m.method = ScanMethod::Surface;
   m.version = "0.1.0-test";
   m.gripper_name = "test-jaw \u00e9";  // non-ASCII on purpose
   m.gripper_yaml = "name: test-jaw\nkind: parallel\n# comment with \"quotes\"\n";

@@ -77,10 +77,9 @@ TEST(ObjectModel, InputFrameCentroidRadiusSpacingBounds) {
   EXPECT_LT((m.bounds().max() - V3(0.1, 0.03, 0.02)).norm(), 1e-9);
   ASSERT_TRUE(m.viewpoint().has_value());
   EXPECT_LT((*m.viewpoint() - (V3(1, 2, 3) - centroid)).norm(), 1e-12);
-  EXPECT_EQ(m.index().size(), m.size());
   std::vector<int> ids;
   std::vector<double> d2;
-  m.index().knn(m.points()[7], 1, ids, d2);
+  m.nearest(m.points()[7], 1, ids, d2);
   ASSERT_EQ(ids.size(), 1u);
   EXPECT_EQ(ids[0], 7);  // the index is over the object-frame points
 }
@@ -150,7 +149,7 @@ TEST(ObjectModel, MovesKeepTheIndexValid) {
   EXPECT_EQ(b.size(), n);
   std::vector<int> ids;
   std::vector<double> d2;
-  b.index().knn(b.points()[3], 1, ids, d2);
+  b.nearest(b.points()[3], 1, ids, d2);
   ASSERT_EQ(ids.size(), 1u);
   EXPECT_EQ(ids[0], 3);
 }

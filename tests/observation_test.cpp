@@ -223,7 +223,7 @@ GraspMap* ObservationBoxView::map_ = nullptr;
 
 TEST_F(ObservationBoxView, FlagsMatchTheGeometry) {
   const GraspMap& map = *map_;
-  ASSERT_EQ(map.observation, "single_view");
+  ASSERT_EQ(map.observation, Observation::SingleView);
   ASSERT_TRUE(map.viewpoint.has_value());
   EXPECT_LT((object_->input_from_object() * *map.viewpoint - kViewpoint).norm(), 1e-12);
   ASSERT_GT(map.cells.size(), 100u);
@@ -328,7 +328,7 @@ TEST_F(ObservationBoxView, FullModelHasNoFlags) {
   coarse.resolution = 0.01;
   const GraspMap map = build_map(full, *gripper_, coarse);
   ASSERT_GT(map.cells.size(), 100u);
-  EXPECT_EQ(map.observation, "complete");
+  EXPECT_EQ(map.observation, Observation::Complete);
   EXPECT_FALSE(map.viewpoint.has_value());
   EXPECT_EQ(map.parameters.count("observation_tolerance"), 0u);
   for (const MapCell& c : map.cells) ASSERT_EQ(c.unobserved, 0);
@@ -337,7 +337,7 @@ TEST_F(ObservationBoxView, FullModelHasNoFlags) {
   MapParams off = params(2);
   off.observation.enabled = false;
   const GraspMap unflagged = build_map(*object_, *gripper_, off);
-  EXPECT_EQ(unflagged.observation, "not_computed");
+  EXPECT_EQ(unflagged.observation, Observation::NotComputed);
   ASSERT_EQ(unflagged.cells.size(), map_->cells.size());
   for (std::size_t i = 0; i < unflagged.cells.size(); ++i) {
     ASSERT_EQ(unflagged.cells[i].unobserved, 0);
@@ -351,7 +351,7 @@ TEST_F(ObservationBoxView, HdfRoundTripAndOlderMaps) {
   const std::string path = dir.file("view.h5");
   write_map(*map_, path);
   const GraspMap back = read_map(path);
-  EXPECT_EQ(back.observation, "single_view");
+  EXPECT_EQ(back.observation, Observation::SingleView);
   ASSERT_TRUE(back.viewpoint.has_value());
   EXPECT_EQ(*back.viewpoint, *map_->viewpoint);
   ASSERT_EQ(back.cells.size(), map_->cells.size());
@@ -370,7 +370,7 @@ TEST_F(ObservationBoxView, HdfRoundTripAndOlderMaps) {
   EXPECT_GE(H5Adelete(file, "viewpoint"), 0);
   H5Fclose(file);
   const GraspMap old = read_map(path);
-  EXPECT_EQ(old.observation, "");
+  EXPECT_EQ(old.observation, Observation::Unknown);
   EXPECT_FALSE(old.viewpoint.has_value());
   ASSERT_EQ(old.cells.size(), map_->cells.size());
   for (const MapCell& c : old.cells) ASSERT_EQ(c.unobserved, 0);
@@ -416,7 +416,7 @@ TEST(ObservationScan, CanSeenFromPlusXHasFlaggedAndObservedCells) {
   MapParams params;
   params.resolution = 0.01;
   const GraspMap map = build_map(object, gripper, params);
-  ASSERT_EQ(map.observation, "single_view");
+  ASSERT_EQ(map.observation, Observation::SingleView);
   ASSERT_GT(map.cells.size(), 200u);
   std::int64_t flagged = 0;
   for (const MapCell& c : map.cells) flagged += c.unobserved != 0;

@@ -116,7 +116,7 @@ TEST(ReferenceMap, PartialViewInTheFullMapsFrameCompares) {
   MapParams params = coarse_params();
   params.grid = full_map.grid;
   const GraspMap partial_map = build_map(partial, gripper, params);
-  EXPECT_EQ(partial_map.observation, "single_view");
+  EXPECT_EQ(partial_map.observation, Observation::SingleView);
   EXPECT_EQ(partial_map.input_from_object, full_map.input_from_object);
   const MapComparison c = compare_maps(partial_map, full_map);
   EXPECT_GT(c.shared, 0);

@@ -12,4 +12,10 @@ class Error : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Thrown when the caller asked to stop (a progress callback returned false).
+class Cancelled : public Error {
+ public:
+  using Error::Error;
+};
+
 }  // namespace graspmap

@@ -14,6 +14,20 @@
 
 namespace graspmap {
 
+/// Which generator chose the cells a map evaluated (map_builder.hpp).
+enum class ScanMethod {
+  Surface,  ///< only cells reached by putting a finger pad on the surface (the default)
+  Volume,   ///< every cell of the grid: the exhaustive baseline
+};
+
+/// How much of the object the map's cloud showed (docs/observation.md).
+enum class Observation {
+  Unknown,      ///< read from a map written before the flags existed
+  Complete,     ///< no viewpoint: the cloud is taken as the whole object, flags not computed
+  SingleView,   ///< a viewpoint was known and the cells' unobserved flags were computed
+  NotComputed,  ///< a viewpoint, but the flags were switched off
+};
+
 /// One graspable cell.
 struct MapCell {
   std::int64_t cell_id = 0;          ///< voxel_index * orientation_count + orientation
@@ -24,7 +38,7 @@ struct MapCell {
   std::vector<float> finger_travel;    ///< travel used by each finger (m)
   /// Bit i set: finger i's closing path runs through space the sensor did not observe (behind
   /// the visible surface or outside the field of view; fingers from the 8th on share bit 7).
-  /// 0 = every path observed, or flags not computed (GraspMap::observation != "single_view").
+  /// 0 = every path observed, or flags not computed (GraspMap::observation != SingleView).
   std::uint8_t unobserved = 0;
 };
 
@@ -39,7 +53,7 @@ struct GraspMap {
   GridSpec grid;
   std::vector<MapCell> cells;          ///< sorted by cell_id
   MapCounts counts;
-  std::string method;                  ///< "surface" or "volume"
+  ScanMethod method = ScanMethod::Surface;
   std::string version;                 ///< graspmap version that wrote it
   std::string gripper_name;
   std::string gripper_yaml;
@@ -52,12 +66,8 @@ struct GraspMap {
   std::map<std::string, double> timings;  ///< seconds, by stage
   std::map<std::string, double> parameters;  ///< numeric run parameters (friction, threads...)
   int finger_count = 0;
-  /// How much of the object the cloud showed: "single_view" (a viewpoint was known and the
-  /// cells' unobserved flags were computed), "complete" (no viewpoint: the cloud is taken as the
-  /// whole object, flags not computed), "not_computed" (a viewpoint, flags switched off), or ""
-  /// (read from a map written before the flags existed). docs/observation.md.
-  std::string observation;
-  std::optional<Eigen::Vector3d> viewpoint;  ///< sensor position, object frame ("single_view")
+  Observation observation = Observation::Unknown;
+  std::optional<Eigen::Vector3d> viewpoint;  ///< sensor position, object frame (SingleView)
 };
 
 

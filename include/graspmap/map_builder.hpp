@@ -9,6 +9,7 @@
 #include <optional>
 #include <vector>
 
+#include "graspmap/error.hpp"
 #include "graspmap/grasp.hpp"
 #include "graspmap/grid.hpp"
 #include "graspmap/map.hpp"
@@ -16,8 +17,6 @@
 #include "graspmap/observation.hpp"
 
 namespace graspmap {
-
-enum class ScanMethod { Surface, Volume };
 
 struct SurfaceScanParams {
   /// A finger is put on a surface point only if its force direction lies within this cone of
@@ -73,9 +72,29 @@ struct MapParams {
 };
 
 /// Called now and then with (work done, total work); from any thread, never concurrently.
-using ProgressFn = std::function<void(std::int64_t done, std::int64_t total)>;
+/// Return false to cancel: the work stops at the next block and graspmap::Cancelled is thrown.
+using ProgressFn = std::function<bool(std::int64_t done, std::int64_t total)>;
 
-/// Evaluates single cells: simulation + measures at the cell's canonical pose.
+/// Per-thread scratch memory of CellEvaluator (the Model/Data split): the simulation's buffers,
+/// the last simulated grasp, the contact patches and the wrench measures' Qhull context. Reused
+/// across calls, so evaluating does not allocate once it has warmed up. One per thread.
+struct EvaluationWorkspace {
+  SimulationWorkspace simulation;
+  GraspResult grasp;                  ///< the last evaluated pose's simulated grasp
+  std::vector<FingerPatch> patches;
+  std::vector<double> path_lengths;   ///< each finger's closing path (unobserved flags)
+  WrenchWorkspace wrench;
+};
+
+/// What became of an evaluated wrist pose, in the order the tests are applied.
+enum class PoseOutcome {
+  Collision,       ///< the open gripper (with the collision margin) holds object points
+  TooFewContacts,  ///< fewer than two fingers touch the object when closing
+  Rejected,        ///< a grasp, but the acceptance tests (AcceptanceParams) turn it down
+  Graspable,       ///< a grasp the map keeps
+};
+
+/// Evaluates wrist poses: simulation + measures + acceptance, at grid cells or at any pose.
 class CellEvaluator {
  public:
   CellEvaluator(const ObjectModel& object, const GripperModel& gripper, const GridSpec& grid,
@@ -85,8 +104,19 @@ class CellEvaluator {
   /// Fills `cell` (with its unobserved flags when observation() is set) and returns true when the
   /// cell is graspable (collision-free, >= 2 fingers touching, accepted by params.acceptance).
   /// `collision_free` reports whether the open gripper fits.
-  bool evaluate(std::int64_t cell_id, SimulationWorkspace& workspace, GraspResult& scratch,
-                MapCell& cell, bool& collision_free) const;
+  bool evaluate(std::int64_t cell_id, EvaluationWorkspace& workspace, MapCell& cell,
+                bool& collision_free) const;
+
+  /// Evaluates the wrist at any pose (object frame), e.g. a planner's candidate between grid
+  /// cells: wrist origin `position`, orientation `rotation` (normalised here unless unit to 1e-12). On Rejected and
+  /// Graspable, `cell` holds the measures, supports and travels (and unobserved flags on
+  /// Graspable), with cell_id = -1 and the pose; otherwise `cell` is left as it was. At a map
+  /// cell's position and rotation it gives that cell's values bit for bit.
+  PoseOutcome evaluate_pose(const Eigen::Vector3d& position, const Eigen::Quaterniond& rotation,
+                            EvaluationWorkspace& workspace, MapCell& cell) const;
+  /// The same for a rigid transform (its rotation part converted to a quaternion).
+  PoseOutcome evaluate_pose(const Eigen::Isometry3d& object_from_wrist, EvaluationWorkspace& workspace,
+                            MapCell& cell) const;
 
   const GridSpec& grid() const { return grid_; }
   const GraspSimulator& simulator() const { return simulator_; }
@@ -98,6 +128,9 @@ class CellEvaluator {
   const ObservationModel* observation() const { return observation_.get(); }
 
  private:
+  PoseOutcome evaluate_at(const Eigen::Isometry3d& object_from_wrist, EvaluationWorkspace& workspace,
+                          MapCell& cell) const;
+
   const ObjectModel& object_;
   GridSpec grid_;
   MapParams params_;
@@ -118,6 +151,7 @@ std::vector<std::int64_t> surface_scan_cells(const CellEvaluator& evaluator,
                                              const SurfaceScanParams& params, int threads);
 
 /// Builds the whole map with params.method. Deterministic: the same bits for any thread count.
+/// Throws graspmap::Cancelled when `progress` returns false.
 GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const MapParams& params,
                    const ProgressFn& progress = {});
 

@@ -1,10 +1,20 @@
 #pragma once
 // Map files (graspmap::io): HDF5, readable with h5py alone (docs/map-format.md).
+#include <optional>
 #include <string>
+#include <string_view>
 
 #include "graspmap/map.hpp"
 
 namespace graspmap {
+
+/// The names the map file and the CLI use: "surface", "volume".
+const char* to_string(ScanMethod method);
+/// "single_view", "complete", "not_computed", or "" for Observation::Unknown.
+const char* to_string(Observation observation);
+/// The inverse of to_string; nullopt for any other text.
+std::optional<ScanMethod> parse_scan_method(std::string_view text);
+std::optional<Observation> parse_observation(std::string_view text);
 
 /// Writes the map atomically (temporary file in the same folder, then rename). Throws
 /// graspmap::Error naming the file on failure; an existing file is left intact.

@@ -79,6 +79,10 @@ std::vector<Contact> reduce_patch(const FingerPatch& patch, int max_contacts);
 /// Every measure of a grasp with >= 2 patches, grade included. Deterministic.
 MeasureValues evaluate_measures(const std::vector<FingerPatch>& patches, const ObjectContext& object,
                                 const MeasureParams& params, const GradeWeights& weights);
+/// The same with the caller's scratch memory for the wrench measures (the form for hot loops).
+MeasureValues evaluate_measures(const std::vector<FingerPatch>& patches, const ObjectContext& object,
+                                const MeasureParams& params, const GradeWeights& weights,
+                                WrenchWorkspace& workspace);
 
 /// One measure mapped to [0,1] as the grade uses it (docs/measures.md, "Grade"); non-finite -> 0.
 double normalised_measure(Measure measure, double value);

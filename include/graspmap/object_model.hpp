@@ -24,7 +24,7 @@ struct ObjectParams {
   std::optional<Eigen::Matrix4d> input_from_object;
 };
 
-class PointIndex;  // k-d tree over the model's points (src/point_index.hpp)
+class PointIndex;  // k-d tree over the model's points (src/geometry/point_index.hpp)
 
 /// Object model in the object frame: origin at the cloud centroid (centre-of-mass estimate), or
 /// the frame given in ObjectParams::input_from_object.
@@ -53,7 +53,9 @@ class ObjectModel {
   Eigen::AlignedBox3d bounds() const { return bounds_; }
   /// Sensor viewpoint in the object frame, when the cloud was a single view.
   const std::optional<Eigen::Vector3d>& viewpoint() const { return viewpoint_; }
-  const PointIndex& index() const { return *index_; }
+  /// The k nearest points to q (nearest first): their indices in `ids` and squared distances in
+  /// `d2` (fewer than k when the model is smaller). Thread-safe.
+  void nearest(const Eigen::Vector3d& q, int k, std::vector<int>& ids, std::vector<double>& d2) const;
   std::size_t size() const { return points_.size(); }
 
  private:

@@ -109,15 +109,18 @@ struct TrialRecord {
   std::vector<std::vector<Eigen::Vector3d>> pads; ///< each pad's contact-face centre
 };
 
-/// Per-thread scratch (owns one mjData).
+/// Per-thread scratch (owns one mjData, made on first use by PhysicsTrial::run).
 class TrialWorkspace {
  public:
   TrialWorkspace();
   ~TrialWorkspace();
   TrialWorkspace(TrialWorkspace&&) noexcept;
   TrialWorkspace& operator=(TrialWorkspace&&) noexcept;
+
+ private:
+  friend class PhysicsTrial;
   struct Impl;
-  std::unique_ptr<Impl> impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 /// The constant part: the MJCF generated in memory (mjVFS) from the object geometry and the

@@ -8,6 +8,7 @@
 //    contacts of {0, w_1..w_m}
 #include <Eigen/Core>
 #include <cstddef>
+#include <memory>
 #include <vector>
 
 namespace graspmap {
@@ -42,6 +43,22 @@ struct WrenchMeasures {
 void append_primitive_wrenches(const Contact& contact, const WrenchParams& params,
                                std::vector<Eigen::Matrix<double, 6, 1>>& out);
 
+/// Scratch memory of the wrench measures (a Qhull context and the wrench buffers), so that
+/// repeated calls do not allocate. One per thread: a workspace must not be shared by concurrent
+/// calls. Copying gives a fresh workspace (nothing worth copying is in it).
+class WrenchWorkspace {
+ public:
+  WrenchWorkspace();
+  ~WrenchWorkspace();
+  WrenchWorkspace(const WrenchWorkspace&);
+  WrenchWorkspace& operator=(const WrenchWorkspace&);
+  struct Buffers;  // defined in src/grasp/wrench.cpp
+
+ private:
+  friend Buffers& buffers(WrenchWorkspace& workspace);
+  std::unique_ptr<Buffers> buffers_;
+};
+
 /// All the measures above. Rank-deficient or flat wrench sets give no force closure and
 /// epsilon = 0; never throws on degenerate input. Thread-safe (reentrant Qhull).
 WrenchMeasures wrench_measures(const std::vector<Contact>& contacts, const WrenchParams& params);
@@ -52,5 +69,8 @@ WrenchMeasures wrench_measures(const std::vector<Contact>& contacts, const Wrenc
 /// An empty `finger` (or one of another size) makes every contact its own finger.
 WrenchMeasures wrench_measures(const std::vector<Contact>& contacts, const std::vector<int>& finger,
                                const WrenchParams& params);
+/// The same, with the caller's scratch memory (the form for hot loops).
+WrenchMeasures wrench_measures(const std::vector<Contact>& contacts, const std::vector<int>& finger,
+                               const WrenchParams& params, WrenchWorkspace& workspace);
 
 }  // namespace graspmap

@@ -148,16 +148,17 @@ Cloud sample_mesh(const Mesh& mesh, const SamplingParams& params, const std::str
   };
   const PointIndex index(cand);
   std::vector<int> near;
+  PointIndex::Matches matches;
   std::vector<double> w(n_cand, 0.0);
   for (std::size_t i = 0; i < n_cand; ++i) {
-    index.radius_search(cand[i], reach, near);
+    index.radius_search(cand[i], reach, near, matches);
     for (int j : near)
       if (std::size_t(j) != i) w[i] += weight(i, std::size_t(j));
   }
   WeightHeap heap(w);
   while (heap.size() > n_out) {
     const int gone = heap.pop();
-    index.radius_search(cand[std::size_t(gone)], reach, near);
+    index.radius_search(cand[std::size_t(gone)], reach, near, matches);
     for (int j : near)
       if (heap.contains(j)) {
         w[std::size_t(j)] -= weight(std::size_t(gone), std::size_t(j));

@@ -137,4 +137,8 @@ ObjectModel::~ObjectModel() = default;
 ObjectModel::ObjectModel(ObjectModel&&) noexcept = default;
 ObjectModel& ObjectModel::operator=(ObjectModel&&) noexcept = default;
 
+void ObjectModel::nearest(const Eigen::Vector3d& q, int k, std::vector<int>& ids, std::vector<double>& d2) const {
+  index_->knn(q, k, ids, d2);
+}
+
 }  // namespace graspmap

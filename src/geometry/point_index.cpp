@@ -10,22 +10,17 @@ PointIndex::PointIndex(const std::vector<Eigen::Vector3d>& points) : points_(poi
   tree_->buildIndex();
 }
 
-void PointIndex::radius_search(const Eigen::Vector3d& q, double r, std::vector<int>& out) const {
-  radius_search_unordered(q, r, out);
-  std::sort(out.begin(), out.end());
-}
-
-void PointIndex::radius_search_unordered(const Eigen::Vector3d& q, double r,
-                                         std::vector<int>& out) const {
+void PointIndex::radius_search(const Eigen::Vector3d& q, double r, std::vector<int>& out,
+                               Matches& matches) const {
   out.clear();
   if (points_.empty()) return;
-  thread_local std::vector<std::pair<std::size_t, double>> matches;
   matches.clear();
   nanoflann::SearchParams params;
   params.sorted = false;
   tree_->radiusSearch(q.data(), r * r, matches, params);
   out.reserve(matches.size());
   for (const auto& m : matches) out.push_back(int(m.first));
+  std::sort(out.begin(), out.end());
 }
 
 void PointIndex::knn(const Eigen::Vector3d& q, int k, std::vector<int>& out,

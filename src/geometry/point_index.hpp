@@ -13,11 +13,11 @@ class PointIndex {
  public:
   explicit PointIndex(const std::vector<Eigen::Vector3d>& points);
 
+  /// nanoflann's (index, squared distance) matches: the caller's scratch, reused across calls.
+  using Matches = std::vector<std::pair<std::size_t, double>>;
+
   /// Indices of the points within distance r of q, in ascending index order (deterministic).
-  void radius_search(const Eigen::Vector3d& q, double r, std::vector<int>& out) const;
-  /// Same set in the tree's traversal order (deterministic for a given tree and query; no sort):
-  /// for hot loops that do not care about the order.
-  void radius_search_unordered(const Eigen::Vector3d& q, double r, std::vector<int>& out) const;
+  void radius_search(const Eigen::Vector3d& q, double r, std::vector<int>& out, Matches& scratch) const;
   /// The k nearest neighbours of q (nearest first); squared distances in d2.
   void knn(const Eigen::Vector3d& q, int k, std::vector<int>& out, std::vector<double>& d2) const;
 

@@ -73,6 +73,7 @@ Cloud segment_object(const Cloud& scene, const SegmentParams& params) {
   // Euclidean clusters of the remaining points (flood fill over radius neighbourhoods).
   const PointIndex index(rest_pts);
   std::vector<int> label(rest_pts.size(), -1), stack, near;
+  PointIndex::Matches matches;
   std::vector<std::vector<int>> clusters;  // ids into rest_pts
   for (std::size_t s = 0; s < rest_pts.size(); ++s) {
     if (label[s] >= 0) continue;
@@ -83,7 +84,7 @@ Cloud segment_object(const Cloud& scene, const SegmentParams& params) {
       const int i = stack.back();
       stack.pop_back();
       cluster.push_back(i);
-      index.radius_search(rest_pts[std::size_t(i)], params.cluster_distance, near);
+      index.radius_search(rest_pts[std::size_t(i)], params.cluster_distance, near, matches);
       for (int j : near)
         if (label[std::size_t(j)] < 0) label[std::size_t(j)] = label[s], stack.push_back(j);
     }

@@ -151,6 +151,13 @@ std::vector<Contact> reduce_patch(const FingerPatch& patch, int max_contacts) {
 
 MeasureValues evaluate_measures(const std::vector<FingerPatch>& patches, const ObjectContext& object,
                                 const MeasureParams& params, const GradeWeights& weights) {
+  WrenchWorkspace workspace;
+  return evaluate_measures(patches, object, params, weights, workspace);
+}
+
+MeasureValues evaluate_measures(const std::vector<FingerPatch>& patches, const ObjectContext& object,
+                                const MeasureParams& params, const GradeWeights& weights,
+                                WrenchWorkspace& workspace) {
   MeasureValues v{};
   const double rho = object.radius > 0 && std::isfinite(object.radius) ? object.radius : 1.0;
   const double mu = std::max(0.0, params.friction);
@@ -287,7 +294,7 @@ MeasureValues evaluate_measures(const std::vector<FingerPatch>& patches, const O
     wp.center = object.center;
     wp.torque_scale = rho;
     wp.compute_linf = params.linf;
-    const WrenchMeasures w = wrench_measures(contacts, finger, wp);
+    const WrenchMeasures w = wrench_measures(contacts, finger, wp, workspace);
     v[kForceClosure] = w.force_closure ? 1.0 : 0.0;
     v[kEpsilonL1] = w.epsilon_l1;
     v[kEpsilonLinf] = std::isfinite(w.epsilon_linf) ? w.epsilon_linf : 0.0;

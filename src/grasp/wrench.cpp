@@ -1,5 +1,5 @@
 // Classical wrench-space measures (docs/measures.md, "Wrench-space measures").
-// Convex hulls come from the reentrant Qhull C API: one qhT per thread, errors sent to
+// Convex hulls come from the reentrant Qhull C API: one qhT per WrenchWorkspace, errors sent to
 // /dev/null, every Qhull failure (flat input, precision trouble) read as "no hull".
 #include "graspmap/wrench.hpp"
 
@@ -32,7 +32,9 @@ FILE* null_file() {
   return f;
 }
 
-struct Scratch {
+}  // namespace
+
+struct WrenchWorkspace::Buffers {
   std::unique_ptr<qhT> qh = std::make_unique<qhT>();
   std::vector<double> coords;     // packed points handed to Qhull
   std::vector<Wrench> l1;         // primitive wrenches
@@ -41,10 +43,16 @@ struct Scratch {
   std::vector<std::size_t> begin;  // first wrench of each finger
 };
 
-Scratch& scratch() {
-  thread_local Scratch s;
-  return s;
-}
+WrenchWorkspace::Buffers& buffers(WrenchWorkspace& workspace) { return *workspace.buffers_; }
+
+WrenchWorkspace::WrenchWorkspace() : buffers_(std::make_unique<Buffers>()) {}
+WrenchWorkspace::~WrenchWorkspace() = default;
+WrenchWorkspace::WrenchWorkspace(const WrenchWorkspace&) : WrenchWorkspace() {}
+WrenchWorkspace& WrenchWorkspace::operator=(const WrenchWorkspace&) { return *this; }
+
+namespace {
+
+using Scratch = WrenchWorkspace::Buffers;
 
 /// True when the points span R^6 affinely (see kFlatRatio).
 bool full_dimensional(const std::vector<Wrench>& pts) {
@@ -72,9 +80,8 @@ struct HullOut {
 
 /// Convex hull of `pts` in R^6. Returns false when Qhull fails (flat or degenerate input).
 /// Optionally returns the hull's vertex indices and/or its volume.
-bool hull6(const std::vector<Wrench>& pts, bool want_volume, std::vector<int>* vertices,
+bool hull6(Scratch& s, const std::vector<Wrench>& pts, bool want_volume, std::vector<int>* vertices,
            HullOut& out) {
-  Scratch& s = scratch();
   const int n = int(pts.size());
   s.coords.resize(std::size_t(n) * 6);
   for (int i = 0; i < n; ++i)
@@ -132,9 +139,8 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& r) {
 /// of A + B are sums of vertices of A and of B, so nothing else can become a vertex later).
 /// `begin[g]..begin[g+1]` are finger g's wrenches in `l1`. NaN when a partial sum would exceed
 /// `max_points` points (the work bound).
-double epsilon_linf(const std::vector<Wrench>& l1, const std::vector<std::size_t>& begin,
+double epsilon_linf(Scratch& s, const std::vector<Wrench>& l1, const std::vector<std::size_t>& begin,
                     std::size_t max_points) {
-  Scratch& s = scratch();
   const std::size_t fingers = begin.size() - 1;
   s.sum.assign(1, Wrench::Zero());
   for (std::size_t g = 0; g < fingers; ++g) {
@@ -153,10 +159,10 @@ double epsilon_linf(const std::vector<Wrench>& l1, const std::vector<std::size_t
     }
     HullOut h;
     if (last) {
-      if (!hull6(s.sum, false, nullptr, h)) return 0.0;
+      if (!hull6(s, s.sum, false, nullptr, h)) return 0.0;
       return h.max_offset < -kInsideTolerance ? h.min_distance : 0.0;
     }
-    if (hull6(s.sum, false, &s.vertex_ids, h)) {
+    if (hull6(s, s.sum, false, &s.vertex_ids, h)) {
       s.next.clear();
       for (int id : s.vertex_ids) s.next.push_back(s.sum[std::size_t(id)]);
       std::swap(s.sum, s.next);
@@ -190,11 +196,18 @@ void append_primitive_wrenches(const Contact& contact, const WrenchParams& param
 }
 
 WrenchMeasures wrench_measures(const std::vector<Contact>& contacts, const WrenchParams& params) {
-  return wrench_measures(contacts, {}, params);
+  WrenchWorkspace workspace;
+  return wrench_measures(contacts, {}, params, workspace);
 }
 
 WrenchMeasures wrench_measures(const std::vector<Contact>& contacts, const std::vector<int>& finger,
                                const WrenchParams& params) {
+  WrenchWorkspace workspace;
+  return wrench_measures(contacts, finger, params, workspace);
+}
+
+WrenchMeasures wrench_measures(const std::vector<Contact>& contacts, const std::vector<int>& finger,
+                               const WrenchParams& params, WrenchWorkspace& workspace) {
   WrenchMeasures res;
   if (contacts.empty()) return res;
   const double rho = params.torque_scale > 0 && std::isfinite(params.torque_scale)
@@ -221,7 +234,7 @@ WrenchMeasures wrench_measures(const std::vector<Contact>& contacts, const std::
 
   // Primitive wrenches, grouped by finger (finger[i] = finger of contacts[i]; none given: each
   // contact is its own finger). Contacts of one finger must be consecutive.
-  Scratch& s = scratch();
+  Scratch& s = buffers(workspace);
   s.l1.clear();
   std::vector<std::size_t>& begin = s.begin;
   begin.assign(1, 0);
@@ -233,13 +246,13 @@ WrenchMeasures wrench_measures(const std::vector<Contact>& contacts, const std::
   if (s.l1.size() > begin.back()) begin.push_back(s.l1.size());
   if (!full_dimensional(s.l1)) return res;
   HullOut h;
-  if (!hull6(s.l1, true, nullptr, h)) return res;
+  if (!hull6(s, s.l1, true, nullptr, h)) return res;
   res.gws_volume_l1 = std::max(0.0, h.volume);
   res.force_closure = h.max_offset < -kInsideTolerance;
   if (!res.force_closure) return res;
   res.epsilon_l1 = h.min_distance;
   if (params.compute_linf) {
-    res.epsilon_linf = epsilon_linf(s.l1, begin, params.linf_max_points);
+    res.epsilon_linf = epsilon_linf(s, s.l1, begin, params.linf_max_points);
   }
   return res;
 }

@@ -204,7 +204,9 @@ GraspMap read_contents(const std::string& path, H5::H5File& file) {
     r.fail("unsupported format_version " + std::to_string(version) + " (this build reads " +
            std::to_string(kFormatVersion) + ")");
   map.version = r.get_string(root, "/", "version");
-  map.method = r.get_string(root, "/", "method");
+  const std::string method = r.get_string(root, "/", "method");
+  if (const auto m = parse_scan_method(method)) map.method = *m;
+  else r.fail("attribute 'method' on '/' is '" + method + "', expected 'surface' or 'volume'");
   map.gripper_name = r.get_string(root, "/", "gripper_name");
   map.input_file = r.get_string(root, "/", "input_file");
   map.input_hash = r.get_string(root, "/", "input_hash");
@@ -217,7 +219,12 @@ GraspMap read_contents(const std::string& path, H5::H5File& file) {
   const std::string order = r.get_string(root, "/", "quaternion_order");
   if (order != "wxyz") r.fail("attribute 'quaternion_order' on '/' is '" + order + "', expected 'wxyz'");
   // Observation (docs/observation.md); maps written before it have neither attribute.
-  if (root.attrExists("observation")) map.observation = r.get_string(root, "/", "observation");
+  if (root.attrExists("observation")) {
+    const std::string observation = r.get_string(root, "/", "observation");
+    if (const auto o = parse_observation(observation)) map.observation = *o;
+    else r.fail("attribute 'observation' on '/' is '" + observation +
+                "', expected 'single_view', 'complete' or 'not_computed'");
+  }
   if (root.attrExists("viewpoint")) {
     const auto vp = r.get_numbers<double>(root, "/", "viewpoint", P::NATIVE_DOUBLE, 3);
     map.viewpoint = Eigen::Vector3d(vp[0], vp[1], vp[2]);

@@ -231,7 +231,7 @@ void write_contents(hid_t file, const GraspMap& map, const std::vector<const Map
     put_string(r, "format", kFormat);
     put_scalar(r, "format_version", I32, NI32, std::int32_t(kFormatVersion));
     put_string(r, "version", map.version);
-    put_string(r, "method", map.method);
+    put_string(r, "method", to_string(map.method));
     put_string(r, "gripper_name", map.gripper_name);
     put_string(r, "input_file", map.input_file);
     put_string(r, "input_hash", map.input_hash);
@@ -239,7 +239,7 @@ void write_contents(hid_t file, const GraspMap& map, const std::vector<const Map
     put_scalar(r, "object_points", I64, NI64, std::int64_t(map.object_points));
     put_scalar(r, "object_radius", F64, NF64, map.object_radius);
     put_string(r, "quaternion_order", "wxyz");
-    if (!map.observation.empty()) put_string(r, "observation", map.observation);
+    if (map.observation != Observation::Unknown) put_string(r, "observation", to_string(map.observation));
     if (map.viewpoint)
       put_vector(r, "viewpoint", F64, NF64, std::vector<double>{map.viewpoint->x(), map.viewpoint->y(), map.viewpoint->z()});
   }

@@ -1,6 +1,7 @@
 // Evaluation of one map cell: the grasp at the cell's canonical pose, its measures, and (for
 // single-view clouds) which fingers close through unobserved space.
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "graspmap/map_builder.hpp"
@@ -59,19 +60,52 @@ bool accepted(const MeasureValues& m, const AcceptanceParams& a) {
          (a.max_centroid_distance >= 1 || m[kCentroidDistance] <= a.max_centroid_distance);
 }
 
-bool CellEvaluator::evaluate(std::int64_t cell_id, SimulationWorkspace& workspace,
-                             GraspResult& grasp, MapCell& cell, bool& collision_free) const {
+bool CellEvaluator::evaluate(std::int64_t cell_id, EvaluationWorkspace& workspace, MapCell& cell,
+                             bool& collision_free) const {
   const int orientation = int(cell_id % grid_.orientation_count);
   const std::int64_t voxel = cell_id / grid_.orientation_count;
   Eigen::Isometry3d object_from_wrist = Eigen::Isometry3d::Identity();
   object_from_wrist.linear() = rotations_[orientation];
   object_from_wrist.translation() = grid_.voxel_center(voxel);
-  simulator_.simulate(object_from_wrist, workspace, grasp);
-  collision_free = grasp.status != GraspStatus::Collision;
-  if (grasp.status != GraspStatus::Grasp) return false;
+  const PoseOutcome outcome = evaluate_at(object_from_wrist, workspace, cell);
+  collision_free = outcome != PoseOutcome::Collision;
+  if (outcome != PoseOutcome::Graspable) return false;
+  cell.cell_id = cell_id;
+  cell.rotation = orientations_[orientation];
+  return true;
+}
+
+PoseOutcome CellEvaluator::evaluate_pose(const Eigen::Vector3d& position, const Eigen::Quaterniond& rotation,
+                                         EvaluationWorkspace& workspace, MapCell& cell) const {
+  // Normalised only when it is not unit already, so that a stored cell's quaternion is used as it
+  // is (and its values come out bit for bit).
+  const Eigen::Quaterniond q = std::abs(rotation.squaredNorm() - 1.0) > 1e-12 ? rotation.normalized() : rotation;
+  Eigen::Isometry3d object_from_wrist = Eigen::Isometry3d::Identity();
+  object_from_wrist.linear() = q.toRotationMatrix();  // as the grid's rotations are made
+  object_from_wrist.translation() = position;
+  const PoseOutcome outcome = evaluate_at(object_from_wrist, workspace, cell);
+  if (outcome == PoseOutcome::Rejected || outcome == PoseOutcome::Graspable) {
+    cell.cell_id = -1;
+    cell.rotation = q;
+  }
+  return outcome;
+}
+
+PoseOutcome CellEvaluator::evaluate_pose(const Eigen::Isometry3d& object_from_wrist,
+                                         EvaluationWorkspace& workspace, MapCell& cell) const {
+  return evaluate_pose(object_from_wrist.translation(), Eigen::Quaterniond(object_from_wrist.linear()),
+                       workspace, cell);
+}
+
+PoseOutcome CellEvaluator::evaluate_at(const Eigen::Isometry3d& object_from_wrist,
+                                       EvaluationWorkspace& workspace, MapCell& cell) const {
+  GraspResult& grasp = workspace.grasp;
+  simulator_.simulate(object_from_wrist, workspace.simulation, grasp);
+  if (grasp.status == GraspStatus::Collision) return PoseOutcome::Collision;
+  if (grasp.status != GraspStatus::Grasp) return PoseOutcome::TooFewContacts;
 
   const GripperModel& gripper = simulator_.gripper();
-  thread_local std::vector<FingerPatch> patches;  // reused: no allocation per cell
+  std::vector<FingerPatch>& patches = workspace.patches;  // reused: no allocation per cell
   std::size_t used = 0;
   cell.finger_support.assign(grasp.fingers.size(), 0);
   cell.finger_travel.assign(grasp.fingers.size(), 0.f);
@@ -85,7 +119,7 @@ bool CellEvaluator::evaluate(std::int64_t cell_id, SimulationWorkspace& workspac
     FingerPatch& patch = patches[used++];
     patch.points.clear();
     patch.normals.clear();
-    patch.force_direction = rotations_[orientation] * finger.closing.normalized();
+    patch.force_direction = object_from_wrist.linear() * finger.closing.normalized();
     patch.pad_area = finger.pad_width * finger.pad_height;
     patch.points.reserve(contact.patch.size());
     patch.normals.reserve(contact.patch.size());
@@ -98,18 +132,15 @@ bool CellEvaluator::evaluate(std::int64_t cell_id, SimulationWorkspace& workspac
   ObjectContext context;
   context.radius = object_.radius();
   context.spacing = object_.spacing();
-  cell.cell_id = cell_id;
   cell.position = object_from_wrist.translation();
-  cell.rotation = orientations_[orientation];
-  cell.measures = evaluate_measures(patches, context, params_.measures, params_.weights);
-  if (check_acceptance_ && !accepted(cell.measures, params_.acceptance)) return false;
+  cell.measures = evaluate_measures(patches, context, params_.measures, params_.weights, workspace.wrench);
+  if (check_acceptance_ && !accepted(cell.measures, params_.acceptance)) return PoseOutcome::Rejected;
   cell.unobserved = 0;
   if (observation_) {
-    thread_local std::vector<double> lengths;
-    path_lengths(object_, gripper, object_from_wrist, grasp, lengths);
-    cell.unobserved = observation_->finger_flags(gripper, object_from_wrist, lengths);
+    path_lengths(object_, gripper, object_from_wrist, grasp, workspace.path_lengths);
+    cell.unobserved = observation_->finger_flags(gripper, object_from_wrist, workspace.path_lengths);
   }
-  return true;
+  return PoseOutcome::Graspable;
 }
 
 }  // namespace graspmap

@@ -4,6 +4,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <mutex>
@@ -26,8 +27,7 @@ double seconds_since(Clock::time_point t0) {
 }
 
 struct ThreadState {
-  SimulationWorkspace workspace;
-  GraspResult grasp;
+  EvaluationWorkspace workspace;
   MapCell cell;
 };
 
@@ -45,7 +45,12 @@ class Progress {
     if (!fn_) return;
     std::lock_guard<std::mutex> lock(mutex_);
     done_ += n;
-    fn_(done_, total_);
+    if (!fn_(done_, total_)) cancelled_ = true;
+  }
+  bool cancelled() const { return cancelled_; }
+  /// Throws graspmap::Cancelled when the callback asked to stop.
+  void check() const {
+    if (cancelled_) throw Cancelled("map building cancelled");
   }
 
  private:
@@ -53,6 +58,7 @@ class Progress {
   std::int64_t total_;
   std::int64_t done_ = 0;
   std::mutex mutex_;
+  std::atomic<bool> cancelled_{false};
 };
 
 // Runs `body(item, state, out)` over items [0, n) in fixed blocks; returns the block outputs.
@@ -65,6 +71,7 @@ std::vector<BlockOutput> run_blocks(std::int64_t n, std::int64_t block, int thre
   tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
   arena.execute([&] {
     tbb::parallel_for(std::int64_t(0), blocks, [&](std::int64_t b) {
+      if (progress.cancelled()) return;
       ThreadState& state = states.local();
       BlockOutput& out = outputs[std::size_t(b)];
       const std::int64_t end = std::min(n, (b + 1) * block);
@@ -72,6 +79,7 @@ std::vector<BlockOutput> run_blocks(std::int64_t n, std::int64_t block, int thre
       progress.add(end - b * block);
     });
   });
+  progress.check();
   return outputs;
 }
 
@@ -79,7 +87,7 @@ void evaluate_into(const CellEvaluator& evaluator, std::int64_t cell_id, ThreadS
                    BlockOutput& out) {
   bool collision_free = false;
   ++out.evaluated;
-  if (evaluator.evaluate(cell_id, state.workspace, state.grasp, state.cell, collision_free))
+  if (evaluator.evaluate(cell_id, state.workspace, state.cell, collision_free))
     out.cells.push_back(state.cell);
   out.collision_free += collision_free;
 }
@@ -147,7 +155,7 @@ GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const
   check_map_params(params);
   GraspMap map;
   map.grid = map_grid(object, gripper, params);
-  map.method = params.method == ScanMethod::Surface ? "surface" : "volume";
+  map.method = params.method;
   map.version = version();
   map.gripper_name = gripper.name;
   map.gripper_yaml = gripper.yaml_text;
@@ -159,10 +167,10 @@ GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const
   map.counts.cells_in_grid = map.grid.cell_count();
   const CellEvaluator evaluator(object, gripper, map.grid, params);
   if (const ObservationModel* obs = evaluator.observation()) {
-    map.observation = "single_view";
+    map.observation = Observation::SingleView;
     map.viewpoint = obs->viewpoint();
   } else {
-    map.observation = object.viewpoint() ? "not_computed" : "complete";
+    map.observation = object.viewpoint() ? Observation::NotComputed : Observation::Complete;
   }
   const int orientations = map.grid.orientation_count;
 

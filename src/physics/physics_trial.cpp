@@ -179,7 +179,7 @@ struct TrialWorkspace::Impl {
   }
 };
 
-TrialWorkspace::TrialWorkspace() : impl(std::make_unique<Impl>()) {}
+TrialWorkspace::TrialWorkspace() : impl_(std::make_unique<Impl>()) {}
 TrialWorkspace::~TrialWorkspace() = default;
 TrialWorkspace::TrialWorkspace(TrialWorkspace&&) noexcept = default;
 TrialWorkspace& TrialWorkspace::operator=(TrialWorkspace&&) noexcept = default;
@@ -565,8 +565,8 @@ TrialResult TrialRun::run(const Eigen::Isometry3d& object_from_wrist) {
 
 TrialResult PhysicsTrial::run(const Eigen::Isometry3d& object_from_wrist, TrialWorkspace& workspace,
                               TrialRecord* record) const {
-  if (!workspace.impl) workspace.impl = std::make_unique<TrialWorkspace::Impl>();
-  TrialWorkspace::Impl& w = *workspace.impl;
+  if (!workspace.impl_) workspace.impl_ = std::make_unique<TrialWorkspace::Impl>();
+  TrialWorkspace::Impl& w = *workspace.impl_;
   if (w.model != impl_->model) {  // first use, or a workspace used with another trial before
     if (w.data) mj_deleteData(w.data);
     w.data = nullptr;
