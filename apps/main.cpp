@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "parameter_flags.hpp"
 #include "validate_command.hpp"
 #include "graspmap/error.hpp"
 #include "graspmap/version.hpp"
@@ -176,7 +177,7 @@ int main(int argc, char** argv) {
     if (sub == "quality") return graspmap::cli::run_quality(contacts);
     if (sub == "validate") return graspmap::cli::run_validate(validate);
   } catch (const graspmap::Error& e) {
-    std::cerr << "graspmap: error: " << e.what() << "\n";
+    std::cerr << "graspmap: error: " << graspmap::cli::with_option_names(e.what()) << "\n";
     return 1;
   } catch (const std::exception& e) {
     std::cerr << "graspmap: error: " << e.what() << "\n";

@@ -53,28 +53,24 @@ CLI::App* add_validate_command(CLI::App& app, ValidateOptions& o) {
   c->add_option("--seed", o.params.selection.seed, "Seed of the random draws")->default_val(1);
   c->add_option("--threads", o.params.threads, "Worker threads (0 = all cores); results do not depend on it")
       ->default_val(0)->check(CLI::Range(0, 4096));
-  c->add_option("--mass", p.object_mass, "Object mass (kg)")->default_val(0.2)->check(CLI::PositiveNumber);
-  c->add_option("--force", p.finger_force, "Squeeze force per finger (N)")->default_val(20.0)
-      ->check(CLI::PositiveNumber);
   c->add_option("--friction", o.friction, "Coulomb friction mu (default: the map's friction)")
       ->check(CLI::NonNegativeNumber);
-  c->add_option("--timestep", p.timestep, "Simulation time step (s)")->default_val(0.002)
-      ->check(CLI::PositiveNumber);
-  c->add_option("--lift", p.lift_height, "Lift height (m)")->default_val(0.10)->check(CLI::NonNegativeNumber);
-  c->add_option("--lift-time", p.lift_time, "Lift duration (s)")->default_val(1.0)->check(CLI::PositiveNumber);
-  c->add_option("--hold", p.hold_time, "Hold duration (s)")->default_val(1.0)->check(CLI::NonNegativeNumber);
-  c->add_option("--shake-translation", p.shake_translation, "Shake translation amplitude (m)")
-      ->default_val(0.02)->check(CLI::NonNegativeNumber);
-  c->add_option("--shake-rotation", p.shake_rotation, "Shake rotation amplitude (rad)")
-      ->default_val(0.35)->check(CLI::NonNegativeNumber);
-  c->add_option("--shake-frequency", p.shake_frequency, "Shake frequency (Hz)")->default_val(2.0)
-      ->check(CLI::PositiveNumber);
-  c->add_option("--shake-cycles", p.shake_cycles, "Shake cycles per axis (0 = no shake)")->default_val(1)
-      ->check(CLI::Range(0, 1000));
-  c->add_option("--max-slip", p.max_slip, "Success: object moved less than this relative to the wrist (m)")
-      ->default_val(0.02)->check(CLI::PositiveNumber);
-  c->add_option("--min-pads", p.min_pads, "Success: at least this many pads touch the object at the end")
-      ->default_val(2)->check(CLI::Range(1, 64));
+  // The protocol's options: name, help, unit, default and range from the PhysicsParams table.
+  constexpr std::pair<const char*, const char*> kPhysicsOptions[] = {
+      {"--mass", "object_mass"},           {"--force", "finger_force"},
+      {"--timestep", "timestep"},          {"--lift", "lift_height"},
+      {"--lift-time", "lift_time"},        {"--hold", "hold_time"},
+      {"--shake-translation", "shake_translation"}, {"--shake-rotation", "shake_rotation"},
+      {"--shake-frequency", "shake_frequency"},     {"--shake-cycles", "shake_cycles"},
+      {"--max-slip", "max_slip"},          {"--min-pads", "min_pads"}};
+  for (const auto& [flag, name] : kPhysicsOptions)
+    for (const ParamField<PhysicsParams>& f : physics_param_fields())
+      if (std::string_view(f.name) == name) {
+        const std::string help = *f.unit ? fmt::format("{} ({})", f.help, f.unit) : std::string(f.help);
+        const CLI::Validator range = f.range == ParamRange::Positive ? CLI::PositiveNumber : CLI::NonNegativeNumber;
+        std::visit([&](auto member) { c->add_option(flag, p.*member, help)->default_val(p.*member)->check(range); },
+                   f.member);
+      }
   c->add_flag("--record", o.params.record_all, "Write OUT/records/trial_<n>.json (trajectory) for every trial");
   c->add_option("--record-trial", o.record_trial, "Write the trajectory of trial N only")
       ->check(CLI::NonNegativeNumber);

@@ -47,31 +47,12 @@ json rate_json(const RateStats& s) {
           {"success_rate_feasible", opt(s.feasible_rate())}};
 }
 
+// Every field of the PhysicsParams table, under its name, with its own type (int or double).
 json physics_json(const PhysicsParams& p) {
-  return {{"friction", p.friction},
-          {"torsional_friction", p.torsional_friction},
-          {"finger_force", p.finger_force},
-          {"close_speed", p.close_speed},
-          {"finger_mass", p.finger_mass},
-          {"object_mass", p.object_mass},
-          {"timestep", p.timestep},
-          {"gravity", p.gravity},
-          {"close_time_max", p.close_time_max},
-          {"stall_speed", p.stall_speed},
-          {"stall_time", p.stall_time},
-          {"lift_height", p.lift_height},
-          {"lift_time", p.lift_time},
-          {"hold_time", p.hold_time},
-          {"shake_translation", p.shake_translation},
-          {"shake_rotation", p.shake_rotation},
-          {"shake_frequency", p.shake_frequency},
-          {"shake_cycles", p.shake_cycles},
-          {"max_slip", p.max_slip},
-          {"min_pads", p.min_pads},
-          {"penetration_tolerance", p.penetration_tolerance},
-          {"touch_distance", p.touch_distance},
-          {"drop_distance", p.drop_distance},
-          {"sphere_radius", p.sphere_radius}};
+  json j = json::object();
+  for (const ParamField<PhysicsParams>& f : physics_param_fields())
+    std::visit([&](auto member) { j[f.name] = p.*member; }, f.member);
+  return j;
 }
 
 std::string html_escape(const std::string& s) {

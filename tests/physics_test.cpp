@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <set>
+#include <variant>
 #include <string>
 #include <thread>
 #include <vector>
@@ -324,16 +326,16 @@ TEST(PhysicsTrial, MujocoCompileErrorsAndBadInputsThrowOneLineErrors) {
                         "MuJoCo cannot compile the model", "inertia");
   PhysicsParams bad;
   bad.friction = -1;
-  EXPECT_GRASPMAP_ERROR(PhysicsTrial(box_object(kBox), parallel_gripper(), bad), "physics parameters",
-                        "'friction'", "-1");
+  EXPECT_GRASPMAP_ERROR(PhysicsTrial(box_object(kBox), parallel_gripper(), bad), "PhysicsParams::friction:",
+                        "-1");
   bad = PhysicsParams{};
   bad.timestep = std::nan("");
-  EXPECT_GRASPMAP_ERROR(PhysicsTrial(box_object(kBox), parallel_gripper(), bad), "'timestep'");
+  EXPECT_GRASPMAP_ERROR(PhysicsTrial(box_object(kBox), parallel_gripper(), bad), "PhysicsParams::timestep:");
   bad = PhysicsParams{};
   bad.min_pads = 0;
-  EXPECT_GRASPMAP_ERROR(PhysicsTrial(box_object(kBox), parallel_gripper(), bad), "'min_pads'");
+  EXPECT_GRASPMAP_ERROR(PhysicsTrial(box_object(kBox), parallel_gripper(), bad), "PhysicsParams::min_pads:");
   bad.min_pads = 3;
-  EXPECT_GRASPMAP_ERROR(PhysicsTrial(box_object(kBox), parallel_gripper(), bad), "'min_pads'", "2 fingers");
+  EXPECT_GRASPMAP_ERROR(PhysicsTrial(box_object(kBox), parallel_gripper(), bad), "PhysicsParams::min_pads:", "2 fingers");
   ObjectGeometry empty;
   empty.source = "nothing";
   EXPECT_GRASPMAP_ERROR(PhysicsTrial(empty, parallel_gripper(), PhysicsParams{}), "'nothing'", "no hulls");
@@ -408,7 +410,7 @@ TEST(PhysicsGeometry, SpheresFromPointsThinToTheRadiusAndCoverEveryPoint) {
   ASSERT_EQ(inset.sphere_centers.size(), g.sphere_centers.size());
   for (std::size_t i = 0; i < g.sphere_centers.size(); ++i)
     EXPECT_NEAR((inset.sphere_centers[i] - g.sphere_centers[i]).norm(), r, 1e-12);
-  EXPECT_GRASPMAP_ERROR(spheres_from_points(cloud.points, 0.0), "'radius'", "> 0");
+  EXPECT_GRASPMAP_ERROR(spheres_from_points(cloud.points, 0.0), "spheres_from_points::radius:", "> 0");
   EXPECT_GRASPMAP_ERROR(spheres_from_points({}, 0.01), "no points");
   EXPECT_GRASPMAP_ERROR(spheres_from_points(cloud.points, {}, 0.01), "normals for");
 }
@@ -589,6 +591,35 @@ TEST(PhysicsTrial, TiltedGraspOfAFlatSideWithClearanceIsFeasibleAndOverlapIsNot)
       EXPECT_NE(r.detail.find("by 2.5 mm"), std::string::npos) << r.detail;
     }
   }
+}
+
+}  // namespace
+}  // namespace graspmap
+
+namespace graspmap {
+namespace {
+
+// The field table describes every field once: defaults pass, and each field outside its range
+// is refused with its own name.
+TEST(PhysicsParamsTable, EveryFieldIsCheckedUnderItsName) {
+  const PhysicsParams defaults;
+  EXPECT_NO_THROW(check(defaults));
+  std::set<std::string> names;
+  for (const ParamField<PhysicsParams>& f : physics_param_fields()) {
+    EXPECT_TRUE(names.insert(f.name).second) << f.name << " listed twice";
+    EXPECT_TRUE(f.accepts(f.get(defaults))) << f.name;
+    PhysicsParams bad = defaults;
+    std::visit([&](auto member) { bad.*member = -1; }, f.member);
+    EXPECT_EQ(test::error_message([&] { check(bad); }).rfind(std::string("PhysicsParams::") + f.name + ":", 0), 0u)
+        << f.name;
+    if (std::holds_alternative<double PhysicsParams::*>(f.member)) {
+      PhysicsParams nan = defaults;
+      nan.*std::get<double PhysicsParams::*>(f.member) = std::nan("");
+      EXPECT_THROW(check(nan), Error) << f.name;
+    }
+  }
+  // The struct's 24 doubles and 2 ints (shake_cycles, min_pads), each listed.
+  EXPECT_EQ(names.size(), 26u);
 }
 
 }  // namespace

@@ -254,22 +254,22 @@ TEST(SensorScan, DepthRangeAndErrors) {
   EXPECT_GRASPMAP_ERROR(scan_mesh(bad, view, CameraIntrinsics{}, off), "face 3", "99");
   cam = {};
   cam.width = 0;
-  EXPECT_GRASPMAP_ERROR(scan_mesh(cube(kEdge), view, cam, off), "camera", "'width'", "got 0");
+  EXPECT_GRASPMAP_ERROR(scan_mesh(cube(kEdge), view, cam, off), "CameraIntrinsics::width:", "got 0");
   cam = {};
   cam.fy = -1;
-  EXPECT_GRASPMAP_ERROR(scan_mesh(cube(kEdge), view, cam, off), "'fy'");
+  EXPECT_GRASPMAP_ERROR(scan_mesh(cube(kEdge), view, cam, off), "CameraIntrinsics::fy:");
   cam = {};
   cam.width = cam.height = 20000;
-  EXPECT_GRASPMAP_ERROR(scan_mesh(cube(kEdge), view, cam, off), "'width * height'");
+  EXPECT_GRASPMAP_ERROR(scan_mesh(cube(kEdge), view, cam, off), "CameraIntrinsics::width * height:");
   cam = {};
   cam.max_depth = 0.1;
-  EXPECT_GRASPMAP_ERROR(scan_mesh(cube(kEdge), view, cam, off), "'max_depth'");
+  EXPECT_GRASPMAP_ERROR(scan_mesh(cube(kEdge), view, cam, off), "CameraIntrinsics::max_depth:");
   SensorNoise noise;
   noise.baseline = 0;
-  EXPECT_GRASPMAP_ERROR(scan_mesh(cube(kEdge), view, CameraIntrinsics{}, noise), "sensor noise", "'baseline'");
+  EXPECT_GRASPMAP_ERROR(scan_mesh(cube(kEdge), view, CameraIntrinsics{}, noise), "SensorNoise::baseline:");
   noise = {};
   noise.max_incidence = 2.0;
-  EXPECT_GRASPMAP_ERROR(scan_mesh(cube(kEdge), view, CameraIntrinsics{}, noise), "'max_incidence'");
+  EXPECT_GRASPMAP_ERROR(scan_mesh(cube(kEdge), view, CameraIntrinsics{}, noise), "SensorNoise::max_incidence:");
 }
 
 TEST(SensorPcd, OrganisedRoundTripBinaryAndAscii) {

@@ -269,18 +269,18 @@ TEST(GridMake, PartialVoxelRoundsUpAndPointBoxHasOneVoxel) {
 
 TEST(GridMake, BadResolutionNamesTheOption) {
   const Eigen::AlignedBox3d box(Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones());
-  EXPECT_EQ(test::error_message([&] { make_grid(box, 0.1, -1, 72); }), "--resolution: must be > 0, got -1");
-  EXPECT_EQ(test::error_message([&] { make_grid(box, 0.1, 0, 72); }), "--resolution: must be > 0, got 0");
+  EXPECT_EQ(test::error_message([&] { make_grid(box, 0.1, -1, 72); }), "MapParams::resolution: must be > 0, got -1");
+  EXPECT_EQ(test::error_message([&] { make_grid(box, 0.1, 0, 72); }), "MapParams::resolution: must be > 0, got 0");
   EXPECT_EQ(test::error_message([&] { make_grid(box, 0.1, std::nan(""), 72); }),
-            "--resolution: must be > 0, got nan");
+            "MapParams::resolution: must be > 0, got nan");
   EXPECT_EQ(test::error_message([&] { make_grid(box, 0.1, INFINITY, 72); }),
-            "--resolution: must be > 0, got inf");
+            "MapParams::resolution: must be > 0, got inf");
 }
 
 TEST(GridMake, BadOrientationCountListsValidOnes) {
   const Eigen::AlignedBox3d box(Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones());
   const std::string msg = test::error_message([&] { make_grid(box, 0.1, 0.01, 100); });
-  EXPECT_EQ(msg.rfind("--orientations:", 0), 0u) << msg;
+  EXPECT_EQ(msg.rfind("MapParams::orientations:", 0), 0u) << msg;
   EXPECT_NE(msg.find("72 * 8^l"), std::string::npos) << msg;
   EXPECT_NE(msg.find("got 100"), std::string::npos) << msg;
 }
@@ -289,7 +289,7 @@ TEST(GridMake, AbsurdGridIsRefused) {
   const Eigen::AlignedBox3d box(Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones());
   const std::string msg = test::error_message([&] { make_grid(box, 0.0, 1e-4, 72); });  // 7.2e13 cells
   EXPECT_NE(msg.find("grid of 7.2e+13 cells exceeds the limit"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("raise --resolution"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("raise MapParams::resolution"), std::string::npos) << msg;
   // A long thin box whose voxels along one axis overflow int.
   const Eigen::AlignedBox3d thin(Eigen::Vector3d::Zero(), Eigen::Vector3d(1e4, 0, 0));
   EXPECT_THROW(make_grid(thin, 0.0, 1e-6, 72, std::int64_t(1) << 62), Error);

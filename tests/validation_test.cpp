@@ -582,7 +582,7 @@ TEST(ValidationRunner, OutputsIdenticalForAnyThreadCount) {
   // bad inputs
   EXPECT_GRASPMAP_ERROR(run_validation(GraspMap{}, fake_factory(), params), "no graspable cells");
   params.record_trial = 55;
-  EXPECT_GRASPMAP_ERROR(run_validation(map, fake_factory(), params), "--record-trial", "55");
+  EXPECT_GRASPMAP_ERROR(run_validation(map, fake_factory(), params), "ValidationParams::record_trial:", "55");
 }
 
 }  // namespace

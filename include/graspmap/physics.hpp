@@ -10,12 +10,13 @@
 #include <vector>
 
 #include "graspmap/gripper.hpp"
+#include "graspmap/parameters.hpp"
 
 namespace graspmap {
 
 /// Every constant of the trial protocol and of the physics model; defaults are the documented
-/// protocol (docs/validation.md, "Trial protocol and physics model"). PhysicsTrial checks them
-/// and throws graspmap::Error naming the field.
+/// protocol (docs/validation.md, "Trial protocol and physics model"). Each field is described
+/// once more in physics_param_fields(), which drives check(), the stored parameters and the CLI.
 struct PhysicsParams {
   double friction = 0.5;           ///< Coulomb mu (tangential), the same as the measures use
   double torsional_friction = 0.002;  ///< torsional coefficient (m): spin torque <= this x normal force
@@ -47,6 +48,13 @@ struct PhysicsParams {
   double sphere_radius = 0;        ///< cloud approximation: sphere radius; 0 = the point spacing
                                    ///< (read by the caller that builds the spheres, not by PhysicsTrial)
 };
+
+/// The field table of PhysicsParams (parameters.hpp), in declaration order.
+const std::vector<ParamField<PhysicsParams>>& physics_param_fields();
+
+/// Throws graspmap::Error "PhysicsParams::<field>: must be <range>, got <value>" for the first
+/// field outside its range (and for a timestep over 0.01 s, or lift_time 0 with a lift).
+void check(const PhysicsParams& params);
 
 /// The object's collision geometry, in the map's object frame.
 struct ObjectGeometry {

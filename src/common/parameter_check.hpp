@@ -1,5 +1,5 @@
 #pragma once
-// One-line errors for invalid numeric parameters: "<group>: '<field>' must be <what>, got <v>".
+// One-line errors for invalid numeric parameters: "<Struct>::<field>: must be <what>, got <v>".
 #include <sstream>
 #include <string>
 
@@ -17,8 +17,13 @@ inline std::string format_parameter(double v) {
 inline void require_parameter(bool ok, const char* group, const char* field, const char* what,
                               double got) {
   if (!ok)
-    throw Error(std::string(group) + ": '" + field + "' must be " + what + ", got " +
-                format_parameter(got));
+    throw Error(std::string(group) + "::" + field + ": must be " + what + ", got " + format_parameter(got));
+}
+
+/// Checks every field of `params` against its table (parameters.hpp).
+template <class Params, class Table>
+void require_fields(const Params& params, const Table& table, const char* group) {
+  for (const auto& f : table) require_parameter(f.accepts(f.get(params)), group, f.name, f.range_text(), f.get(params));
 }
 
 }  // namespace graspmap

@@ -55,9 +55,9 @@ Eigen::Vector3d GridSpec::voxel_center(std::int64_t index) const {
 GridSpec make_grid(const Eigen::AlignedBox3d& bounds, double margin, double resolution,
                    int orientation_count, std::int64_t max_cells) {
   if (!std::isfinite(resolution) || resolution <= 0)
-    throw Error("--resolution: must be > 0, got " + fmt_shortest(resolution));
+    throw Error("MapParams::resolution: must be > 0, got " + fmt_shortest(resolution));
   if (!is_valid_orientation_count(orientation_count))
-    throw Error("--orientations: must be 72 * 8^l, or that plus the axis-aligned rotations: one of " +
+    throw Error("MapParams::orientations: must be 72 * 8^l, or that plus the axis-aligned rotations: one of " +
                 valid_orientation_counts() + "; got " + std::to_string(orientation_count));
   if (!std::isfinite(margin) || margin < 0)
     throw Error("grid margin (gripper reach): must be >= 0, got " + fmt_shortest(margin));
@@ -74,13 +74,13 @@ GridSpec make_grid(const Eigen::AlignedBox3d& bounds, double margin, double reso
   }
   if (!(total <= double(max_cells)))
     throw Error("grid of " + fmt_g(total) + " cells exceeds the limit of " + fmt_g(double(max_cells)) +
-                " cells; raise --resolution (now " + fmt_shortest(resolution) +
-                " m) or lower --orientations");
+                " cells; raise MapParams::resolution (now " + fmt_shortest(resolution) +
+                " m) or lower MapParams::orientations");
 
   for (int a = 0; a < 3; ++a)
     if (voxels[a] > double(std::numeric_limits<int>::max()))
       throw Error("grid of " + fmt_g(voxels[a]) + " voxels along " + "xyz"[a] +
-                  " exceeds the limit; raise --resolution (now " + fmt_shortest(resolution) + " m)");
+                  " exceeds the limit; raise MapParams::resolution (now " + fmt_shortest(resolution) + " m)");
 
   GridSpec g;
   g.resolution = resolution;

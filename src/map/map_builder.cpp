@@ -107,16 +107,16 @@ void collect(std::vector<BlockOutput>& outputs, GraspMap& map) {
 
 void check_map_params(const MapParams& p) {
   const double margin = p.simulation.collision_margin, compliance = p.simulation.compliance;
-  require_parameter(std::isfinite(margin) && std::abs(margin) <= 0.05, "map parameters", "collision_margin",
+  require_parameter(std::isfinite(margin) && std::abs(margin) <= 0.05, "SimulationParams", "collision_margin",
                     "finite and within [-0.05, 0.05] m", margin);
-  require_parameter(std::isfinite(compliance) && compliance >= 0, "map parameters", "compliance",
+  require_parameter(std::isfinite(compliance) && compliance >= 0, "SimulationParams", "compliance",
                     "finite and >= 0", compliance);
-  require_parameter(std::isfinite(p.simulation.noise_band) && p.simulation.noise_band >= 0, "map parameters",
+  require_parameter(std::isfinite(p.simulation.noise_band) && p.simulation.noise_band >= 0, "SimulationParams",
                     "noise_band", "finite and >= 0", p.simulation.noise_band);
   const AcceptanceParams& a = p.acceptance;
-  require_parameter(a.min_support >= 0 && a.min_support <= 1, "map parameters", "min_support",
+  require_parameter(a.min_support >= 0 && a.min_support <= 1, "AcceptanceParams", "min_support",
                     "within [0, 1]", a.min_support);
-  require_parameter(a.max_centroid_distance >= 0 && !std::isnan(a.max_centroid_distance), "map parameters",
+  require_parameter(a.max_centroid_distance >= 0 && !std::isnan(a.max_centroid_distance), "AcceptanceParams",
                     "max_centroid_distance", ">= 0", a.max_centroid_distance);
 }
 
@@ -151,7 +151,7 @@ GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const
     for (Measure m : {kForceClosure, kEpsilonL1, kEpsilonLinf, kGwsVolumeL1, kMinSingularValue, kIsotropy})
       if (params.weights.weights[m] > 0)
         throw Error(std::string("grade weights: '") + std::string(measure_names()[m]) +
-                    "' is weighted but the wrench measures are not computed (pass --wrench)");
+                    "' is weighted but the wrench measures are not computed (MeasureParams::wrench is off)");
   check_map_params(params);
   GraspMap map;
   map.grid = map_grid(object, gripper, params);

@@ -43,44 +43,6 @@ void install_quiet_warning_handler() {
   });
 }
 
-void check_params(const PhysicsParams& p) {
-  const char* g = "physics parameters";
-  const auto positive = [&](double v, const char* field) {
-    require_parameter(v > 0 && std::isfinite(v), g, field, "> 0", v);
-  };
-  const auto non_negative = [&](double v, const char* field) {
-    require_parameter(v >= 0 && std::isfinite(v), g, field, ">= 0", v);
-  };
-  positive(p.friction, "friction");
-  non_negative(p.torsional_friction, "torsional_friction");
-  positive(p.finger_force, "finger_force");
-  positive(p.close_speed, "close_speed");
-  positive(p.finger_mass, "finger_mass");
-  positive(p.object_mass, "object_mass");
-  positive(p.timestep, "timestep");
-  require_parameter(p.timestep <= 0.01, g, "timestep", "<= 0.01 s", p.timestep);
-  non_negative(p.gravity, "gravity");
-  positive(p.close_time_max, "close_time_max");
-  positive(p.stall_speed, "stall_speed");
-  non_negative(p.stall_time, "stall_time");
-  non_negative(p.lift_height, "lift_height");
-  non_negative(p.lift_time, "lift_time");
-  require_parameter(p.lift_height == 0 || p.lift_time > 0, g, "lift_time", "> 0 when lift_height > 0",
-                    p.lift_time);
-  non_negative(p.hold_time, "hold_time");
-  non_negative(p.shake_translation, "shake_translation");
-  non_negative(p.shake_rotation, "shake_rotation");
-  positive(p.shake_frequency, "shake_frequency");
-  require_parameter(p.shake_cycles >= 0, g, "shake_cycles", ">= 0", p.shake_cycles);
-  positive(p.max_slip, "max_slip");
-  require_parameter(p.min_pads >= 1, g, "min_pads", ">= 1", p.min_pads);
-  non_negative(p.penetration_tolerance, "penetration_tolerance");
-  non_negative(p.finger_inertia, "finger_inertia");
-  non_negative(p.hull_tolerance, "hull_tolerance");
-  positive(p.touch_distance, "touch_distance");
-  positive(p.drop_distance, "drop_distance");
-}
-
 std::string one_line(std::string s) {
   while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
   std::string out;
@@ -189,16 +151,16 @@ const std::string& PhysicsTrial::mjcf() const { return impl_->mjcf; }
 
 PhysicsTrial::PhysicsTrial(const ObjectGeometry& object, const GripperModel& gripper, const PhysicsParams& params)
     : params_(params), impl_(std::make_unique<Impl>()) {
-  check_params(params);
+  check(params);
   const std::string what = object.source.empty() ? std::string("object") : "'" + object.source + "'";
   if (object.hulls.empty() && object.sphere_centers.empty())
     throw Error("physics trial for " + what + ": the object geometry has no hulls and no spheres");
   if (!object.sphere_centers.empty())
-    require_parameter(object.sphere_radius > 0 && std::isfinite(object.sphere_radius), "object geometry",
+    require_parameter(object.sphere_radius > 0 && std::isfinite(object.sphere_radius), "ObjectGeometry",
                       "sphere_radius", "> 0 when there are spheres", object.sphere_radius);
   if (gripper.fingers.empty()) throw Error("physics trial: gripper '" + gripper.name + "' has no fingers");
   if (std::size_t(params.min_pads) > gripper.fingers.size())
-    throw Error("physics parameters: 'min_pads' must be <= the " + std::to_string(gripper.fingers.size()) +
+    throw Error("PhysicsParams::min_pads: must be <= the " + std::to_string(gripper.fingers.size()) +
                 " fingers of gripper '" + gripper.name + "', got " + std::to_string(params.min_pads));
 
   // Convex pieces (hull vertices only) and the object's inertia: uniform density over the

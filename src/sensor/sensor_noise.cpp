@@ -15,7 +15,7 @@ namespace graspmap {
 namespace {
 
 void require(bool ok, const char* field, const char* what, double got) {
-  require_parameter(ok, "sensor noise", field, what, got);
+  require_parameter(ok, "SensorNoise", field, what, got);
 }
 
 /// θ / (π/2 − θ), the incidence factor of both Nguyen terms (θ clamped just below π/2).

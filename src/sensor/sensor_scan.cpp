@@ -31,7 +31,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kMaxPixels = 1e8;
 
 void require_camera(bool ok, const char* field, const char* what, double got) {
-  require_parameter(ok, "camera", field, what, got);
+  require_parameter(ok, "CameraIntrinsics", field, what, got);
 }
 
 const char* embree_error_name(RTCError e) {

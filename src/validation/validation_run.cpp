@@ -69,9 +69,9 @@ ValidationRun run_validation(const GraspMap& map, const TrialFunctionFactory& fa
                              const std::function<void(std::int64_t, std::int64_t)>& progress) {
   if (map.cells.empty()) throw Error("map has no graspable cells: nothing to validate");
   const std::vector<SelectedCell> selected = select_trial_cells(map, params.selection);
-  if (selected.empty()) throw Error("no trials selected (--trials and --top-k are both 0?)");
+  if (selected.empty()) throw Error("no trials selected (TrialSelectionParams: stratified, top_k and top10_sample are all 0)");
   if (params.record_trial && *params.record_trial >= selected.size())
-    throw Error(fmt::format("--record-trial: trial {} does not exist (trials 0..{})", *params.record_trial,
+    throw Error(fmt::format("ValidationParams::record_trial: trial {} does not exist (trials 0..{})", *params.record_trial,
                             selected.size() - 1));
 
   ValidationRun run;
