@@ -8,6 +8,7 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # the static libraries go into the Python module too
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)     # for clang-tidy (scripts/tidy.sh)
 include(GNUInstallDirs)
 
 option(BUILD_SHARED_LIBS "Build the components as shared libraries" OFF)
