@@ -27,13 +27,17 @@ graspmap_test_program(graspmap_unit_tests unit ${GRASPMAP_UNIT_TESTS})
 graspmap_test_program(graspmap_cli_tests cli ${GRASPMAP_CLI_TESTS})
 graspmap_test_program(graspmap_data_tests data ${GRASPMAP_DATA_TESTS})
 
-# Python-side checks (independent implementation of the wrench conventions, h5py reader).
+# Python-side checks (independent implementation of the wrench conventions, h5py reader) and the
+# Python module's tests (tests/python/test_bindings.py: the module in build/python, which they
+# require when it was configured, GRASPMAP_PYTHON_MODULE=1, and skip otherwise).
 find_program(SYSTEM_PYTHON3 /usr/bin/python3)
 if(SYSTEM_PYTHON3)
   add_test(NAME python_checks
            COMMAND ${SYSTEM_PYTHON3} -m pytest -q ${CMAKE_CURRENT_SOURCE_DIR}/python
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-  set_tests_properties(python_checks PROPERTIES ENVIRONMENT "GRASPMAP_CLI=$<TARGET_FILE:graspmap>" LABELS cli)
+  set_tests_properties(python_checks PROPERTIES
+    ENVIRONMENT "GRASPMAP_CLI=$<TARGET_FILE:graspmap>;PYTHONPATH=${PROJECT_BINARY_DIR}/python;GRASPMAP_PYTHON_MODULE=$<TARGET_EXISTS:graspmap_python>"
+    LABELS cli TIMEOUT 600)
 endif()
 
 # The installed package, used from a project outside the tree (CMake and pkg-config).
