@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
-# Installs graspmap's dependencies from Debian 12 packages and builds it into build/.
-# Safe to rerun: apt skips what is installed, CMake rebuilds only what changed.
+# Installs graspmap's dependencies from Debian 12 packages, builds it into build/ and makes
+# `/usr/bin/python3 -c "import graspmap"` work (a .pth file naming build/python, docs/python.md).
+# Safe to rerun: apt skips what is installed, CMake rebuilds only what changed, the .pth file is
+# rewritten only when it changes. GRASPMAP_PYTHON_SITE=DIR puts the .pth file in DIR instead of
+# /usr/bin/python3's site folder; GRASPMAP_PYTHON_SITE=none skips it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -10,6 +13,7 @@ PACKAGES=(
   libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev libembree-dev libmujoco-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-numpy python3-h5py python3-scipy python3-pytest python3-matplotlib
+  python3-dev pybind11-dev python3-pybind11
 )
 
 missing=()
@@ -27,3 +31,22 @@ fi
 BUILD_TYPE="${BUILD_TYPE:-Release}"
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE="$BUILD_TYPE" -DPython3_EXECUTABLE=/usr/bin/python3 >/dev/null
 cmake --build build -j"$(nproc)"
+
+# The Python module (build/python/graspmap.*.so) on /usr/bin/python3's path: a .pth file in its
+# site folder (/usr/local/lib/python3.X/dist-packages when writable, else the user's site folder).
+site_dir="${GRASPMAP_PYTHON_SITE:-}"
+if [ "$site_dir" != "none" ] && compgen -G "build/python/graspmap.*.so" >/dev/null; then
+  if [ -z "$site_dir" ]; then
+    site_dir=$(/usr/bin/python3 -c 'import site; print(site.getsitepackages()[0])')
+    if ! { mkdir -p "$site_dir" 2>/dev/null && [ -w "$site_dir" ]; }; then
+      site_dir=$(/usr/bin/python3 -c 'import site; print(site.getusersitepackages())')
+    fi
+  fi
+  mkdir -p "$site_dir"
+  pth="$site_dir/graspmap.pth"
+  line="$(pwd)/build/python"
+  if [ "$(cat "$pth" 2>/dev/null)" != "$line" ]; then
+    echo "$line" > "$pth"
+    echo "setup: /usr/bin/python3 imports graspmap from $line ($pth)"
+  fi
+fi
