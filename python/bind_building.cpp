@@ -190,11 +190,11 @@ class Evaluator {
 void bind_building(py::module_& m) {
   m.def("map_grid", [](const std::shared_ptr<ObjectModel>& object, const GripperModel& gripper, const MapParams& params) {
     return map_grid(*object, gripper, params);
-  }, py::arg("object"), py::arg("gripper"), py::arg("params") = MapParams{},
+  }, py::arg("object"), py::arg("gripper"), py::arg_v("params", MapParams{}, "MapParams()"),
         "The GridSpec a map of this object with this gripper uses: params.grid when set (checked),\n"
         "else the object's bounds grown by the gripper's reach. Raises graspmap.Error.");
 
-  m.def("build_map", &py_build_map, py::arg("object"), py::arg("gripper"), py::arg("params") = MapParams{},
+  m.def("build_map", &py_build_map, py::arg("object"), py::arg("gripper"), py::arg_v("params", MapParams{}, "MapParams()"),
         py::arg("progress") = py::none(),
         "Builds the map of `object` (ObjectModel) with `gripper` (GripperModel) and `params` (MapParams).\n"
         "Deterministic: the same cells, bit for bit, for any params.threads, and the same as\n"
@@ -219,7 +219,7 @@ void bind_building(py::module_& m) {
                        const std::optional<GridSpec>& grid, const MapParams& params) {
              return std::make_unique<Evaluator>(std::move(object), gripper, grid, params);
            }),
-           py::arg("object"), py::arg("gripper"), py::arg("grid") = py::none(), py::arg("params") = MapParams{},
+           py::arg("object"), py::arg("gripper"), py::arg("grid") = py::none(), py::arg_v("params", MapParams{}, "MapParams()"),
            "CellEvaluator(object, gripper, grid=None, params=MapParams()): grid None = map_grid(object,\n"
            "gripper, params). Use the map's grid and the map's params to reproduce a map's cells. The\n"
            "gripper and params are copied; the object is shared.")

@@ -171,7 +171,10 @@ void bind_inputs(py::module_& m) {
             c.normals = a ? array_to_vectors(*a, "Cloud.normals") : std::vector<Eigen::Vector3d>{};
           },
           "(N, 3) float64 outward unit normals, or an empty (0, 3) array when there are none (a copy)")
-      .def_readwrite("viewpoint", &Cloud::viewpoint, "sensor origin (input frame), or None")
+      .def_property(
+          "viewpoint", [](const Cloud& c) { return c.viewpoint; },
+          [](Cloud& c, const std::optional<Eigen::Vector3d>& v) { c.viewpoint = v; },
+          "sensor origin (input frame) as a float64 (3,) copy, or None")
       .def_readwrite("from_mesh", &Cloud::from_mesh, "sampled from a closed mesh (a full model)")
       .def_readwrite("source", &Cloud::source, "file name, for messages")
       .def("__len__", [](const Cloud& c) { return c.points.size(); })
@@ -208,10 +211,10 @@ void bind_inputs(py::module_& m) {
         "Reads a mesh (.obj, .stl, .off, .ply with faces). Raises graspmap.Error.");
   m.def("is_mesh_file", &is_mesh_file, py::arg("path"),
         "True for a mesh format (.obj, .stl, .off, or a .ply with faces).");
-  m.def("read_object_file", &read_object_file, py::arg("path"), py::arg("sampling") = SamplingParams{}, Release(),
+  m.def("read_object_file", &read_object_file, py::arg("path"), py::arg_v("sampling", SamplingParams{}, "SamplingParams()"), Release(),
         "Reads either kind of file: meshes are sampled with `sampling` (SamplingParams), clouds are\n"
         "read as they are. Raises graspmap.Error.");
-  m.def("sample_mesh", &sample_mesh, py::arg("mesh"), py::arg("params") = SamplingParams{}, py::arg("source") = "",
+  m.def("sample_mesh", &sample_mesh, py::arg("mesh"), py::arg_v("params", SamplingParams{}, "SamplingParams()"), py::arg("source") = "",
         Release(),
         "Samples points evenly over the mesh surface, with outward normals from the faces; `source`\n"
         "names the cloud in messages. Deterministic for params.seed.");
@@ -232,10 +235,10 @@ void bind_inputs(py::module_& m) {
   m.def("downsample", &downsample, py::arg("cloud"), py::arg("spacing"),
         "Voxel-grid downsampling: one point per occupied cube of side `spacing` (m); a new Cloud.");
   m.def("estimate_normals", [](Cloud& cloud, const NormalParams& params) { estimate_normals(cloud, params); },
-        py::arg("cloud"), py::arg("params") = NormalParams{},
+        py::arg("cloud"), py::arg_v("params", NormalParams{}, "NormalParams()"),
         "Estimates and orients unit normals IN PLACE (replaces cloud.normals): toward params.viewpoint\n"
         "or cloud.viewpoint when given, else outward. Raises graspmap.Error for < 3 points.");
-  m.def("segment_object", &segment_object, py::arg("scene"), py::arg("params") = SegmentParams{},
+  m.def("segment_object", &segment_object, py::arg("scene"), py::arg_v("params", SegmentParams{}, "SegmentParams()"),
         "Removes the dominant plane and returns the chosen cluster as a new Cloud.");
 
   // ---- the object model
@@ -243,7 +246,7 @@ void bind_inputs(py::module_& m) {
       "The object in its object frame (origin at the centroid unless given): points, outward normals,\n"
       "the frame, radius, spacing, noise. Immutable; build it with prepare_object or load_object.")
       .def(py::init([](const Cloud& cloud, const ObjectParams& params) { return ObjectModel(cloud, params); }),
-           py::arg("cloud"), py::arg("params") = ObjectParams{},
+           py::arg("cloud"), py::arg_v("params", ObjectParams{}, "ObjectParams()"),
            "Builds the model from a cloud WITH normals (see estimate_normals / prepare_object).")
       .def_property_readonly("points", [](const ObjectModel& o) { return vectors_to_array(o.points()); },
                              "(N, 3) float64 points, object frame (a copy)")
@@ -274,7 +277,7 @@ void bind_inputs(py::module_& m) {
                " m" + (o.viewpoint() ? ", single view" : "") + ")";
       });
 
-  m.def("prepare_object", &prepare_from_cloud, py::arg("cloud"), py::arg("params") = ObjectInputParams{},
+  m.def("prepare_object", &prepare_from_cloud, py::arg("cloud"), py::arg_v("params", ObjectInputParams{}, "ObjectInputParams()"),
         "Cloud -> ObjectModel, in this order: viewpoint override, segmentation, downsampling, normals\n"
         "(estimated when missing or params.recompute_normals), ObjectModel. Raises graspmap.Error.");
   m.def("prepare_object",
@@ -283,11 +286,11 @@ void bind_inputs(py::module_& m) {
           return prepare_from_cloud(make_cloud(points, normals, viewpoint, source, false), params);
         },
         py::arg("points"), py::arg("normals") = py::none(), py::kw_only(), py::arg("viewpoint") = py::none(),
-        py::arg("params") = ObjectInputParams{}, py::arg("source") = "",
+        py::arg_v("params", ObjectInputParams{}, "ObjectInputParams()"), py::arg("source") = "",
         "The same from numpy: points (N, 3) in metres, optional outward normals (N, 3) (estimated\n"
         "when None), optional sensor viewpoint (3,) for a single view; the data are taken as\n"
         "Cloud(points, normals, viewpoint) takes them (non-finite rows dropped, normals unit).");
-  m.def("load_object", &load_object, py::arg("path"), py::arg("params") = ObjectInputParams{}, Release(),
+  m.def("load_object", &load_object, py::arg("path"), py::arg_v("params", ObjectInputParams{}, "ObjectInputParams()"), Release(),
         "Reads (read_object_file with params.sampling) and prepares (prepare_object) an object file:\n"
         "what `graspmap compute` does with its input. Raises graspmap.Error naming the file.");
 
