@@ -17,8 +17,6 @@ pybind11_add_module(graspmap_python MODULE NO_EXTRAS module.cpp bind_params.cpp 
 set_target_properties(graspmap_python PROPERTIES OUTPUT_NAME graspmap
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
 target_link_libraries(graspmap_python PRIVATE graspmap::core graspmap::io)
-# src/ for io/io_util.hpp: numpy clouds go through the readers' own last step (finish_cloud).
-target_include_directories(graspmap_python PRIVATE ${PROJECT_SOURCE_DIR}/src)
 graspmap_warnings(graspmap_python)
 
 # The shipped grippers, relative to the module: build/python -> build/share/graspmap/grippers, and

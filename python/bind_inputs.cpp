@@ -18,7 +18,6 @@
 #include "graspmap/object_input.hpp"
 #include "graspmap/object_model.hpp"
 #include "graspmap/preprocess.hpp"
-#include "io/io_util.hpp"  // finish_cloud: the readers' last step (private to the library)
 
 #ifndef GRASPMAP_PYTHON_BUILD_GRIPPERS
 #define GRASPMAP_PYTHON_BUILD_GRIPPERS "../share/graspmap/grippers"
@@ -92,12 +91,13 @@ std::string resolve_gripper(const std::string& name_or_path) {
 
 // ---- clouds
 
-/// A cloud from numpy data, taken as the file readers take a file (io::finish_cloud): rows whose
+/// A cloud from numpy data, taken as the file readers take a file (graspmap::make_cloud): rows whose
 /// point is not finite are dropped and normals are scaled to unit length, kept only when every
 /// kept point has a finite non-zero one. So a cloud built from the values of a file is
 /// bit-identical to the one read from it, and its map to `graspmap compute`'s.
-Cloud make_cloud(const std::optional<DoubleArray>& points, const std::optional<DoubleArray>& normals,
-                 const std::optional<Eigen::Vector3d>& viewpoint, const std::string& source, bool from_mesh) {
+Cloud cloud_from_arrays(const std::optional<DoubleArray>& points, const std::optional<DoubleArray>& normals,
+                        const std::optional<Eigen::Vector3d>& viewpoint, const std::string& source,
+                        bool from_mesh) {
   std::vector<Eigen::Vector3d> p, n;
   if (points) p = array_to_vectors(*points, "Cloud.points");
   if (normals) {
@@ -107,7 +107,7 @@ Cloud make_cloud(const std::optional<DoubleArray>& points, const std::optional<D
                             std::to_string(p.size()) + " points");
   }
   Cloud c;
-  if (!p.empty()) c = io::finish_cloud(std::move(p), std::move(n), source.empty() ? "points" : source);
+  if (!p.empty()) c = graspmap::make_cloud(std::move(p), std::move(n), source.empty() ? "points" : source);
   c.viewpoint = viewpoint;
   c.source = source;
   c.from_mesh = from_mesh;
@@ -155,7 +155,7 @@ void bind_inputs(py::module_& m) {
       "A point cloud in the input frame (metres): points and optional outward unit normals as\n"
       "(N, 3) float64 arrays, an optional sensor viewpoint. The arrays are copies: assign a whole\n"
       "array to change them (cloud.points = P; assigned as they are).")
-      .def(py::init(&make_cloud), py::arg("points") = py::none(), py::arg("normals") = py::none(),
+      .def(py::init(&cloud_from_arrays), py::arg("points") = py::none(), py::arg("normals") = py::none(),
            py::arg("viewpoint") = py::none(), py::arg("source") = "", py::arg("from_mesh") = false,
            "Cloud(points, normals=None, viewpoint=None, source='', from_mesh=False); points and normals\n"
            "(N, 3). The data are taken as the file readers take a file: rows with a non-finite point\n"
@@ -283,7 +283,7 @@ void bind_inputs(py::module_& m) {
   m.def("prepare_object",
         [](const DoubleArray& points, const std::optional<DoubleArray>& normals,
            const std::optional<Eigen::Vector3d>& viewpoint, const ObjectInputParams& params, const std::string& source) {
-          return prepare_from_cloud(make_cloud(points, normals, viewpoint, source, false), params);
+          return prepare_from_cloud(cloud_from_arrays(points, normals, viewpoint, source, false), params);
         },
         py::arg("points"), py::arg("normals") = py::none(), py::kw_only(), py::arg("viewpoint") = py::none(),
         py::arg_v("params", ObjectInputParams{}, "ObjectInputParams()"), py::arg("source") = "",

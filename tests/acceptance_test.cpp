@@ -71,8 +71,9 @@ TEST_F(AcceptanceBox, KeptCellsAreExactlyTheTouchingCellsThatPassEveryTest) {
     passing += pass;
     const auto it = kept_ids.find(c.cell_id);
     ASSERT_EQ(it != kept_ids.end(), pass) << "cell " << c.cell_id;
-    if (pass)  // the same evaluation, bit for bit
+    if (pass) {  // the same evaluation, bit for bit
       EXPECT_EQ(std::memcmp(it->second->measures.data(), c.measures.data(), sizeof(double) * kMeasureCount), 0);
+    }
   }
   EXPECT_EQ(passing, kept.cells.size());
   EXPECT_EQ(kept.counts.cells_graspable, std::int64_t(kept.cells.size()));

@@ -673,3 +673,24 @@ TEST(CloudRealData, YcbMeshes) {
 
 }  // namespace
 }  // namespace graspmap
+
+namespace graspmap {
+namespace {
+
+// make_cloud: the readers' cleaning, for clouds that come from memory.
+TEST(MakeCloud, DropsNonFinitePointsAndNormalisesNormals) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const Cloud c = make_cloud({{0, 0, 0}, {nan, 0, 0}, {1, 2, 3}}, {{0, 0, 2}, {1, 0, 0}, {3, 0, 4}}, "mem");
+  ASSERT_EQ(c.points.size(), 2u);
+  EXPECT_EQ(c.points[1], Eigen::Vector3d(1, 2, 3));
+  ASSERT_EQ(c.normals.size(), 2u);
+  EXPECT_EQ(c.normals[0], Eigen::Vector3d(0, 0, 1));
+  EXPECT_NEAR(c.normals[1].norm(), 1.0, 1e-15);
+  EXPECT_EQ(c.source, "mem");
+  // One zero normal drops them all (a cloud has normals for every point or none).
+  EXPECT_TRUE(make_cloud({{0, 0, 0}, {1, 0, 0}}, {{0, 0, 1}, {0, 0, 0}}, "mem").normals.empty());
+  EXPECT_GRASPMAP_ERROR(make_cloud({{nan, 0, 0}}, {}, "mem"), "mem: no finite points");
+}
+
+}  // namespace
+}  // namespace graspmap

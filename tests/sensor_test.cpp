@@ -86,8 +86,12 @@ TEST(SensorScan, CubeHeadOnExactDepthAndFootprint) {
       // Where the face projects (with a pixel's margin) there is a return, elsewhere NaN.
       const double x = (u - cam.cx) / cam.fx, y = (v - cam.cy) / cam.fy;
       const double half = kEdge / 2 / 1.0;
-      if (std::abs(x) < half - 1.0 / cam.fx && std::abs(y) < half - 1.0 / cam.fy) EXPECT_TRUE(p.allFinite()) << u << "," << v;
-      if (std::abs(x) > half + 1.0 / cam.fx || std::abs(y) > half + 1.0 / cam.fy) EXPECT_TRUE(p.array().isNaN().all()) << u << "," << v;
+      if (std::abs(x) < half - 1.0 / cam.fx && std::abs(y) < half - 1.0 / cam.fy) {
+        EXPECT_TRUE(p.allFinite()) << u << "," << v;
+      }
+      if (std::abs(x) > half + 1.0 / cam.fx || std::abs(y) > half + 1.0 / cam.fy) {
+        EXPECT_TRUE(p.array().isNaN().all()) << u << "," << v;
+      }
       if (!p.allFinite()) continue;
       ++hits;
       EXPECT_NEAR(p.z(), kEdge / 2, 1e-9);
@@ -192,8 +196,11 @@ TEST(SensorNoiseModel, DisparityQuantisation) {
   EXPECT_LE(std::abs(zq - 1.0), step_at_1m / 2 + 1e-9);
   const double levels = fb / zq / noise.disparity_step_px;
   EXPECT_NEAR(levels, std::round(levels), 1e-9);
-  for (const auto& p : scan.cloud.points)
-    if (p.allFinite()) EXPECT_NEAR(depth_of(view, p), zq, 1e-12);
+  for (const auto& p : scan.cloud.points) {
+    if (p.allFinite()) {
+      EXPECT_NEAR(depth_of(view, p), zq, 1e-12);
+    }
+  }
   EXPECT_EQ(quantise_depth(noise, 1.0 + 1e-4, cam.fx), zq);  // same level
   SensorNoise off = noise;
   off.disparity_step_px = 0;

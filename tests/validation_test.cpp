@@ -521,7 +521,9 @@ TEST(ValidationRunner, OutputsIdenticalForAnyThreadCount) {
     ASSERT_EQ(run.trials.size(), 55u);
     for (std::size_t i = 0; i < run.trials.size(); ++i) {
       EXPECT_EQ(run.trials[i].index, i);
-      if (i > 0) EXPECT_LT(run.trials[i - 1].cell.cell_id, run.trials[i].cell.cell_id);
+      if (i > 0) {
+        EXPECT_LT(run.trials[i - 1].cell.cell_id, run.trials[i].cell.cell_id);
+      }
     }
     cli::write_validation_outputs(map, run, params, info, out);
     EXPECT_EQ(test::TempDir::entries_of(out),

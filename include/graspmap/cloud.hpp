@@ -30,6 +30,13 @@ struct SamplingParams {
   unsigned seed = 1;        ///< the sampler is deterministic for a seed
 };
 
+/// A cloud from raw points and optional normals (e.g. from a depth camera or numpy), cleaned as
+/// the file readers clean theirs: non-finite points are dropped (with their normals); normals
+/// are normalised and kept only when every kept point has a finite non-zero one. `source` names
+/// the cloud in messages. Throws graspmap::Error "<source>: no finite points" when none is left.
+Cloud make_cloud(std::vector<Eigen::Vector3d> points, std::vector<Eigen::Vector3d> normals,
+                 const std::string& source);
+
 /// Samples points evenly (area-weighted, then Poisson-disk-like thinning) over the mesh surface,
 /// with outward normals taken from the faces (consistently oriented away from the interior).
 Cloud sample_mesh(const Mesh& mesh, const SamplingParams& params, const std::string& source);

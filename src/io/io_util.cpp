@@ -162,33 +162,4 @@ long long decode_integer(const char* p, Scalar type, bool big_endian) {
   return -1;
 }
 
-Cloud finish_cloud(std::vector<Eigen::Vector3d> points, std::vector<Eigen::Vector3d> normals,
-                   const std::string& file) {
-  const bool has_normals = !normals.empty() && normals.size() == points.size();
-  bool normals_ok = has_normals;
-  std::size_t kept = 0;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    if (!points[i].allFinite()) continue;
-    points[kept] = points[i];
-    if (has_normals) {
-      const double len = normals[i].norm();
-      if (std::isfinite(len) && len > 1e-12)
-        normals[kept] = normals[i] / len;
-      else
-        normals_ok = false;
-    }
-    ++kept;
-  }
-  if (kept == 0) fail(file, "no finite points");
-  points.resize(kept);
-  Cloud cloud;
-  cloud.points = std::move(points);
-  if (normals_ok) {
-    normals.resize(kept);
-    cloud.normals = std::move(normals);
-  }
-  cloud.source = file;
-  return cloud;
-}
-
 }  // namespace graspmap::io
