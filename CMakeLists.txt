@@ -33,7 +33,7 @@ find_package(TBB REQUIRED)
 find_package(Qhull REQUIRED)
 find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
 find_package(yaml-cpp REQUIRED)
-find_package(HDF5 REQUIRED COMPONENTS C CXX)
+find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(embree 3 REQUIRED)
 find_package(mujoco REQUIRED)  # 2.2.2
 find_package(fmt REQUIRED)

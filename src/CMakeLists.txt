@@ -36,7 +36,7 @@ graspmap_component(io
 # which would require the C language in its project.
 target_include_directories(graspmap_io SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(graspmap_io PRIVATE ${HDF5_DEFINITIONS})
-target_link_libraries(graspmap_io PUBLIC graspmap_core PRIVATE yaml-cpp ${HDF5_CXX_LIBRARIES} ${HDF5_C_LIBRARIES})
+target_link_libraries(graspmap_io PUBLIC graspmap_core PRIVATE yaml-cpp ${HDF5_C_LIBRARIES})
 
 # sensor: simulated depth views (Embree 3).
 graspmap_component(sensor sensor/sensor_noise.cpp sensor/sensor_scan.cpp)

@@ -1,5 +1,4 @@
 // Writing graspability maps to HDF5 (layout: docs/map-format.md; keep the two in step).
-#include <H5Cpp.h>
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -9,7 +8,6 @@
 #include <cstring>
 #include <limits>
 #include <map>
-#include <mutex>
 #include <numeric>
 #include <string>
 #include <vector>
@@ -24,7 +22,7 @@
 namespace graspmap {
 namespace {
 
-using map_hdf5::hdf5_mutex;
+using map_hdf5::Handle;
 using map_hdf5::kFormat;
 using map_hdf5::kFormatVersion;
 constexpr int kDeflateLevel = 4;
@@ -32,7 +30,7 @@ constexpr std::size_t kChunkBytes = 1 << 18;  // ~256 KiB per chunk
 
 // ---------------------------------------------------------------------------------------------
 // Writing (HDF5 C API: its handles close silently, where the C++ API's destructors print to
-// stderr when a close fails)
+// stderr when a close fails; map_read.cpp reads with the same API)
 // ---------------------------------------------------------------------------------------------
 
 /// Thrown inside the writer; write_map turns it into graspmap::Error naming the file.
@@ -58,58 +56,37 @@ std::string h5_stack_message() {
   throw WriteFailure{cause.empty() ? what : what + ": " + cause};
 }
 
-/// An HDF5 identifier closed on scope exit (errors ignored: the write has failed already).
-class Handle {
- public:
-  Handle(hid_t id, herr_t (*close)(hid_t), const std::string& what) : id_(id), close_(close) {
-    if (id_ < 0) write_failed(what);
-  }
-  ~Handle() {
-    if (id_ >= 0) close_(id_);
-  }
-  Handle(Handle&& o) noexcept : id_(o.id_), close_(o.close_) { o.id_ = -1; }
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  Handle& operator=(Handle&&) = delete;
-  hid_t get() const { return id_; }
-  /// Closes now, reporting failure (the final close of the file flushes everything).
-  void close(const std::string& what) {
-    const hid_t id = id_;
-    id_ = -1;
-    if (close_(id) < 0) write_failed(what);
-  }
-
- private:
-  hid_t id_;
-  herr_t (*close_)(hid_t);
-};
+/// `id` as a Handle, or a WriteFailure for `what` when the call that returned it failed.
+Handle made(hid_t id, Handle::Close close, const std::string& what) {
+  return Handle::checked(id, close, [&] { write_failed(what); });
+}
 
 void check(herr_t status, const std::string& what) {
   if (status < 0) write_failed(what);
 }
 
 Handle vlen_string_type() {
-  Handle t(H5Tcopy(H5T_C_S1), H5Tclose, "string type");
+  Handle t = made(H5Tcopy(H5T_C_S1), H5Tclose, "string type");
   check(H5Tset_size(t.get(), H5T_VARIABLE), "string type");
   check(H5Tset_cset(t.get(), H5T_CSET_UTF8), "string type");
   return t;
 }
 
-Handle scalar_space() { return Handle(H5Screate(H5S_SCALAR), H5Sclose, "dataspace"); }
+Handle scalar_space() { return made(H5Screate(H5S_SCALAR), H5Sclose, "dataspace"); }
 
 Handle simple_space(const std::vector<hsize_t>& dims) {
-  return Handle(H5Screate_simple(int(dims.size()), dims.data(), nullptr), H5Sclose, "dataspace");
+  return made(H5Screate_simple(int(dims.size()), dims.data(), nullptr), H5Sclose, "dataspace");
 }
 
 Handle create_group(hid_t parent, const char* name) {
-  return Handle(H5Gcreate2(parent, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
-                std::string("creating group '") + name + "'");
+  return made(H5Gcreate2(parent, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+              std::string("creating group '") + name + "'");
 }
 
 void put_attribute(hid_t obj, const char* name, hid_t file_type, hid_t mem_type, hid_t space,
                    const void* data) {
   const std::string what = std::string("writing attribute '") + name + "'";
-  Handle a(H5Acreate2(obj, name, file_type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose, what);
+  const Handle a = made(H5Acreate2(obj, name, file_type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose, what);
   check(H5Awrite(a.get(), mem_type, data), what);
 }
 
@@ -149,7 +126,7 @@ Handle put_dataset(hid_t parent, const char* name, hid_t file_type, hid_t mem_ty
   const Handle space = simple_space(dims);
   hsize_t elements = 1;
   for (hsize_t d : dims) elements *= d;
-  const Handle plist(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, what);
+  const Handle plist = made(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, what);
   if (compress && elements > 0) {
     const hsize_t cols = dims.size() > 1 ? dims[1] : 1;
     hsize_t rows = std::max<hsize_t>(1, kChunkBytes / (cols * sizeof(T)));
@@ -160,8 +137,8 @@ Handle put_dataset(hid_t parent, const char* name, hid_t file_type, hid_t mem_ty
     check(H5Pset_shuffle(plist.get()), what);
     check(H5Pset_deflate(plist.get(), kDeflateLevel), what);
   }
-  Handle ds(H5Dcreate2(parent, name, file_type, space.get(), H5P_DEFAULT, plist.get(), H5P_DEFAULT),
-            H5Dclose, what);
+  Handle ds = made(H5Dcreate2(parent, name, file_type, space.get(), H5P_DEFAULT, plist.get(), H5P_DEFAULT),
+                   H5Dclose, what);
   if (elements > 0) check(H5Dwrite(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), what);
   return ds;
 }
@@ -226,7 +203,7 @@ void write_contents(hid_t file, const GraspMap& map, const std::vector<const Map
               NF64 = H5T_NATIVE_DOUBLE;
 
   {
-    const Handle root(H5Gopen2(file, "/", H5P_DEFAULT), H5Gclose, "opening '/'");
+    const Handle root = made(H5Gopen2(file, "/", H5P_DEFAULT), H5Gclose, "opening '/'");
     const hid_t r = root.get();
     put_string(r, "format", kFormat);
     put_scalar(r, "format_version", I32, NI32, std::int32_t(kFormatVersion));
@@ -306,9 +283,9 @@ void write_contents(hid_t file, const GraspMap& map, const std::vector<const Map
     {
       const Handle t = vlen_string_type();
       const Handle space = scalar_space();
-      const Handle ds(H5Dcreate2(md.get(), "gripper_yaml", t.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT,
-                                 H5P_DEFAULT),
-                      H5Dclose, "writing dataset 'gripper_yaml'");
+      const Handle ds = made(H5Dcreate2(md.get(), "gripper_yaml", t.get(), space.get(), H5P_DEFAULT,
+                                        H5P_DEFAULT, H5P_DEFAULT),
+                             H5Dclose, "writing dataset 'gripper_yaml'");
       const char* p = map.gripper_yaml.c_str();
       check(H5Dwrite(ds.get(), t.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &p), "writing dataset 'gripper_yaml'");
     }
@@ -339,13 +316,12 @@ void write_map(const GraspMap& map, const std::string& path) {
   // with their reason, and never leave HDF5 with a half-closed file.
   std::vector<char> image;
   {
-    std::lock_guard<std::mutex> lock(hdf5_mutex());
-    H5::Exception::dontPrint();
+    const map_hdf5::Lock hdf5;
     try {
-      const Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "file access properties");
+      const Handle fapl = made(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "file access properties");
       check(H5Pset_fapl_core(fapl.get(), std::size_t(8) << 20, 0), "in-memory file driver");
-      Handle file(H5Fcreate(out.temp_path().c_str(), H5F_ACC_EXCL, H5P_DEFAULT, fapl.get()), H5Fclose,
-                  "creating the file in memory");
+      Handle file = made(H5Fcreate(out.temp_path().c_str(), H5F_ACC_EXCL, H5P_DEFAULT, fapl.get()), H5Fclose,
+                         "creating the file in memory");
       write_contents(file.get(), map, cells);
       check(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), "flushing the file");
       const ssize_t size = H5Fget_file_image(file.get(), nullptr, 0);
@@ -353,7 +329,7 @@ void write_map(const GraspMap& map, const std::string& path) {
       image.resize(std::size_t(size));
       if (H5Fget_file_image(file.get(), image.data(), image.size()) != size)
         write_failed("getting the file image");
-      file.close("closing the file");
+      if (file.close() < 0) write_failed("closing the file");  // the final close flushes everything
     } catch (const WriteFailure& e) {
       throw Error(path + ": cannot write: " + e.what);
     }
