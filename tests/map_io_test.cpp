@@ -443,6 +443,60 @@ TEST(MapIoRead, WrongShapesAndFormatAreRefused) {
   EXPECT_EQ(test::error_message([&] { read_map(path); }), path + ": missing attribute 'format' on '/'");
 }
 
+TEST(MapIoRead, NullVariableLengthStringsReadAsEmpty) {
+  TempDir dir;
+  const auto null_string = [](hid_t f) {
+    const hid_t type = H5Tcopy(H5T_C_S1);
+    EXPECT_GE(H5Tset_size(type, H5T_VARIABLE), 0);
+    const hid_t space = H5Screate(H5S_SCALAR);
+    const char* none = nullptr;
+    EXPECT_GE(H5Adelete(f, "version"), 0);
+    const hid_t a = H5Acreate2(f, "version", type, space, H5P_DEFAULT, H5P_DEFAULT);
+    EXPECT_GE(H5Awrite(a, type, &none), 0);
+    H5Aclose(a);
+    EXPECT_GE(H5Ldelete(f, "/metadata/gripper_yaml", H5P_DEFAULT), 0);
+    const hid_t ds = H5Dcreate2(f, "/metadata/gripper_yaml", type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    EXPECT_GE(H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, &none), 0);
+    H5Dclose(ds);
+    H5Sclose(space);
+    H5Tclose(type);
+  };
+  const GraspMap m = read_map(edited_map(dir, null_string));
+  EXPECT_EQ(m.version, "");
+  EXPECT_EQ(m.gripper_yaml, "");
+  EXPECT_EQ(m.gripper_name, sample_map(6).gripper_name);
+}
+
+TEST(MapIoRead, DamagedChunkIsAMalformedMapAndHdf5StaysQuiet) {
+  TempDir dir;
+  const std::string path = dir.file("map.h5");
+  write_map(sample_map(30), path);
+  // Where the first (deflated) chunk of /cells/measures lies in the file.
+  haddr_t addr = HADDR_UNDEF;
+  hsize_t size = 0;
+  {
+    const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    ASSERT_GE(file, 0);
+    const hid_t ds = H5Dopen2(file, "/cells/measures", H5P_DEFAULT);
+    const hid_t space = H5Dget_space(ds);
+    EXPECT_GE(H5Dget_chunk_info(ds, space, 0, nullptr, nullptr, &addr, &size), 0);
+    H5Sclose(space);
+    H5Dclose(ds);
+    H5Fclose(file);
+  }
+  std::string bytes = read_text(path);
+  ASSERT_NE(addr, HADDR_UNDEF);
+  ASSERT_GT(size, 0u);
+  ASSERT_LE(addr + size, bytes.size());
+  for (hsize_t i = addr; i < addr + size; ++i) bytes[i] = char(~bytes[i]);  // no longer a zlib stream
+  write_text(path, bytes);
+  testing::internal::CaptureStderr();
+  const std::string msg = test::error_message([&] { read_map(path); });
+  const std::string printed = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(msg, path + ": malformed map: H5Dread failed (the file may be truncated)");
+  EXPECT_EQ(printed, "") << "HDF5 printed its error stack";
+}
+
 // ------------------------------------------------------------------------------------------
 // Hashes
 // ------------------------------------------------------------------------------------------
