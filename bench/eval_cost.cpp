@@ -30,7 +30,7 @@ using nlohmann::json;
 
 namespace {
 
-// ---- instrumented copy of src/grasp_simulation.cpp's queries (same boxes, same order) ----
+// ---- instrumented copy of src/grasp/grasp_simulation.cpp's queries (same boxes, same order) ----
 
 struct Touched {
   std::int64_t points = 0;   // visitor calls: points read from the grid
@@ -247,7 +247,7 @@ int main(int argc, char** argv) {
     }
     if (mismatches > 0)
       throw Error(fmt::format("instrumented simulation disagrees with GraspSimulator on {} of {} cells "
-                              "(bench/eval_cost.cpp is out of date with src/grasp_simulation.cpp)",
+                              "(bench/eval_cost.cpp is out of date with src/grasp/grasp_simulation.cpp)",
                               mismatches, poses.size()));
 
     // (1) evaluations per second on one thread. evaluate() keeps the touching grasps that pass

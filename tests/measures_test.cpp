@@ -1,4 +1,4 @@
-// Geometric measures, patch reduction and the grade (src/geometric_measures.cpp, src/grade.cpp).
+// Geometric measures, patch reduction and the grade (src/grasp/geometric_measures.cpp, src/grasp/grade.cpp).
 #include <gtest/gtest.h>
 
 #include <cmath>

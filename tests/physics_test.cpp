@@ -441,7 +441,7 @@ TEST(PhysicsTrial, OutcomeNames) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Inertia helpers (src/physics_hull.hpp)
+// Inertia helpers (src/physics/physics_hull.hpp)
 
 TEST(PhysicsInertia, BoxHullHasTheExactVolumeCentroidAndInertia) {
   const Eigen::Vector3d size(0.02, 0.04, 0.1), center(0.3, -0.2, 0.1);
@@ -531,7 +531,7 @@ TEST(PhysicsTrial, SoupCanHullsGiveARunningTrial) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Placement test: exact penetration depth (src/physics_overlap.hpp)
+// Placement test: exact penetration depth (src/physics/physics_overlap.hpp)
 
 physics::ConvexPolytope box_polytope(const Eigen::Vector3d& size) {
   physics::ConvexSolid solid;

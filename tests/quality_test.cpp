@@ -1,4 +1,4 @@
-// `graspmap quality` report (src/quality.cpp): parsing, defaults, errors.
+// `graspmap quality` report (apps/quality_report.cpp): parsing, defaults, errors.
 #include <gtest/gtest.h>
 
 #include <cmath>

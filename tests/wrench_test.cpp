@@ -1,4 +1,4 @@
-// Wrench-space measures (src/wrench.cpp) against hand-worked and independently computed values.
+// Wrench-space measures (src/grasp/wrench.cpp) against hand-worked and independently computed values.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -45,8 +45,8 @@ struct SimulationWorkspace {
   std::vector<double> depth;  ///< closing-axis depth of each swept point found
 };
 
-struct GripperGeometry;  // boxes derived from the gripper model (src/gripper_geometry.hpp)
-class PointGrid;         // the object's points binned for box queries (src/point_grid.hpp)
+struct GripperGeometry;  // boxes derived from the gripper model (src/gripper/gripper_geometry.hpp)
+class PointGrid;         // the object's points binned for box queries (src/geometry/point_grid.hpp)
 
 /// The constant part of the simulation: object, gripper and the boxes derived from it.
 /// The object and gripper must outlive the simulator.

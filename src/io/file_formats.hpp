@@ -1,5 +1,5 @@
 #pragma once
-// The per-format readers behind read_cloud / read_mesh (src/cloud_read.cpp). Each throws
+// The per-format readers behind read_cloud / read_mesh (src/io/cloud_read.cpp). Each throws
 // graspmap::Error("<path>: <problem>"). Private to the library.
 #include <string>
 

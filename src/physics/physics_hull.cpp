@@ -1,6 +1,6 @@
-// Convex hulls and mass properties for the physics trial (src/physics_hull.hpp).
+// Convex hulls and mass properties for the physics trial (src/physics/physics_hull.hpp).
 // Qhull is used through its reentrant C API with its own qhT per call and messages sent to
-// /dev/null, as in src/wrench.cpp; any Qhull failure means "no solid".
+// /dev/null, as in src/grasp/wrench.cpp; any Qhull failure means "no solid".
 #include "physics/physics_hull.hpp"
 
 #include <Eigen/Geometry>

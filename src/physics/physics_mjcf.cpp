@@ -1,4 +1,4 @@
-// MJCF generation for the physics trial (src/physics_mjcf.hpp). Every number is written with
+// MJCF generation for the physics trial (src/physics/physics_mjcf.hpp). Every number is written with
 // 10 significant digits, so the text (and the compiled model) depends on the inputs only.
 #include "physics/physics_mjcf.hpp"
 

@@ -1,6 +1,6 @@
 #pragma once
 // The MJCF text of one physics trial, generated in memory (docs/validation.md, "Trial protocol
-// and physics model"). Private to the library; src/physics_trial.cpp compiles it.
+// and physics model"). Private to the library; src/physics/physics_trial.cpp compiles it.
 #include <string>
 #include <vector>
 

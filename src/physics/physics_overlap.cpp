@@ -1,4 +1,4 @@
-// Separating-axis penetration depth (src/physics_overlap.hpp).
+// Separating-axis penetration depth (src/physics/physics_overlap.hpp).
 #include "physics/physics_overlap.hpp"
 
 #include <algorithm>

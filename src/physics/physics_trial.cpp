@@ -1,7 +1,7 @@
 // One grasp trial in MuJoCo 2.2.2 (include/graspmap/physics.hpp; the protocol and the model are
 // described in docs/validation.md, "Trial protocol and physics model").
 //
-// The mjModel is compiled once from MJCF generated in memory (src/physics_mjcf.cpp) and never
+// The mjModel is compiled once from MJCF generated in memory (src/physics/physics_mjcf.cpp) and never
 // changed afterwards; every trial runs on the workspace's own mjData, reset first, so a trial's
 // result depends on its inputs only (any thread count gives the same results).
 #include <mujoco/mujoco.h>
@@ -115,7 +115,7 @@ struct TrialModel {
   std::vector<int> finger_qpos, finger_dof;
   std::vector<Role> role;       // per geom
   std::vector<int> finger_of;   // per geom: finger index of a pad or link, else -1
-  // The placement test's exact geometry (MuJoCo's own depth is not: src/physics_overlap.hpp).
+  // The placement test's exact geometry (MuJoCo's own depth is not: src/physics/physics_overlap.hpp).
   std::vector<physics::ConvexPolytope> polytopes;     // the collision hulls (simplified, as collided)
   std::vector<Eigen::Vector3d> sphere_centers;
   double sphere_radius = 0;
