@@ -11,17 +11,17 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "graspmap/error.hpp"
-#include "graspmap/gripper.hpp"
-#include "graspmap/queries.hpp"
-#include "quality_report.hpp"
-#include "progress_bar.hpp"
-#include "shipped_grippers.hpp"
-#include "graspmap/file_hash.hpp"
 #include "graspmap/cloud_io.hpp"
+#include "graspmap/error.hpp"
+#include "graspmap/file_hash.hpp"
+#include "graspmap/grade_weights_io.hpp"
+#include "graspmap/gripper.hpp"
 #include "graspmap/gripper_io.hpp"
 #include "graspmap/map_io.hpp"
-#include "graspmap/grade_weights_io.hpp"
+#include "graspmap/queries.hpp"
+#include "progress_bar.hpp"
+#include "quality_report.hpp"
+#include "shipped_grippers.hpp"
 
 namespace graspmap::cli {
 
@@ -79,7 +79,8 @@ std::string unobserved_text(const GraspMap& map, const MapCell& cell) {
   std::string fingers;
   for (int f = 0; f < 8; ++f)
     if (cell.unobserved & (1u << f))
-      fingers += (fingers.empty() ? "" : ",") + std::to_string(f + 1) + (f == 7 && map.finger_count > 8 ? "+" : "");
+      fingers +=
+          (fingers.empty() ? "" : ",") + std::to_string(f + 1) + (f == 7 && map.finger_count > 8 ? "+" : "");
   return "  UNOBSERVED fingers " + fingers;
 }
 
@@ -88,11 +89,16 @@ std::string observation_text(const GraspMap& map, std::int64_t flagged) {
   if (map.observation == Observation::SingleView) {
     const double pct = map.cells.empty() ? 0.0 : 100.0 * double(flagged) / double(map.cells.size());
     std::string vp;
-    if (map.viewpoint) vp = fmt::format(", viewpoint [{:+.4f} {:+.4f} {:+.4f}] m (object frame)", map.viewpoint->x(), map.viewpoint->y(), map.viewpoint->z());
-    return fmt::format("unobserved: {} of {} graspable cells ({:.1f}%) close a finger through space the sensor did not see{}",
-                       flagged, map.cells.size(), pct, vp);
+    if (map.viewpoint)
+      vp = fmt::format(", viewpoint [{:+.4f} {:+.4f} {:+.4f}] m (object frame)", map.viewpoint->x(),
+                       map.viewpoint->y(), map.viewpoint->z());
+    return fmt::format(
+        "unobserved: {} of {} graspable cells ({:.1f}%) close a finger through space the sensor did not "
+        "see{}",
+        flagged, map.cells.size(), pct, vp);
   }
-  if (map.observation == Observation::Complete) return "unobserved: not computed: complete model (no viewpoint)";
+  if (map.observation == Observation::Complete)
+    return "unobserved: not computed: complete model (no viewpoint)";
   if (map.observation == Observation::NotComputed) return "unobserved: not computed (switched off)";
   return "unobserved: not computed (the map predates observation flags)";
 }
@@ -114,15 +120,18 @@ void print_cell_text(const GraspMap& map, const MapCell& cell, int rank) {
   const Eigen::Vector3d t = input_pose.translation();
   fmt::print("#{:<3} grade {:.4f}  cell {}{}\n", rank, cell.measures[kGrade], cell.cell_id,
              unobserved_text(map, cell));
-  fmt::print("     object frame: position [{:+.4f} {:+.4f} {:+.4f}] m  quaternion (w,x,y,z) "
-             "[{:+.4f} {:+.4f} {:+.4f} {:+.4f}]\n",
-             cell.position.x(), cell.position.y(), cell.position.z(), q.w(), q.x(), q.y(), q.z());
-  fmt::print("     input frame:  position [{:+.4f} {:+.4f} {:+.4f}] m  quaternion (w,x,y,z) "
-             "[{:+.4f} {:+.4f} {:+.4f} {:+.4f}]\n",
-             t.x(), t.y(), t.z(), qi.w(), qi.x(), qi.y(), qi.z());
+  fmt::print(
+      "     object frame: position [{:+.4f} {:+.4f} {:+.4f}] m  quaternion (w,x,y,z) "
+      "[{:+.4f} {:+.4f} {:+.4f} {:+.4f}]\n",
+      cell.position.x(), cell.position.y(), cell.position.z(), q.w(), q.x(), q.y(), q.z());
+  fmt::print(
+      "     input frame:  position [{:+.4f} {:+.4f} {:+.4f}] m  quaternion (w,x,y,z) "
+      "[{:+.4f} {:+.4f} {:+.4f} {:+.4f}]\n",
+      t.x(), t.y(), t.z(), qi.w(), qi.x(), qi.y(), qi.z());
   std::string line = "     ";
   for (int m = 1; m < kMeasureCount; ++m)  // NaN: not computed (wrench measures without --wrench)
-    if (!std::isnan(cell.measures[m])) line += fmt::format("{}={:.4g} ", measure_names()[m], cell.measures[m]);
+    if (!std::isnan(cell.measures[m]))
+      line += fmt::format("{}={:.4g} ", measure_names()[m], cell.measures[m]);
   fmt::print("{}\n", line);
 }
 
@@ -149,8 +158,10 @@ int run_compute(const ComputeOptions& options) {
   GraspMap map;
   {
     ProgressBar bar("graspmap compute", !options.quiet);
-    map = build_map(object, gripper, params,
-                    [&](std::int64_t done, std::int64_t total) { bar.update(done, total); return true; });
+    map = build_map(object, gripper, params, [&](std::int64_t done, std::int64_t total) {
+      bar.update(done, total);
+      return true;
+    });
   }
   map.input_file = options.input;
   map.input_hash = file_fnv1a64(options.input);
@@ -170,19 +181,20 @@ int run_compute(const ComputeOptions& options) {
   } else {
     fmt::print("graspmap {}: {} scan of {} ({} points) with {}\n", map.version, to_string(map.method),
                options.input, map.object_points, gripper.name);
-    fmt::print("grid: {} x {} x {} voxels of {:.4f} m x {} orientations = {} cells\n",
-               map.grid.dims.x(), map.grid.dims.y(), map.grid.dims.z(), map.grid.resolution,
-               map.grid.orientation_count, map.counts.cells_in_grid);
-    if (!options.reference.empty())
-      fmt::print("object frame and grid from {}\n", options.reference);
+    fmt::print("grid: {} x {} x {} voxels of {:.4f} m x {} orientations = {} cells\n", map.grid.dims.x(),
+               map.grid.dims.y(), map.grid.dims.z(), map.grid.resolution, map.grid.orientation_count,
+               map.counts.cells_in_grid);
+    if (!options.reference.empty()) fmt::print("object frame and grid from {}\n", options.reference);
     fmt::print("evaluated {} cells, {} collision-free, {} graspable in {:.2f} s\n",
-               map.counts.cells_evaluated, map.counts.cells_collision_free,
-               map.counts.cells_graspable, map.timings["total"]);
-    if (map.observation == Observation::SingleView) fmt::print("{}\n", observation_text(map, count_unobserved(map)));
+               map.counts.cells_evaluated, map.counts.cells_collision_free, map.counts.cells_graspable,
+               map.timings["total"]);
+    if (map.observation == Observation::SingleView)
+      fmt::print("{}\n", observation_text(map, count_unobserved(map)));
     if (!best.empty()) print_cell_text(map, *best.front(), 1);
     if (map.cells.empty() && map.counts.cells_collision_free > 0)
-      fmt::print("no grasp passed the acceptance tests (docs/map-builder.md); --min-support 0 "
-                 "--max-centroid-distance 1 --keep-outside-friction-cone keeps every touching cell\n");
+      fmt::print(
+          "no grasp passed the acceptance tests (docs/map-builder.md); --min-support 0 "
+          "--max-centroid-distance 1 --keep-outside-friction-cone keeps every touching cell\n");
     fmt::print("map written to {}\n", options.output);
   }
   return 0;
@@ -209,8 +221,9 @@ int run_scan(const ScanCommandOptions& options) {
   for (std::size_t i = 0; i < scans.size(); ++i) {
     std::string path = options.output;
     if (scans.size() > 1)  // view.pcd -> view-000.pcd, view-001.pcd, ...
-      path = (out.parent_path() / fmt::format("{}-{:03d}{}", out.stem().string(), i,
-                                              out.extension().string())).string();
+      path =
+          (out.parent_path() / fmt::format("{}-{:03d}{}", out.stem().string(), i, out.extension().string()))
+              .string();
     write_pcd(scans[i], path, pcd);
     const Eigen::Vector3d eye = scans[i].view.origin();
     fmt::print("{}: {} x {} organised, {} valid points, viewpoint [{:+.4f} {:+.4f} {:+.4f}]\n", path,
@@ -244,17 +257,17 @@ int run_info(const ViewOptions& options) {
   fmt::print("map {}: {} scan, graspmap {}, gripper {}\n", options.map, to_string(map.method), map.version,
              map.gripper_name);
   fmt::print("input {} (FNV-1a {}), {} points\n", map.input_file, map.input_hash, map.object_points);
-  fmt::print("grid: {} x {} x {} voxels of {:.4f} m x {} orientations = {} cells\n",
-             map.grid.dims.x(), map.grid.dims.y(), map.grid.dims.z(), map.grid.resolution,
-             map.grid.orientation_count, map.counts.cells_in_grid);
+  fmt::print("grid: {} x {} x {} voxels of {:.4f} m x {} orientations = {} cells\n", map.grid.dims.x(),
+             map.grid.dims.y(), map.grid.dims.z(), map.grid.resolution, map.grid.orientation_count,
+             map.counts.cells_in_grid);
   fmt::print("cells: {} evaluated, {} collision-free, {} graspable\n", map.counts.cells_evaluated,
              map.counts.cells_collision_free, map.counts.cells_graspable);
   fmt::print("{}\n", observation_text(map, summary.cells_unobserved));
   fmt::print("grade histogram:\n");
   const auto& h = summary.grade_histogram;
   for (std::size_t b = 0; b < h.size(); ++b)
-    fmt::print("  [{:.1f}, {:.1f}{} {:>8}\n", double(b) / double(h.size()),
-               double(b + 1) / double(h.size()), b + 1 == h.size() ? "]" : ")", h[b]);
+    fmt::print("  [{:.1f}, {:.1f}{} {:>8}\n", double(b) / double(h.size()), double(b + 1) / double(h.size()),
+               b + 1 == h.size() ? "]" : ")", h[b]);
   fmt::print("timings:");
   for (const auto& [name, seconds] : map.timings) fmt::print(" {} {:.3f} s;", name, seconds);
   fmt::print("\nbest poses:\n");
@@ -271,9 +284,12 @@ int run_best(const ViewOptions& options) {
   if (options.json) {
     json top = json::array();
     for (const MapCell* c : best) top.push_back(pose_json(map, *c));
-    std::cout << json{{"file", options.map}, {"quaternion_order", "wxyz"},
+    std::cout << json{{"file", options.map},
+                      {"quaternion_order", "wxyz"},
                       {"observation", observation_name(map)},
-                      {"observed_only", options.observed_only}, {"best", top}}.dump(2)
+                      {"observed_only", options.observed_only},
+                      {"best", top}}
+                     .dump(2)
               << "\n";
     return 0;
   }
@@ -303,8 +319,8 @@ int run_compare(const ViewOptions& options) {
               << "\n";
     return 0;
   }
-  fmt::print("A = {} ({} graspable), B = {} ({} graspable), {} shared\n", options.map,
-             c.a_graspable, options.other_map, c.b_graspable, c.shared);
+  fmt::print("A = {} ({} graspable), B = {} ({} graspable), {} shared\n", options.map, c.a_graspable,
+             options.other_map, c.b_graspable, c.shared);
   fmt::print("recall of B's graspable cells in A: {:.4f}\n", c.recall);
   fmt::print("grade-weighted recall:              {:.4f}\n", c.weighted_recall);
   fmt::print("recall of B's top 10% cells:        {:.4f}\n", c.top10_recall);

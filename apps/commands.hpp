@@ -15,7 +15,7 @@ struct ComputeOptions {
   std::string gripper;
   std::string output = "map.h5";
   std::string weights_file;
-  std::string reference;   ///< --reference: use this map's object frame and grid
+  std::string reference;  ///< --reference: use this map's object frame and grid
   ObjectInputParams object;
   MapParams map;
   bool quiet = false;
@@ -33,10 +33,10 @@ struct ViewOptions {
 struct ScanCommandOptions {
   std::string mesh;
   std::string output = "view.pcd";
-  std::string direction = "1,0,0";   ///< camera looks at the target from this direction
-  std::string target;                ///< default: the mesh's bounding-box centre
-  double distance = 0.6;             ///< camera distance from the target (m)
-  int views = 0;                     ///< > 0: this many views spread on a sphere instead
+  std::string direction = "1,0,0";  ///< camera looks at the target from this direction
+  std::string target;               ///< default: the mesh's bounding-box centre
+  double distance = 0.6;            ///< camera distance from the target (m)
+  int views = 0;                    ///< > 0: this many views spread on a sphere instead
   ScanOptions scan;
   bool ascii = false;
 };

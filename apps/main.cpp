@@ -6,17 +6,17 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "parameter_flags.hpp"
-#include "validate_command.hpp"
 #include "graspmap/error.hpp"
 #include "graspmap/version.hpp"
+#include "parameter_flags.hpp"
+#include "validate_command.hpp"
 
 namespace {
 
 constexpr double kDegree = 3.14159265358979323846 / 180.0;
 
-void add_compute(CLI::App& app, graspmap::cli::ComputeOptions& o, std::string& frame,
-                 std::string& method, std::string& pick, std::string& viewpoint, double& cone_deg) {
+void add_compute(CLI::App& app, graspmap::cli::ComputeOptions& o, std::string& frame, std::string& method,
+                 std::string& pick, std::string& viewpoint, double& cone_deg) {
   auto* c = app.add_subcommand("compute", "Build a graspability map from a point cloud or mesh");
   c->add_option("INPUT", o.input, "Object cloud (.pcd .ply .xyz .txt) or mesh (.obj .stl .ply .off), metres")
       ->required();
@@ -25,56 +25,73 @@ void add_compute(CLI::App& app, graspmap::cli::ComputeOptions& o, std::string& f
       ->default_val("robotiq-2f85");
   c->add_option("--output,-o", o.output, "Map file to write (HDF5)")->default_val("map.h5");
   c->add_option("--method", method, "Cell generator: surface (fast) or volume (exhaustive)")
-      ->check(CLI::IsMember({"surface", "volume"}))->default_val("surface");
-  c->add_option("--resolution", o.map.resolution, "Voxel size (m)")->default_val(0.005)
+      ->check(CLI::IsMember({"surface", "volume"}))
+      ->default_val("surface");
+  c->add_option("--resolution", o.map.resolution, "Voxel size (m)")
+      ->default_val(0.005)
       ->check(CLI::PositiveNumber);
-  c->add_option("--orientations", o.map.orientations,
-                "Orientations per voxel: Hopf grid 72, 576, 4608, ...; with the axis-aligned ones 88, 600, 4632, ...")
+  c->add_option(
+       "--orientations", o.map.orientations,
+       "Orientations per voxel: Hopf grid 72, 576, 4608, ...; with the axis-aligned ones 88, 600, 4632, ...")
       ->default_val(88);
-  c->add_option("--threads", o.map.threads, "Worker threads (0 = all cores)")->default_val(0)
+  c->add_option("--threads", o.map.threads, "Worker threads (0 = all cores)")
+      ->default_val(0)
       ->check(CLI::Range(0, 4096));
   c->add_option("--frame", frame, "Object frame axes: input or pca")
-      ->check(CLI::IsMember({"input", "pca"}))->default_val("input");
+      ->check(CLI::IsMember({"input", "pca"}))
+      ->default_val("input");
   c->add_option("--reference", o.reference,
                 "Compute in this map's object frame and on its grid, so that the two maps compare "
                 "(excludes --resolution, --orientations, --frame)")
-      ->excludes(c->get_option("--resolution"))->excludes(c->get_option("--orientations"))
+      ->excludes(c->get_option("--resolution"))
+      ->excludes(c->get_option("--orientations"))
       ->excludes(c->get_option("--frame"));
   c->add_option("--points", o.object.sampling.point_count, "Points sampled from a mesh")
-      ->default_val(5000)->check(CLI::Range(1, 100000000));
+      ->default_val(5000)
+      ->check(CLI::Range(1, 100000000));
   c->add_option("--mesh-spacing", o.object.sampling.spacing,
-                "Sample a mesh at this point spacing instead (m)")->check(CLI::NonNegativeNumber);
+                "Sample a mesh at this point spacing instead (m)")
+      ->check(CLI::NonNegativeNumber);
   c->add_option("--downsample", o.object.downsample, "Voxel-downsample the cloud to this spacing (m)")
       ->check(CLI::NonNegativeNumber);
   c->add_flag("--segment", o.object.segment, "Remove the dominant plane and keep one cluster");
   c->add_option("--pick", pick, "With --segment: keep the cluster nearest x,y,z");
   c->add_option("--viewpoint", viewpoint, "Sensor position x,y,z (orients estimated normals)");
   c->add_flag("--estimate-normals", o.object.recompute_normals, "Ignore normals stored in the file");
-  c->add_option("--friction", o.map.measures.friction, "Friction coefficient mu")->default_val(0.5)
+  c->add_option("--friction", o.map.measures.friction, "Friction coefficient mu")
+      ->default_val(0.5)
       ->check(CLI::NonNegativeNumber);
   c->add_option("--compliance", o.map.simulation.compliance, "Pad compliance depth (m)")
-      ->default_val(0.002)->check(CLI::NonNegativeNumber);
+      ->default_val(0.002)
+      ->check(CLI::NonNegativeNumber);
   c->add_option("--collision-margin", o.map.simulation.collision_margin,
                 "Gap the open gripper must keep from every point (m); negative: tolerated depth")
-      ->default_val(0.002)->check(CLI::Range(-0.05, 0.05));
+      ->default_val(0.002)
+      ->check(CLI::Range(-0.05, 0.05));
   c->add_option("--min-support", o.map.acceptance.min_support,
                 "Keep grasps whose worst finger rests on at least this share of a full pad (0-1)")
-      ->default_val(0.1)->check(CLI::Range(0.0, 1.0));
-  c->add_option("--max-centroid-distance", o.map.acceptance.max_centroid_distance,
-                "Keep grasps whose contacts' centroid is within this many object radii of its centroid (>= 1: all)")
-      ->default_val(0.5)->check(CLI::NonNegativeNumber);
+      ->default_val(0.1)
+      ->check(CLI::Range(0.0, 1.0));
+  c->add_option(
+       "--max-centroid-distance", o.map.acceptance.max_centroid_distance,
+       "Keep grasps whose contacts' centroid is within this many object radii of its centroid (>= 1: all)")
+      ->default_val(0.5)
+      ->check(CLI::NonNegativeNumber);
   c->add_flag("--keep-outside-friction-cone{false}", o.map.acceptance.friction_cone,
               "Keep grasps that fail the friction-cone test too");
-  c->add_flag("--accept-single-view", o.map.acceptance.single_view,
-              "Apply --min-support, --max-centroid-distance and the friction-cone test to single-view clouds too");
+  c->add_flag(
+      "--accept-single-view", o.map.acceptance.single_view,
+      "Apply --min-support, --max-centroid-distance and the friction-cone test to single-view clouds too");
   c->add_option("--normal-cone", cone_deg, "Surface scan: finger/normal cone half-angle (degrees)")
-      ->default_val(75.0)->check(CLI::Range(0.0, 90.0));
+      ->default_val(75.0)
+      ->check(CLI::Range(0.0, 90.0));
   c->add_option("--sample-spacing", o.map.surface.sample_spacing,
                 "Surface scan: sample spacing (m); 0 = 1.5 x resolution, at most half the smallest pad side")
       ->check(CLI::NonNegativeNumber);
   c->add_option("--margin-factor", o.map.surface.margin_factor,
                 "Surface scan: sweeps grown by this many sample spacings")
-      ->default_val(0.5)->check(CLI::NonNegativeNumber);
+      ->default_val(0.5)
+      ->check(CLI::NonNegativeNumber);
   c->add_option("--weights", o.weights_file, "Grade weights YAML (see config/grade-weights.yaml)");
   c->add_flag("--wrench", o.map.measures.wrench,
               "Also compute the classical wrench measures (force closure, epsilon, GWS volume, "
@@ -84,8 +101,8 @@ void add_compute(CLI::App& app, graspmap::cli::ComputeOptions& o, std::string& f
   c->add_flag("--json", o.json, "Print the summary as JSON");
 }
 
-void add_view(CLI::App& app, const std::string& name, const std::string& help,
-              graspmap::cli::ViewOptions& o, bool with_k, bool two_maps) {
+void add_view(CLI::App& app, const std::string& name, const std::string& help, graspmap::cli::ViewOptions& o,
+              bool with_k, bool two_maps) {
   auto* c = app.add_subcommand(name, help);
   c->add_option("MAP", o.map, "Map file (HDF5)")->required();
   if (two_maps) c->add_option("MAP_B", o.other_map, "Second map (the reference)")->required();
@@ -107,7 +124,8 @@ int main(int argc, char** argv) {
   graspmap::cli::ViewOptions info, best, compare;
   add_view(app, "info", "Summarise a map: counts, grade histogram, best poses, timings", info, true, false);
   info.k = 5;
-  add_view(app, "best", "Best poses of a map (position + quaternion w,x,y,z, both frames)", best, true, false);
+  add_view(app, "best", "Best poses of a map (position + quaternion w,x,y,z, both frames)", best, true,
+           false);
   app.get_subcommand("best")->add_flag("--observed-only", best.observed_only,
                                        "Skip cells with a finger closing through unobserved space");
   add_view(app, "compare", "Compare map A with reference map B on the same grid", compare, false, true);
@@ -115,13 +133,16 @@ int main(int argc, char** argv) {
   graspmap::cli::add_validate_command(app, validate);
   graspmap::cli::ScanCommandOptions scan;
   bool no_noise = false;
-  auto* sc = app.add_subcommand("scan", "Simulate a depth camera view of a mesh (Embree ray casting + sensor noise)");
+  auto* sc = app.add_subcommand("scan",
+                                "Simulate a depth camera view of a mesh (Embree ray casting + sensor noise)");
   sc->add_option("MESH", scan.mesh, "Mesh (.obj .stl .off .ply), metres")->required();
   sc->add_option("--output,-o", scan.output, "Organised PCD to write (several views: NAME-000.pcd, ...)")
       ->default_val("view.pcd");
-  sc->add_option("--direction", scan.direction, "Camera position relative to the target, as a direction x,y,z")
+  sc->add_option("--direction", scan.direction,
+                 "Camera position relative to the target, as a direction x,y,z")
       ->default_val("1,0,0");
-  sc->add_option("--distance", scan.distance, "Camera distance from the target (m)")->default_val(0.6)
+  sc->add_option("--distance", scan.distance, "Camera distance from the target (m)")
+      ->default_val(0.6)
       ->check(CLI::PositiveNumber);
   sc->add_option("--target", scan.target, "Point looked at x,y,z (default: the mesh's bounding-box centre)");
   sc->add_option("--views", scan.views, "Views spread on a sphere instead of one direction")
@@ -139,7 +160,8 @@ int main(int argc, char** argv) {
   std::string contacts;
   bool quality_json = true;
   auto* quality = app.add_subcommand("quality", "Wrench-space measures of a contact set (JSON in, JSON out)");
-  quality->add_option("CONTACTS", contacts, "JSON file with {\"contacts\": [{\"position\", \"normal\"}, ...]}")
+  quality
+      ->add_option("CONTACTS", contacts, "JSON file with {\"contacts\": [{\"position\", \"normal\"}, ...]}")
       ->required();
   quality->add_flag("--json", quality_json, "JSON output (the default and only format)");
 

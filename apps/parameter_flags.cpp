@@ -21,7 +21,8 @@ constexpr std::pair<std::string_view, std::string_view> kOptions[] = {
     {"SurfaceScanParams::margin_factor", "--margin-factor"},
     {"SurfaceScanParams::normal_cone", "--normal-cone"},
     {"ValidationParams::record_trial", "--record-trial"},
-    {"TrialSelectionParams: stratified, top_k and top10_sample are all 0", "--trials, --top-k and --top10-sample are all 0"},
+    {"TrialSelectionParams: stratified, top_k and top10_sample are all 0",
+     "--trials, --top-k and --top10-sample are all 0"},
     {"PhysicsParams::object_mass", "--mass"},
     {"PhysicsParams::finger_force", "--force"},
     {"PhysicsParams::friction", "--friction"},
@@ -35,7 +36,8 @@ constexpr std::pair<std::string_view, std::string_view> kOptions[] = {
 
 std::string with_option_names(std::string message) {
   for (const auto& [name, option] : kOptions)
-    for (std::size_t at = message.find(name); at != std::string::npos; at = message.find(name, at + option.size()))
+    for (std::size_t at = message.find(name); at != std::string::npos;
+         at = message.find(name, at + option.size()))
       message.replace(at, name.size(), option);
   return message;
 }

@@ -9,8 +9,11 @@ namespace graspmap::cli {
 using Clock = std::chrono::steady_clock;
 
 ProgressBar::ProgressBar(std::string label, bool enabled)
-    : label_(std::move(label)), enabled_(enabled), tty_(isatty(STDERR_FILENO) != 0),
-      start_(Clock::now()), last_(start_) {}
+    : label_(std::move(label)),
+      enabled_(enabled),
+      tty_(isatty(STDERR_FILENO) != 0),
+      start_(Clock::now()),
+      last_(start_) {}
 
 ProgressBar::~ProgressBar() { finish(); }
 

@@ -34,11 +34,12 @@ std::vector<std::string> shipped_gripper_names() {
 std::string resolve_gripper(const std::string& name_or_path) {
   std::error_code ec;
   if (fs::exists(name_or_path, ec)) return name_or_path;
-  const bool bare_name = name_or_path.find('/') == std::string::npos &&
-                         fs::path(name_or_path).extension() != ".yaml";
+  const bool bare_name =
+      name_or_path.find('/') == std::string::npos && fs::path(name_or_path).extension() != ".yaml";
   if (!bare_name) return name_or_path;  // load_gripper reports the missing file
   const fs::path dir = shipped_gripper_dir();
-  if (!dir.empty() && fs::exists(dir / (name_or_path + ".yaml"), ec)) return (dir / (name_or_path + ".yaml")).string();
+  if (!dir.empty() && fs::exists(dir / (name_or_path + ".yaml"), ec))
+    return (dir / (name_or_path + ".yaml")).string();
   std::string list;
   for (const std::string& n : shipped_gripper_names()) list += (list.empty() ? "" : ", ") + n;
   throw Error("--gripper: '" + name_or_path + "' is neither a file nor a shipped gripper (" +

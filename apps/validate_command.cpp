@@ -2,22 +2,22 @@
 // physics trials of a map's cells, statistics and report (docs/validation.md).
 #include "validate_command.hpp"
 
-#include <CLI/CLI.hpp>
 #include <fmt/core.h>
+#include <CLI/CLI.hpp>
 
 #include <cmath>
 #include <filesystem>
 #include <iostream>
 
-#include "graspmap/file_hash.hpp"
 #include "commands.hpp"
 #include "graspmap/cloud.hpp"
-#include "graspmap/error.hpp"
-#include "graspmap/gripper.hpp"
-#include "graspmap/preprocess.hpp"
 #include "graspmap/cloud_io.hpp"
+#include "graspmap/error.hpp"
+#include "graspmap/file_hash.hpp"
+#include "graspmap/gripper.hpp"
 #include "graspmap/gripper_io.hpp"
 #include "graspmap/map_io.hpp"
+#include "graspmap/preprocess.hpp"
 #include "progress_bar.hpp"
 #include "shipped_grippers.hpp"
 #include "validation_report.hpp"
@@ -34,48 +34,65 @@ CLI::App* add_validate_command(CLI::App& app, ValidateOptions& o) {
                 "Object file the map was built from (default: the map's input file, if it exists)");
   c->add_option("--gripper,-g", o.gripper,
                 "Gripper YAML or shipped name (default: the gripper stored in the map; warns if it differs)");
-  auto* collision_option = c->add_option("--collision", o.collision,
-                "Folder of convex collision hulls (*.obj/*.stl, input frame); default: spheres on the points");
+  auto* collision_option = c->add_option(
+      "--collision", o.collision,
+      "Folder of convex collision hulls (*.obj/*.stl, input frame); default: spheres on the points");
   c->add_flag("--collision-hull-of-object", o.object_hull,
               "One convex hull of the object mesh's vertices (exact for convex objects: cans, boxes)")
       ->excludes(collision_option);
   c->add_option("--sphere-radius", o.sphere_radius, "Without --collision: sphere radius and spacing (m)")
-      ->default_val(0.004)->check(CLI::PositiveNumber);
-  c->add_flag("--segment", o.segment, "Without --collision: remove the table plane, keep the largest cluster");
+      ->default_val(0.004)
+      ->check(CLI::PositiveNumber);
+  c->add_flag("--segment", o.segment,
+              "Without --collision: remove the table plane, keep the largest cluster");
   c->add_option("--output,-o", o.output, "Output folder")->default_val("validation");
   c->add_option("--trials", o.params.selection.stratified, "Cells drawn stratified by grade decile")
-      ->default_val(200)->check(CLI::Range(0, 100000000));
+      ->default_val(200)
+      ->check(CLI::Range(0, 100000000));
   c->add_option("--top-k", o.params.selection.top_k, "Plus the map's k best cells")
-      ->default_val(20)->check(CLI::Range(0, 100000000));
+      ->default_val(20)
+      ->check(CLI::Range(0, 100000000));
   c->add_option("--top10-sample", o.params.selection.top10_sample,
                 "Plus this many cells drawn uniformly from the rest of the map's top 10 %")
-      ->default_val(50)->check(CLI::Range(0, 100000000));
+      ->default_val(50)
+      ->check(CLI::Range(0, 100000000));
   c->add_option("--seed", o.params.selection.seed, "Seed of the random draws")->default_val(1);
   c->add_option("--threads", o.params.threads, "Worker threads (0 = all cores); results do not depend on it")
-      ->default_val(0)->check(CLI::Range(0, 4096));
+      ->default_val(0)
+      ->check(CLI::Range(0, 4096));
   c->add_option("--friction", o.friction, "Coulomb friction mu (default: the map's friction)")
       ->check(CLI::NonNegativeNumber);
   // The protocol's options: name, help, unit, default and range from the PhysicsParams table.
   constexpr std::pair<const char*, const char*> kPhysicsOptions[] = {
-      {"--mass", "object_mass"},           {"--force", "finger_force"},
-      {"--timestep", "timestep"},          {"--lift", "lift_height"},
-      {"--lift-time", "lift_time"},        {"--hold", "hold_time"},
-      {"--shake-translation", "shake_translation"}, {"--shake-rotation", "shake_rotation"},
-      {"--shake-frequency", "shake_frequency"},     {"--shake-cycles", "shake_cycles"},
-      {"--max-slip", "max_slip"},          {"--min-pads", "min_pads"}};
+      {"--mass", "object_mass"},
+      {"--force", "finger_force"},
+      {"--timestep", "timestep"},
+      {"--lift", "lift_height"},
+      {"--lift-time", "lift_time"},
+      {"--hold", "hold_time"},
+      {"--shake-translation", "shake_translation"},
+      {"--shake-rotation", "shake_rotation"},
+      {"--shake-frequency", "shake_frequency"},
+      {"--shake-cycles", "shake_cycles"},
+      {"--max-slip", "max_slip"},
+      {"--min-pads", "min_pads"}};
   for (const auto& [flag, name] : kPhysicsOptions)
     for (const ParamField<PhysicsParams>& f : physics_param_fields())
       if (std::string_view(f.name) == name) {
         const std::string help = *f.unit ? fmt::format("{} ({})", f.help, f.unit) : std::string(f.help);
-        const CLI::Validator range = f.range == ParamRange::Positive ? CLI::PositiveNumber : CLI::NonNegativeNumber;
-        std::visit([&](auto member) { c->add_option(flag, p.*member, help)->default_val(p.*member)->check(range); },
-                   f.member);
+        const CLI::Validator range =
+            f.range == ParamRange::Positive ? CLI::PositiveNumber : CLI::NonNegativeNumber;
+        std::visit(
+            [&](auto member) { c->add_option(flag, p.*member, help)->default_val(p.*member)->check(range); },
+            f.member);
       }
-  c->add_flag("--record", o.params.record_all, "Write OUT/records/trial_<n>.json (trajectory) for every trial");
+  c->add_flag("--record", o.params.record_all,
+              "Write OUT/records/trial_<n>.json (trajectory) for every trial");
   c->add_option("--record-trial", o.record_trial, "Write the trajectory of trial N only")
       ->check(CLI::NonNegativeNumber);
   c->add_option("--record-stride", o.params.record_stride, "Record every this many steps")
-      ->default_val(10)->check(CLI::Range(1, 1000000));
+      ->default_val(10)
+      ->check(CLI::Range(1, 1000000));
   c->add_flag("--quiet,-q", o.quiet, "No progress output");
   c->add_flag("--json", o.json, "Print summary.json instead of the text summary");
   return c;
@@ -138,20 +155,22 @@ int run_validate(ValidateOptions options) {
   // Gripper: the map's own, or the one given (which should be the same).
   GripperModel gripper;
   if (options.gripper.empty()) {
-    if (map.gripper_yaml.empty()) throw Error(options.map + ": no gripper_yaml stored in the map: pass --gripper");
+    if (map.gripper_yaml.empty())
+      throw Error(options.map + ": no gripper_yaml stored in the map: pass --gripper");
     gripper = parse_gripper(map.gripper_yaml, options.map + " (gripper_yaml)");
   } else {
     gripper = load_gripper(resolve_gripper(options.gripper));
     if (gripper.yaml_text != map.gripper_yaml)
-      warn(fmt::format("gripper '{}' ({}) differs from the gripper the map was built with ('{}')", gripper.name,
-                       options.gripper, map.gripper_name));
+      warn(fmt::format("gripper '{}' ({}) differs from the gripper the map was built with ('{}')",
+                       gripper.name, options.gripper, map.gripper_name));
   }
   info.gripper_name = gripper.name;
 
   // Object file and its fingerprint.
   if (options.object.empty()) {
     if (map.input_file.empty() || !fs::exists(map.input_file))
-      throw Error(fmt::format("--object: not given, and the map's input file '{}' does not exist", map.input_file));
+      throw Error(
+          fmt::format("--object: not given, and the map's input file '{}' does not exist", map.input_file));
     options.object = map.input_file;
   }
   if (!fs::is_regular_file(options.object))
@@ -159,16 +178,17 @@ int run_validate(ValidateOptions options) {
   info.object_file = options.object;
   info.object_hash = file_fnv1a64(options.object);
   if (info.object_hash != map.input_hash)
-    warn(fmt::format("{}: FNV-1a {} differs from the map's input hash {} ({}): not the file the map was built from?",
-                     options.object, info.object_hash, map.input_hash, map.input_file));
+    warn(fmt::format(
+        "{}: FNV-1a {} differs from the map's input hash {} ({}): not the file the map was built from?",
+        options.object, info.object_hash, map.input_hash, map.input_file));
 
   // Collision geometry in the map's object frame.
   const Eigen::Isometry3d object_from_input = isometry(map.input_from_object).inverse();
   ObjectGeometry geometry;
   if (!options.collision.empty()) {
     geometry = load_collision_hulls(options.collision, object_from_input);
-    geometry.source = fmt::format("collision hulls: {} ({} piece{})", options.collision, geometry.hulls.size(),
-                                  geometry.hulls.size() == 1 ? "" : "s");
+    geometry.source = fmt::format("collision hulls: {} ({} piece{})", options.collision,
+                                  geometry.hulls.size(), geometry.hulls.size() == 1 ? "" : "s");
   } else if (options.object_hull) {
     geometry = convex_hull_of_mesh(options.object, object_from_input);
     geometry.source = fmt::format("convex hull of the mesh {} (1 piece, {} vertices)", options.object,
@@ -182,7 +202,8 @@ int run_validate(ValidateOptions options) {
   PhysicsParams& physics = options.params.physics;
   if (options.friction >= 0) {
     physics.friction = options.friction;
-  } else if (auto it = map.parameters.find("friction"); it != map.parameters.end() && std::isfinite(it->second)) {
+  } else if (auto it = map.parameters.find("friction");
+             it != map.parameters.end() && std::isfinite(it->second)) {
     physics.friction = it->second;
   } else {
     warn(fmt::format("{}: no friction parameter stored; using mu = {}", options.map, physics.friction));
@@ -224,17 +245,22 @@ int run_validate(ValidateOptions options) {
   fmt::print("outcomes:{}\n", outcomes);
   std::string aucs;
   for (const MeasureAuc& a : s.auc)
-    if (a.auc) aucs += fmt::format(" {} {:.3f}{};", measure_names()[a.measure], *a.auc, a.higher_is_better ? "" : " (lower is better)");
+    if (a.auc)
+      aucs += fmt::format(" {} {:.3f}{};", measure_names()[a.measure], *a.auc,
+                          a.higher_is_better ? "" : " (lower is better)");
   fmt::print("ROC AUC (feasible trials):{}\n", aucs.empty() ? " n/a (one class empty)" : aucs);
   fmt::print("success by grade decile:");
   for (int d = 0; d < 10; ++d)
     if (s.deciles[std::size_t(d)].trials > 0)
       fmt::print(" [{:.1f},{:.1f}{} {};", d / 10.0, (d + 1) / 10.0, d == 9 ? "]" : ")",
                  rate_text(s.deciles[std::size_t(d)]));
-  const auto estimate = [](const std::optional<double>& v) { return v ? fmt::format("{:.3f}", *v) : std::string("n/a"); };
-  fmt::print("\ntop 10% cells ({}): estimated success {} (feasible {}; top-k and sampled trials {}); top-k: {}\n",
-             s.top10_percent_cells, estimate(s.top10_success_estimate), estimate(s.top10_feasible_estimate),
-             rate_text(s.top10_percent), rate_text(s.top_k));
+  const auto estimate = [](const std::optional<double>& v) {
+    return v ? fmt::format("{:.3f}", *v) : std::string("n/a");
+  };
+  fmt::print(
+      "\ntop 10% cells ({}): estimated success {} (feasible {}; top-k and sampled trials {}); top-k: {}\n",
+      s.top10_percent_cells, estimate(s.top10_success_estimate), estimate(s.top10_feasible_estimate),
+      rate_text(s.top10_percent), rate_text(s.top_k));
   fmt::print("wall time {:.2f} s, {:.2f} trials/s\n", run.wall_time, run.trials_per_second);
   fmt::print("written: {0}/trials.csv {0}/trials.json {0}/summary.json {0}/report.html\n", options.output);
   return 0;

@@ -12,10 +12,10 @@ namespace graspmap::cli {
 
 struct ValidateOptions {
   std::string map;
-  std::string object;          ///< default: the map's input file
-  std::string gripper;         ///< default: the gripper YAML stored in the map
-  std::string collision;       ///< folder of convex hull meshes; empty = spheres from the points
-  bool object_hull = false;    ///< one convex hull of the object mesh's vertices instead
+  std::string object;        ///< default: the map's input file
+  std::string gripper;       ///< default: the gripper YAML stored in the map
+  std::string collision;     ///< folder of convex hull meshes; empty = spheres from the points
+  bool object_hull = false;  ///< one convex hull of the object mesh's vertices instead
   std::string output = "validation";
   double sphere_radius = 0.004;  ///< m, the sphere approximation without --collision
   bool segment = false;          ///< segment a scene cloud before building spheres

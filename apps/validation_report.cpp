@@ -59,11 +59,20 @@ std::string html_escape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -80,9 +89,9 @@ std::string trials_csv(const ValidationRun& run) {
   for (const ValidationTrial& t : run.trials) {
     const Eigen::Vector3d& p = t.cell.position;
     const Eigen::Quaterniond& q = t.cell.rotation;
-    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{}", t.index, t.cell.cell_id, to_string(t.source), t.decile,
-                       csv_num(p.x()), csv_num(p.y()), csv_num(p.z()), csv_num(q.w()), csv_num(q.x()),
-                       csv_num(q.y()), csv_num(q.z()));
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{}", t.index, t.cell.cell_id, to_string(t.source),
+                       t.decile, csv_num(p.x()), csv_num(p.y()), csv_num(p.z()), csv_num(q.w()),
+                       csv_num(q.x()), csv_num(q.y()), csv_num(q.z()));
     for (double v : t.cell.measures) {
       out += ',';
       out += csv_num(v);
@@ -141,7 +150,8 @@ json summary_json(const GraspMap& map, const ValidationRun& run, const Validatio
   j["auc"] = auc;
   j["auc_note"] =
       "ROC AUC of the raw value for predicting success among feasible trials (Mann-Whitney U, ties 1/2); "
-      "null when successes or failures are absent. For lower_is_better measures a good predictor has AUC < 0.5.";
+      "null when successes or failures are absent. For lower_is_better measures a good predictor has AUC < "
+      "0.5.";
   json deciles = json::array();
   for (int d = 0; d < 10; ++d) {
     json e = rate_json(s.deciles[std::size_t(d)]);
@@ -181,9 +191,9 @@ json summary_json(const GraspMap& map, const ValidationRun& run, const Validatio
 
 // ---- report.html: inline SVG only.
 
-constexpr const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b",
-                                   "#e377c2", "#17becf", "#bcbd22", "#7f7f7f", "#393b79", "#637939",
-                                   "#8c6d31", "#843c39"};
+constexpr const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
+                                   "#8c564b", "#e377c2", "#17becf", "#bcbd22", "#7f7f7f",
+                                   "#393b79", "#637939", "#8c6d31", "#843c39"};
 
 std::string decile_svg(const ValidationSummary& s) {
   const double W = 640, H = 300, left = 50, right = 10, top = 20, bottom = 50;
@@ -194,35 +204,39 @@ std::string decile_svg(const ValidationSummary& s) {
       W, H, W, H);
   for (int i = 0; i <= 4; ++i) {
     const double y = top + ph * (1 - i / 4.0);
-    svg += fmt::format("<line x1=\"{}\" y1=\"{:.1f}\" x2=\"{}\" y2=\"{:.1f}\" stroke=\"#ddd\"/>"
-                       "<text x=\"{}\" y=\"{:.1f}\" text-anchor=\"end\">{:.2f}</text>\n",
-                       left, y, left + pw, y, left - 4, y + 4, i / 4.0);
+    svg += fmt::format(
+        "<line x1=\"{}\" y1=\"{:.1f}\" x2=\"{}\" y2=\"{:.1f}\" stroke=\"#ddd\"/>"
+        "<text x=\"{}\" y=\"{:.1f}\" text-anchor=\"end\">{:.2f}</text>\n",
+        left, y, left + pw, y, left - 4, y + 4, i / 4.0);
   }
   for (int d = 0; d < 10; ++d) {
     const RateStats& r = s.deciles[std::size_t(d)];
     const double x = left + d * bw;
     if (r.rate()) {
       const double h = ph * *r.rate();
-      svg += fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"#1f77b4\">"
-                         "<title>grade [{:.1f},{:.1f}): {} of {} trials succeeded ({} feasible)</title></rect>\n",
-                         x + 0.1 * bw, top + ph - h, 0.8 * bw, h, d / 10.0, (d + 1) / 10.0, r.successes, r.trials,
-                         r.feasible);
+      svg += fmt::format(
+          "<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"#1f77b4\">"
+          "<title>grade [{:.1f},{:.1f}): {} of {} trials succeeded ({} feasible)</title></rect>\n",
+          x + 0.1 * bw, top + ph - h, 0.8 * bw, h, d / 10.0, (d + 1) / 10.0, r.successes, r.trials,
+          r.feasible);
       if (r.feasible_rate())
-        svg += fmt::format("<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"#d62728\" "
-                           "stroke-width=\"2\"/>\n",
-                           x + 0.1 * bw, top + ph * (1 - *r.feasible_rate()), x + 0.9 * bw,
-                           top + ph * (1 - *r.feasible_rate()));
+        svg += fmt::format(
+            "<line x1=\"{:.1f}\" y1=\"{:.1f}\" x2=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"#d62728\" "
+            "stroke-width=\"2\"/>\n",
+            x + 0.1 * bw, top + ph * (1 - *r.feasible_rate()), x + 0.9 * bw,
+            top + ph * (1 - *r.feasible_rate()));
     }
     svg += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\">{}/{}</text>\n", x + bw / 2,
                        top + ph - (r.rate() ? ph * *r.rate() : 0) - 4, r.successes, r.trials);
     svg += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\">{:.1f}</text>\n", x + bw / 2,
                        top + ph + 14, d / 10.0);
   }
-  svg += fmt::format("<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"#000\"/>\n", left, top + ph, left + pw,
-                     top + ph);
-  svg += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">grade decile (lower edge); label = "
-                     "successes/trials; red line = success rate among feasible trials</text>\n",
-                     left + pw / 2, H - 12);
+  svg += fmt::format("<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"#000\"/>\n", left, top + ph,
+                     left + pw, top + ph);
+  svg += fmt::format(
+      "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">grade decile (lower edge); label = "
+      "successes/trials; red line = success rate among feasible trials</text>\n",
+      left + pw / 2, H - 12);
   svg += "</svg>\n";
   return svg;
 }
@@ -242,22 +256,25 @@ std::string roc_svg(const ValidationRun& run) {
       S + 330, S + 20, S + 330, S + 20);
   for (int i = 0; i <= 4; ++i) {
     const double f = i / 4.0;
-    svg += fmt::format("<line x1=\"{0:.1f}\" y1=\"{1}\" x2=\"{0:.1f}\" y2=\"{2}\" stroke=\"#eee\"/>"
-                       "<line x1=\"{3}\" y1=\"{4:.1f}\" x2=\"{5}\" y2=\"{4:.1f}\" stroke=\"#eee\"/>"
-                       "<text x=\"{0:.1f}\" y=\"{6}\" text-anchor=\"middle\">{7:.2f}</text>"
-                       "<text x=\"{8}\" y=\"{9:.1f}\" text-anchor=\"end\">{7:.2f}</text>\n",
-                       left + f * size, top, top + size, left, top + size * (1 - f), left + size, top + size + 14, f,
-                       left - 4, top + size * (1 - f) + 4);
+    svg += fmt::format(
+        "<line x1=\"{0:.1f}\" y1=\"{1}\" x2=\"{0:.1f}\" y2=\"{2}\" stroke=\"#eee\"/>"
+        "<line x1=\"{3}\" y1=\"{4:.1f}\" x2=\"{5}\" y2=\"{4:.1f}\" stroke=\"#eee\"/>"
+        "<text x=\"{0:.1f}\" y=\"{6}\" text-anchor=\"middle\">{7:.2f}</text>"
+        "<text x=\"{8}\" y=\"{9:.1f}\" text-anchor=\"end\">{7:.2f}</text>\n",
+        left + f * size, top, top + size, left, top + size * (1 - f), left + size, top + size + 14, f,
+        left - 4, top + size * (1 - f) + 4);
   }
-  svg += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#000\"/>\n", left,
-                     top, size, size);
-  svg += fmt::format("<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"#999\" stroke-dasharray=\"4 3\"/>\n",
-                     left, top + size, left + size, top);
+  svg += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#000\"/>\n",
+                     left, top, size, size);
+  svg += fmt::format(
+      "<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"#999\" stroke-dasharray=\"4 3\"/>\n", left,
+      top + size, left + size, top);
   svg += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">false positive rate</text>\n",
                      left + size / 2, top + size + 30);
-  svg += fmt::format("<text x=\"12\" y=\"{0}\" text-anchor=\"middle\" transform=\"rotate(-90 12 {0})\">"
-                     "true positive rate</text>\n",
-                     top + size / 2);
+  svg += fmt::format(
+      "<text x=\"12\" y=\"{0}\" text-anchor=\"middle\" transform=\"rotate(-90 12 {0})\">"
+      "true positive rate</text>\n",
+      top + size / 2);
   int legend = 0;
   for (const MeasureAuc& a : run.summary.auc) {
     if (!a.auc) continue;
@@ -273,16 +290,18 @@ std::string roc_svg(const ValidationRun& run) {
     svg += fmt::format("<polyline fill=\"none\" stroke=\"{}\" stroke-width=\"{}\" points=\"{}\"/>\n", color,
                        a.measure == kGrade ? 3 : 1.5, points);
     const double ly = top + 10 + 16 * legend;
-    svg += fmt::format("<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"{}\" stroke-width=\"3\"/>"
-                       "<text x=\"{}\" y=\"{}\">{} AUC {:.3f}{}</text>\n",
-                       left + size + 15, ly, left + size + 35, ly, color, left + size + 40, ly + 4,
-                       measure_names()[a.measure], *a.auc, a.higher_is_better ? "" : " (lower is better)");
+    svg += fmt::format(
+        "<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"{}\" stroke-width=\"3\"/>"
+        "<text x=\"{}\" y=\"{}\">{} AUC {:.3f}{}</text>\n",
+        left + size + 15, ly, left + size + 35, ly, color, left + size + 40, ly + 4,
+        measure_names()[a.measure], *a.auc, a.higher_is_better ? "" : " (lower is better)");
     ++legend;
   }
   if (legend == 0)
-    svg += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">no ROC: successes or failures "
-                       "missing among the feasible trials</text>\n",
-                       left + size / 2, top + size / 2);
+    svg += fmt::format(
+        "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">no ROC: successes or failures "
+        "missing among the feasible trials</text>\n",
+        left + size / 2, top + size / 2);
   svg += "</svg>\n";
   return svg;
 }
@@ -305,18 +324,19 @@ std::string report_html(const GraspMap& map, const ValidationRun& run, const Val
   row("object", info.object_file);
   row("collision geometry", info.geometry);
   row("gripper", info.gripper_name);
-  row("trials", fmt::format("{} ({} stratified by grade decile, {} top-k, {} sampled from the top 10 %), seed {}",
-                            s.all.trials, s.stratified.trials, s.top_k.trials, s.top10_sample.trials,
-                            params.selection.seed));
+  row("trials",
+      fmt::format("{} ({} stratified by grade decile, {} top-k, {} sampled from the top 10 %), seed {}",
+                  s.all.trials, s.stratified.trials, s.top_k.trials, s.top10_sample.trials,
+                  params.selection.seed));
   row("feasible", fmt::format("{}", s.all.feasible));
-  row("successes", fmt::format("{} (rate {} of all trials, {} of feasible)", s.all.successes, fmt_opt(s.all.rate()),
-                               fmt_opt(s.all.feasible_rate())));
+  row("successes", fmt::format("{} (rate {} of all trials, {} of feasible)", s.all.successes,
+                               fmt_opt(s.all.rate()), fmt_opt(s.all.feasible_rate())));
   row("ROC AUC of the grade", fmt_opt(s.auc.empty() ? std::nullopt : s.auc[kGrade].auc));
-  row("map's top 10% cells", fmt::format("{} cells; estimated success rate {} (feasible {}), from {} of {} "
-                                         "top-k and sampled trials succeeding",
-                                         s.top10_percent_cells, fmt_opt(s.top10_success_estimate),
-                                         fmt_opt(s.top10_feasible_estimate), s.top10_percent.successes,
-                                         s.top10_percent.trials));
+  row("map's top 10% cells",
+      fmt::format("{} cells; estimated success rate {} (feasible {}), from {} of {} "
+                  "top-k and sampled trials succeeding",
+                  s.top10_percent_cells, fmt_opt(s.top10_success_estimate),
+                  fmt_opt(s.top10_feasible_estimate), s.top10_percent.successes, s.top10_percent.trials));
   row("top-k cells", fmt::format("{} of {} trials succeeded ({})", s.top_k.successes, s.top_k.trials,
                                  fmt_opt(s.top_k.rate())));
   row("wall time", fmt::format("{:.2f} s ({:.1f} trials/s, {} threads)", run.wall_time, run.trials_per_second,
@@ -329,20 +349,25 @@ std::string report_html(const GraspMap& map, const ValidationRun& run, const Val
        "<th>success rate</th><th>among feasible</th></tr>\n";
   for (int d = 0; d < 10; ++d) {
     const RateStats& r = s.deciles[std::size_t(d)];
-    h += fmt::format("<tr><td>[{:.1f}, {:.1f}{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-                     d / 10.0, (d + 1) / 10.0, d == 9 ? "]" : ")", s.map_cells_per_decile[std::size_t(d)], r.trials,
-                     r.feasible, r.successes, fmt_opt(r.rate()), fmt_opt(r.feasible_rate()));
+    h += fmt::format(
+        "<tr><td>[{:.1f}, "
+        "{:.1f}{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+        d / 10.0, (d + 1) / 10.0, d == 9 ? "]" : ")", s.map_cells_per_decile[std::size_t(d)], r.trials,
+        r.feasible, r.successes, fmt_opt(r.rate()), fmt_opt(r.feasible_rate()));
   }
   h += "</table>\n<h2>ROC curves (feasible trials, success = positive)</h2>\n" + roc_svg(run);
   h += "<table><tr><th class=\"l\">measure</th><th>AUC</th><th class=\"l\">direction</th><th>successes</th>"
        "<th>failures</th></tr>\n";
   for (const MeasureAuc& a : s.auc)
-    h += fmt::format("<tr><td class=\"l\">{}</td><td>{}</td><td class=\"l\">{}</td><td>{}</td><td>{}</td></tr>\n",
-                     measure_names()[a.measure], fmt_opt(a.auc), a.higher_is_better ? "higher is better" : "lower is better",
-                     a.positives, a.negatives);
+    h += fmt::format(
+        "<tr><td class=\"l\">{}</td><td>{}</td><td class=\"l\">{}</td><td>{}</td><td>{}</td></tr>\n",
+        measure_names()[a.measure], fmt_opt(a.auc),
+        a.higher_is_better ? "higher is better" : "lower is better", a.positives, a.negatives);
   h += "</table>\n<h2>Outcomes</h2>\n<table>\n";
-  for (const auto& [name, count] : s.outcomes) h += fmt::format("<tr><th class=\"l\">{}</th><td>{}</td></tr>\n", name, count);
-  h += "</table>\n<h2>Parameters</h2>\n<pre>" + html_escape(physics_json(params.physics).dump(2)) + "</pre>\n";
+  for (const auto& [name, count] : s.outcomes)
+    h += fmt::format("<tr><th class=\"l\">{}</th><td>{}</td></tr>\n", name, count);
+  h +=
+      "</table>\n<h2>Parameters</h2>\n<pre>" + html_escape(physics_json(params.physics).dump(2)) + "</pre>\n";
   h += "<p>Files: trials.csv, trials.json (every trial; poses in the object frame, quaternions w,x,y,z), "
        "summary.json.</p>\n</body></html>\n";
   return h;
@@ -350,8 +375,8 @@ std::string report_html(const GraspMap& map, const ValidationRun& run, const Val
 
 }  // namespace
 
-std::string validation_summary_json(const GraspMap& map, const ValidationRun& run, const ValidationParams& params,
-                                    const ValidationInfo& info) {
+std::string validation_summary_json(const GraspMap& map, const ValidationRun& run,
+                                    const ValidationParams& params, const ValidationInfo& info) {
   return summary_json(map, run, params, info).dump(2) + "\n";
 }
 
@@ -387,8 +412,9 @@ void write_validation_outputs(const GraspMap& map, const ValidationRun& run, con
   write_file_atomically((dir / "trials.csv").string(), trials_csv(run));
   json trials = json::array();
   for (const ValidationTrial& t : run.trials) trials.push_back(trial_json(t));
-  write_file_atomically((dir / "trials.json").string(),
-                        json{{"frame", "object"}, {"quaternion_order", "wxyz"}, {"trials", trials}}.dump(1) + "\n");
+  write_file_atomically(
+      (dir / "trials.json").string(),
+      json{{"frame", "object"}, {"quaternion_order", "wxyz"}, {"trials", trials}}.dump(1) + "\n");
   write_file_atomically((dir / "summary.json").string(), validation_summary_json(map, run, params, info));
   write_file_atomically((dir / "report.html").string(), report_html(map, run, params, info));
 }
@@ -398,7 +424,8 @@ TrialRecordFn trial_record_writer(const std::string& records_dir) {
   std::filesystem::create_directories(records_dir, ec);
   if (ec) throw Error(fmt::format("{}: cannot create folder: {}", records_dir, ec.message()));
   return [dir = std::filesystem::path(records_dir)](const ValidationTrial& trial, const TrialRecord& record) {
-    write_file_atomically((dir / fmt::format("trial_{}.json", trial.index)).string(), trial_record_json(trial, record));
+    write_file_atomically((dir / fmt::format("trial_{}.json", trial.index)).string(),
+                          trial_record_json(trial, record));
   };
 }
 

@@ -13,8 +13,8 @@ void write_validation_outputs(const GraspMap& map, const ValidationRun& run, con
                               const ValidationInfo& info, const std::string& out_dir);
 
 /// summary.json's text (what `graspmap validate --json` prints).
-std::string validation_summary_json(const GraspMap& map, const ValidationRun& run, const ValidationParams& params,
-                                    const ValidationInfo& info);
+std::string validation_summary_json(const GraspMap& map, const ValidationRun& run,
+                                    const ValidationParams& params, const ValidationInfo& info);
 
 /// The JSON of one recorded trajectory (poses as position + quaternion w,x,y,z, object frame).
 /// `trial.result` is the trial's outcome (stored with the trajectory).

@@ -41,8 +41,10 @@ inline std::vector<fs::path> ycb_meshes(const fs::path& objects) {
       if (name.ends_with("_visual.obj")) visual = f.path();
       if (name.ends_with("_converted.ply")) converted = f.path();
     }
-    if (!visual.empty()) out.push_back(visual);
-    else if (!converted.empty()) out.push_back(converted);
+    if (!visual.empty())
+      out.push_back(visual);
+    else if (!converted.empty())
+      out.push_back(converted);
   }
   return out;
 }

@@ -10,8 +10,8 @@
 
 #include "bench_util.hpp"
 #include "graspmap/cloud.hpp"
-#include "graspmap/preprocess.hpp"
 #include "graspmap/cloud_io.hpp"
+#include "graspmap/preprocess.hpp"
 
 using namespace graspmap;
 using nlohmann::json;
@@ -39,11 +39,16 @@ int main(int argc, char** argv) {
   std::string file, json_file, pick_text;
   bool segment = false;
   const bool parsed = bench::parse_options(argc, argv, [&](const std::string& a, bench::Args& args) {
-    if (a == "--segment") segment = true;
-    else if (a == "--pick") pick_text = args.next();
-    else if (a == "--json") json_file = args.next();
-    else if (!a.starts_with("--") && file.empty()) file = a;
-    else return false;
+    if (a == "--segment")
+      segment = true;
+    else if (a == "--pick")
+      pick_text = args.next();
+    else if (a == "--json")
+      json_file = args.next();
+    else if (!a.starts_with("--") && file.empty())
+      file = a;
+    else
+      return false;
     return true;
   });
   if (!parsed) return 2;

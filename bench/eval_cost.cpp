@@ -18,12 +18,12 @@
 #include <vector>
 
 #include "bench_util.hpp"
+#include "geometry/point_grid.hpp"
 #include "graspmap/gripper.hpp"
+#include "graspmap/gripper_io.hpp"
 #include "graspmap/map_builder.hpp"
 #include "graspmap/object_input.hpp"
-#include "graspmap/gripper_io.hpp"
 #include "gripper/gripper_geometry.hpp"
-#include "geometry/point_grid.hpp"
 
 using namespace graspmap;
 using nlohmann::json;
@@ -47,13 +47,13 @@ Frame frame_of(const Eigen::Isometry3d& object_from_wrist, const Eigen::Isometry
   return {t.linear(), t.translation()};
 }
 
-bool any_point_inside(const PointGrid& grid, const Frame& f, const LocalBox& box, double margin,
-                      Touched& n) {
+bool any_point_inside(const PointGrid& grid, const Frame& f, const LocalBox& box, double margin, Touched& n) {
   ++n.queries;
-  return !grid.visit_box(f.rotation, f.origin, box.grown(std::max(0.0, margin)), [&](int, const Eigen::Vector3d& p) {
-    ++n.points;
-    return !box.contains(p, margin);
-  });
+  return !grid.visit_box(f.rotation, f.origin, box.grown(std::max(0.0, margin)),
+                         [&](int, const Eigen::Vector3d& p) {
+                           ++n.points;
+                           return !box.contains(p, margin);
+                         });
 }
 
 void sweep_finger(const PointGrid& grid, const Frame& f, const FingerGeometry& finger,
@@ -96,13 +96,16 @@ bool counted_simulation(const PointGrid& grid, const GripperGeometry& g, const S
   for (const FingerGeometry& finger : g.fingers) {
     const Frame f = frame_of(pose, finger.wrist_from_local);
     if (any_point_inside(grid, f, finger.pad, params.collision_margin, n)) return false;
-    if (finger.link.hi.z() > finger.link.lo.z() && any_point_inside(grid, f, finger.link, params.collision_margin, n))
+    if (finger.link.hi.z() > finger.link.lo.z() &&
+        any_point_inside(grid, f, finger.link, params.collision_margin, n))
       return false;
   }
-  if (any_point_inside(grid, frame_of(pose, Eigen::Isometry3d::Identity()), g.palm, params.collision_margin, n))
+  if (any_point_inside(grid, frame_of(pose, Eigen::Isometry3d::Identity()), g.palm, params.collision_margin,
+                       n))
     return false;
   for (std::size_t k = 0; k < g.fingers.size(); ++k)
-    sweep_finger(grid, frame_of(pose, g.fingers[k].wrist_from_local), g.fingers[k], params, band, fingers[k], n);
+    sweep_finger(grid, frame_of(pose, g.fingers[k].wrist_from_local), g.fingers[k], params, band, fingers[k],
+                 n);
   return true;
 }
 
@@ -179,16 +182,26 @@ int main(int argc, char** argv) {
   int points = 5000, orientations = MapParams{}.orientations, max_cells = 40000, repeat = 3, stream_mib = 128;
   double resolution = 0.005;
   const bool parsed = bench::parse_options(argc, argv, [&](const std::string& a, bench::Args& args) {
-    if (a == "--mesh") mesh = args.next();
-    else if (a == "--gripper") gripper_file = args.next();
-    else if (a == "--points") points = args.integer();
-    else if (a == "--resolution") resolution = args.number();
-    else if (a == "--orientations") orientations = args.integer();
-    else if (a == "--max-cells") max_cells = std::max(1, args.integer());
-    else if (a == "--repeat") repeat = std::max(1, args.integer());
-    else if (a == "--stream-mib") stream_mib = std::max(1, args.integer());
-    else if (a == "--json") json_file = args.next();
-    else return false;
+    if (a == "--mesh")
+      mesh = args.next();
+    else if (a == "--gripper")
+      gripper_file = args.next();
+    else if (a == "--points")
+      points = args.integer();
+    else if (a == "--resolution")
+      resolution = args.number();
+    else if (a == "--orientations")
+      orientations = args.integer();
+    else if (a == "--max-cells")
+      max_cells = std::max(1, args.integer());
+    else if (a == "--repeat")
+      repeat = std::max(1, args.integer());
+    else if (a == "--stream-mib")
+      stream_mib = std::max(1, args.integer());
+    else if (a == "--json")
+      json_file = args.next();
+    else
+      return false;
     return true;
   });
   if (!parsed) return 2;
@@ -226,15 +239,16 @@ int main(int argc, char** argv) {
     std::vector<FingerContact> mine;
     for (const auto& pose : poses) {
       Touched n;
-      const bool swept = counted_simulation(point_grid, sim.geometry(), sim.params(), sim.contact_band(), pose, mine, n);
+      const bool swept =
+          counted_simulation(point_grid, sim.geometry(), sim.params(), sim.contact_band(), pose, mine, n);
       sim.simulate(pose, ws, real);
       bool same = swept == (real.status != GraspStatus::Collision);
       // Symmetric jaws are re-centred afterwards, which may drop a contact reachable only by
       // pushing: every patch the simulation kept must be the one found here.
       if (same && swept)
         for (std::size_t f = 0; f < mine.size(); ++f)
-          same = same && (real.fingers[f].patch.empty() || (mine[f].touching &&
-                                                             mine[f].patch == real.fingers[f].patch));
+          same = same && (real.fingers[f].patch.empty() ||
+                          (mine[f].touching && mine[f].patch == real.fingers[f].patch));
       mismatches += !same;
       collisions += !swept;
       touched.points += n.points;
@@ -246,9 +260,10 @@ int main(int argc, char** argv) {
       }
     }
     if (mismatches > 0)
-      throw Error(fmt::format("instrumented simulation disagrees with GraspSimulator on {} of {} cells "
-                              "(bench/eval_cost.cpp is out of date with src/grasp/grasp_simulation.cpp)",
-                              mismatches, poses.size()));
+      throw Error(
+          fmt::format("instrumented simulation disagrees with GraspSimulator on {} of {} cells "
+                      "(bench/eval_cost.cpp is out of date with src/grasp/grasp_simulation.cpp)",
+                      mismatches, poses.size()));
 
     // (1) evaluations per second on one thread. evaluate() keeps the touching grasps that pass
     // the acceptance tests: a subset of simulate()'s grasps, the same in every repeat.

@@ -18,10 +18,10 @@
 
 #include "bench_util.hpp"
 #include "graspmap/gripper.hpp"
+#include "graspmap/gripper_io.hpp"
 #include "graspmap/map_builder.hpp"
 #include "graspmap/object_input.hpp"
 #include "graspmap/queries.hpp"
-#include "graspmap/gripper_io.hpp"
 
 using namespace graspmap;
 using nlohmann::json;
@@ -33,18 +33,27 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 1;
   double resolution = 0.005;
   const bool parsed = bench::parse_options(argc, argv, [&](const std::string& a, bench::Args& args) {
-    if (a == "--data") data = args.next();
-    else if (a == "--gripper") gripper_file = args.next();
+    if (a == "--data")
+      data = args.next();
+    else if (a == "--gripper")
+      gripper_file = args.next();
     else if (a == "--only") {
       std::stringstream list(args.next());
       for (std::string s; std::getline(list, s, ',');) only.push_back(s);
-    } else if (a == "--samples") samples = std::max(1, args.integer());
-    else if (a == "--seed") seed = std::uint64_t(args.number());
-    else if (a == "--points") points = args.integer();
-    else if (a == "--resolution") resolution = args.number();
-    else if (a == "--threads") threads = args.integer();
-    else if (a == "--json") json_file = args.next();
-    else return false;
+    } else if (a == "--samples")
+      samples = std::max(1, args.integer());
+    else if (a == "--seed")
+      seed = std::uint64_t(args.number());
+    else if (a == "--points")
+      points = args.integer();
+    else if (a == "--resolution")
+      resolution = args.number();
+    else if (a == "--threads")
+      threads = args.integer();
+    else if (a == "--json")
+      json_file = args.next();
+    else
+      return false;
     return true;
   });
   if (!parsed) return 2;
@@ -102,7 +111,8 @@ int main(int argc, char** argv) {
         bool free = false;
         for (const MapCell* b : best_cells(map, 10)) {
           evaluator.evaluate(b->cell_id, ews, cell, free);
-          best.push_back({{"cell_id", b->cell_id}, {"grade", b->measures[kGrade]},
+          best.push_back({{"cell_id", b->cell_id},
+                          {"grade", b->measures[kGrade]},
                           {"force_closure", cell.measures[kForceClosure]},
                           {"epsilon_l1", cell.measures[kEpsilonL1]}});
         }
@@ -110,7 +120,8 @@ int main(int argc, char** argv) {
       json cells = json::array();
       for (std::size_t i = 0; i < k; ++i) {
         const MapCell& before = map.cells[index[i]];
-        if (!ok[i]) throw Error(fmt::format("{}: cell {} not graspable when re-evaluated", name, before.cell_id));
+        if (!ok[i])
+          throw Error(fmt::format("{}: cell {} not graspable when re-evaluated", name, before.cell_id));
         for (Measure m : {kAlignmentMean, kAlignmentMin, kFrictionCone, kCentroidDistance, kPolygonArea,
                           kPolygonShape, kSupport})
           if (before.measures[m] != out[i].measures[m])
@@ -121,8 +132,10 @@ int main(int argc, char** argv) {
         values["grade_geometric"] = before.measures[kGrade];  // the default (geometric) grade
         cells.push_back({{"cell_id", before.cell_id}, {"measures", values}});
       }
-      fmt::print(stderr, "{}: {} graspable cells, {} sampled, wrench measures in {:.2f} s ({:.1f} ms per cell "
-                 "per thread)\n", name, map.cells.size(), k, seconds, 1e3 * seconds * threads / double(k));
+      fmt::print(stderr,
+                 "{}: {} graspable cells, {} sampled, wrench measures in {:.2f} s ({:.1f} ms per cell "
+                 "per thread)\n",
+                 name, map.cells.size(), k, seconds, 1e3 * seconds * threads / double(k));
       rows.push_back({{"object", name},
                       {"mesh", mesh.string()},
                       {"graspable_cells", map.cells.size()},
@@ -132,8 +145,9 @@ int main(int argc, char** argv) {
                       {"cells", cells},
                       {"best10", best}});
       if (!json_file.empty())
-        bench::write_json({{"resolution", resolution}, {"seed", seed}, {"gripper", gripper.name},
-                           {"objects", rows}}, json_file);
+        bench::write_json(
+            {{"resolution", resolution}, {"seed", seed}, {"gripper", gripper.name}, {"objects", rows}},
+            json_file);
     }
   } catch (const Error& e) {
     fmt::print(stderr, "error: {}\n", e.what());

@@ -8,10 +8,10 @@
 #include <cmath>
 
 #include "analytic_shapes.hpp"
+#include "geometry/point_grid.hpp"
 #include "graspmap/map_builder.hpp"
 #include "graspmap/wrench.hpp"
 #include "gripper/gripper_geometry.hpp"
-#include "geometry/point_grid.hpp"
 
 namespace {
 

@@ -19,14 +19,14 @@
 
 #include "bench_util.hpp"
 #include "graspmap/cloud.hpp"
+#include "graspmap/cloud_io.hpp"
 #include "graspmap/grasp.hpp"
 #include "graspmap/gripper.hpp"
+#include "graspmap/gripper_io.hpp"
 #include "graspmap/map.hpp"
+#include "graspmap/map_io.hpp"
 #include "graspmap/object_input.hpp"
 #include "graspmap/queries.hpp"
-#include "graspmap/cloud_io.hpp"
-#include "graspmap/gripper_io.hpp"
-#include "graspmap/map_io.hpp"
 
 using namespace graspmap;
 using nlohmann::json;
@@ -53,9 +53,7 @@ class Occupancy {
   }
 
  private:
-  Eigen::Vector3i cell(const Eigen::Vector3d& p) const {
-    return (p / r_).array().floor().cast<int>();
-  }
+  Eigen::Vector3i cell(const Eigen::Vector3d& p) const { return (p / r_).array().floor().cast<int>(); }
   static std::int64_t key(const Eigen::Vector3i& c) {
     return (std::int64_t(c.x() + (1 << 20)) << 42) | (std::int64_t(c.y() + (1 << 20)) << 21) |
            std::int64_t(c.z() + (1 << 20));
@@ -72,13 +70,20 @@ int main(int argc, char** argv) {
   int points = 5000, threads = 0;
   double radius = 0.004;
   const bool parsed = bench::parse_options(argc, argv, [&](const std::string& a, bench::Args& args) {
-    if (a == "--mesh") mesh = args.next();
-    else if (a == "--full-map") full_file = args.next();
-    else if (a == "--points") points = args.integer();
-    else if (a == "--gripper") gripper_file = args.next();
-    else if (a == "--radius") radius = args.number();
-    else if (a == "--threads") threads = args.integer();
-    else if (a == "--json") json_file = args.next();
+    if (a == "--mesh")
+      mesh = args.next();
+    else if (a == "--full-map")
+      full_file = args.next();
+    else if (a == "--points")
+      points = args.integer();
+    else if (a == "--gripper")
+      gripper_file = args.next();
+    else if (a == "--radius")
+      radius = args.number();
+    else if (a == "--threads")
+      threads = args.integer();
+    else if (a == "--json")
+      json_file = args.next();
     else if (a == "--set") {
       const std::string ids = args.next();
       std::stringstream list(args.next());
@@ -92,7 +97,9 @@ int main(int argc, char** argv) {
   });
   if (!parsed) return 2;
   if (mesh.empty() || full_file.empty() || sets.empty()) {
-    fmt::print(stderr, "usage: partial_views --mesh MESH --full-map FULL.h5 [options] --set IDS.bin VIEW.pcd[,...] ...\n");
+    fmt::print(
+        stderr,
+        "usage: partial_views --mesh MESH --full-map FULL.h5 [options] --set IDS.bin VIEW.pcd[,...] ...\n");
     return 2;
   }
   if (threads <= 0) threads = int(std::max(1u, std::thread::hardware_concurrency()));
@@ -134,8 +141,10 @@ int main(int argc, char** argv) {
     int mismatches = 0;
     for (int m : mismatch) mismatches += m;
     if (mismatches > 0)
-      throw Error(fmt::format("{}: {} cells do not re-simulate to the stored contacts (different gripper "
-                              "or parameters?)", full_file, mismatches));
+      throw Error(
+          fmt::format("{}: {} cells do not re-simulate to the stored contacts (different gripper "
+                      "or parameters?)",
+                      full_file, mismatches));
 
     const Eigen::Isometry3d object_from_input(Eigen::Matrix4d(full.input_from_object.inverse()));
     json out_sets = json::array();
@@ -155,13 +164,20 @@ int main(int argc, char** argv) {
         if (all_seen) ids.push_back(full.cells[i].cell_id);
       }
       AtomicFile out(ids_file);
-      out.write(std::string_view(reinterpret_cast<const char*>(ids.data()), ids.size() * sizeof(std::int64_t)));
+      out.write(
+          std::string_view(reinterpret_cast<const char*>(ids.data()), ids.size() * sizeof(std::int64_t)));
       out.commit();
-      out_sets.push_back({{"ids", ids_file}, {"views", views}, {"view_points", seen.size()},
-                          {"model_points_observed", model_points_seen}, {"observed_side_cells", ids.size()}});
+      out_sets.push_back({{"ids", ids_file},
+                          {"views", views},
+                          {"view_points", seen.size()},
+                          {"model_points_observed", model_points_seen},
+                          {"observed_side_cells", ids.size()}});
     }
-    json j = {{"full_map", full_file}, {"radius", radius}, {"model_points", object.size()},
-              {"full_cells", full.cells.size()}, {"sets", out_sets}};
+    json j = {{"full_map", full_file},
+              {"radius", radius},
+              {"model_points", object.size()},
+              {"full_cells", full.cells.size()},
+              {"sets", out_sets}};
     fmt::print("{}\n", j.dump(1));
     if (!json_file.empty()) bench::write_json(j, json_file);
   } catch (const Error& e) {

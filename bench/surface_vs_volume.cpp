@@ -21,10 +21,10 @@
 #include "bench_util.hpp"
 #include "graspmap/error.hpp"
 #include "graspmap/gripper.hpp"
+#include "graspmap/gripper_io.hpp"
 #include "graspmap/map_builder.hpp"
 #include "graspmap/object_input.hpp"
 #include "graspmap/queries.hpp"
-#include "graspmap/gripper_io.hpp"
 
 using namespace graspmap;
 using nlohmann::json;
@@ -48,8 +48,7 @@ struct Timed {
   std::vector<double> wall, cpu;
 };
 
-void run_once(const ObjectModel& object, const GripperModel& gripper, const MapParams& params,
-              Timed& out) {
+void run_once(const ObjectModel& object, const GripperModel& gripper, const MapParams& params, Timed& out) {
   const double w0 = bench::wall_seconds(), c0 = bench::cpu_seconds();
   out.map = build_map(object, gripper, params);
   out.wall.push_back(bench::wall_seconds() - w0);
@@ -61,21 +60,36 @@ void run_once(const ObjectModel& object, const GripperModel& gripper, const MapP
 int main(int argc, char** argv) {
   Options o;
   const bool parsed = bench::parse_options(argc, argv, [&](const std::string& a, bench::Args& args) {
-    if (a == "--data") o.data = args.next();
-    else if (a == "--gripper") o.gripper = args.next();
-    else if (a == "--resolution") o.resolution = args.number();
-    else if (a == "--orientations") o.orientations = args.integer();
-    else if (a == "--points") o.points = args.integer();
-    else if (a == "--threads") o.threads = args.integer();
-    else if (a == "--repeat") o.volume_repeat = o.surface_repeat = std::max(1, args.integer());
-    else if (a == "--volume-repeat") o.volume_repeat = std::max(1, args.integer());
-    else if (a == "--surface-repeat") o.surface_repeat = std::max(1, args.integer());
-    else if (a == "--only") o.only = args.next();
-    else if (a == "--normal-cone") o.surface.normal_cone = args.number() * M_PI / 180;
-    else if (a == "--margin-factor") o.surface.margin_factor = args.number();
-    else if (a == "--sample-spacing") o.surface.sample_spacing = args.number();
-    else if (a == "--json") o.json_file = args.next();
-    else return false;
+    if (a == "--data")
+      o.data = args.next();
+    else if (a == "--gripper")
+      o.gripper = args.next();
+    else if (a == "--resolution")
+      o.resolution = args.number();
+    else if (a == "--orientations")
+      o.orientations = args.integer();
+    else if (a == "--points")
+      o.points = args.integer();
+    else if (a == "--threads")
+      o.threads = args.integer();
+    else if (a == "--repeat")
+      o.volume_repeat = o.surface_repeat = std::max(1, args.integer());
+    else if (a == "--volume-repeat")
+      o.volume_repeat = std::max(1, args.integer());
+    else if (a == "--surface-repeat")
+      o.surface_repeat = std::max(1, args.integer());
+    else if (a == "--only")
+      o.only = args.next();
+    else if (a == "--normal-cone")
+      o.surface.normal_cone = args.number() * M_PI / 180;
+    else if (a == "--margin-factor")
+      o.surface.margin_factor = args.number();
+    else if (a == "--sample-spacing")
+      o.surface.sample_spacing = args.number();
+    else if (a == "--json")
+      o.json_file = args.next();
+    else
+      return false;
     return true;
   });
   if (!parsed) return 2;
@@ -87,13 +101,15 @@ int main(int argc, char** argv) {
   try {
     const GripperModel gripper = load_gripper(o.gripper);
     const int threads = o.threads > 0 ? o.threads : int(std::max(1u, std::thread::hardware_concurrency()));
-    fmt::print("surface vs volume scan: gripper {}, resolution {} m, {} orientations, {} points per "
-               "object, {} threads, normal cone {:.1f} deg, median of {} volume / {} surface run(s)\n\n",
-               gripper.name, o.resolution, o.orientations, o.points, threads,
-               o.surface.normal_cone * 180 / M_PI, o.volume_repeat, o.surface_repeat);
-    fmt::print("| object | volume s | surface s | time ratio | volume cells eval. | surface cells eval. "
-               "| graspable (vol) | recall | weighted recall | top-10% recall | identical | "
-               "surface evals/s/core |\n");
+    fmt::print(
+        "surface vs volume scan: gripper {}, resolution {} m, {} orientations, {} points per "
+        "object, {} threads, normal cone {:.1f} deg, median of {} volume / {} surface run(s)\n\n",
+        gripper.name, o.resolution, o.orientations, o.points, threads, o.surface.normal_cone * 180 / M_PI,
+        o.volume_repeat, o.surface_repeat);
+    fmt::print(
+        "| object | volume s | surface s | time ratio | volume cells eval. | surface cells eval. "
+        "| graspable (vol) | recall | weighted recall | top-10% recall | identical | "
+        "surface evals/s/core |\n");
     fmt::print("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     double worst_ratio = 0, worst_recall = 1;
     json rows = json::array();
@@ -124,27 +140,34 @@ int main(int argc, char** argv) {
       worst_recall = std::min(worst_recall, c.weighted_recall);
       fmt::print(stderr, "{}: surface candidates {:.3f} s, evaluation {:.3f} s\n", name,
                  surface.map.timings.at("candidates"), surface.map.timings.at("evaluation"));
-      fmt::print("| {} | {:.2f} | {:.3f} | {:.4f} | {} | {} | {} | {:.4f} | {:.4f} | {:.4f} | {} | {:.0f} |\n",
-                 name, t_volume, t_surface, t_surface / t_volume, volume.map.counts.cells_evaluated,
-                 surface.map.counts.cells_evaluated, volume.map.counts.cells_graspable, c.recall,
-                 c.weighted_recall, c.top10_recall, c.shared_identical ? "yes" : "NO", evals_per_core);
+      fmt::print(
+          "| {} | {:.2f} | {:.3f} | {:.4f} | {} | {} | {} | {:.4f} | {:.4f} | {:.4f} | {} | {:.0f} |\n", name,
+          t_volume, t_surface, t_surface / t_volume, volume.map.counts.cells_evaluated,
+          surface.map.counts.cells_evaluated, volume.map.counts.cells_graspable, c.recall, c.weighted_recall,
+          c.top10_recall, c.shared_identical ? "yes" : "NO", evals_per_core);
       std::fflush(stdout);
       rows.push_back({{"object", name},
                       {"mesh", mesh.string()},
                       {"object_points", object.size()},
                       {"cells_in_grid", volume.map.counts.cells_in_grid},
-                      {"volume", {{"wall_s", volume.wall}, {"cpu_s", volume.cpu},
-                                  {"wall_median_s", t_volume}, {"cpu_median_s", c_volume},
-                                  {"cells_evaluated", volume.map.counts.cells_evaluated},
-                                  {"cells_collision_free", volume.map.counts.cells_collision_free},
-                                  {"cells_graspable", volume.map.counts.cells_graspable}}},
-                      {"surface", {{"wall_s", surface.wall}, {"cpu_s", surface.cpu},
-                                   {"wall_median_s", t_surface}, {"cpu_median_s", c_surface},
-                                   {"candidates_s", surface.map.timings.at("candidates")},
-                                   {"evaluation_s", surface.map.timings.at("evaluation")},
-                                   {"cells_evaluated", surface.map.counts.cells_evaluated},
-                                   {"cells_collision_free", surface.map.counts.cells_collision_free},
-                                   {"cells_graspable", surface.map.counts.cells_graspable}}},
+                      {"volume",
+                       {{"wall_s", volume.wall},
+                        {"cpu_s", volume.cpu},
+                        {"wall_median_s", t_volume},
+                        {"cpu_median_s", c_volume},
+                        {"cells_evaluated", volume.map.counts.cells_evaluated},
+                        {"cells_collision_free", volume.map.counts.cells_collision_free},
+                        {"cells_graspable", volume.map.counts.cells_graspable}}},
+                      {"surface",
+                       {{"wall_s", surface.wall},
+                        {"cpu_s", surface.cpu},
+                        {"wall_median_s", t_surface},
+                        {"cpu_median_s", c_surface},
+                        {"candidates_s", surface.map.timings.at("candidates")},
+                        {"evaluation_s", surface.map.timings.at("evaluation")},
+                        {"cells_evaluated", surface.map.counts.cells_evaluated},
+                        {"cells_collision_free", surface.map.counts.cells_collision_free},
+                        {"cells_graspable", surface.map.counts.cells_graspable}}},
                       {"time_ratio", t_surface / t_volume},
                       {"cpu_ratio", c_surface / c_volume},
                       {"cells_ratio", double(surface.map.counts.cells_evaluated) /
@@ -157,10 +180,14 @@ int main(int argc, char** argv) {
                       {"shared_different", c.shared_different},
                       {"surface_evals_per_s_per_core", evals_per_core}});
       if (!o.json_file.empty())  // rewritten after every object: a partial run keeps its rows
-        bench::write_json({{"resolution", o.resolution}, {"orientations", o.orientations},
-                           {"points", o.points}, {"threads", threads}, {"gripper", gripper.name},
+        bench::write_json({{"resolution", o.resolution},
+                           {"orientations", o.orientations},
+                           {"points", o.points},
+                           {"threads", threads},
+                           {"gripper", gripper.name},
                            {"normal_cone_deg", o.surface.normal_cone * 180 / M_PI},
-                           {"volume_repeat", o.volume_repeat}, {"surface_repeat", o.surface_repeat},
+                           {"volume_repeat", o.volume_repeat},
+                           {"surface_repeat", o.surface_repeat},
                            {"objects", rows}},
                           o.json_file);
     }

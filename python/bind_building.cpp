@@ -119,8 +119,10 @@ class Evaluator {
   }
 
   py::tuple evaluate_poses(const std::vector<Eigen::Vector3d>& positions, const DoubleArray& quaternions) {
-    if (quaternions.ndim() != 2 || quaternions.shape(1) != 4 || std::size_t(quaternions.shape(0)) != positions.size())
-      throw py::value_error("evaluate_poses: expected positions (N, 3) and quaternions (N, 4) with the same N");
+    if (quaternions.ndim() != 2 || quaternions.shape(1) != 4 ||
+        std::size_t(quaternions.shape(0)) != positions.size())
+      throw py::value_error(
+          "evaluate_poses: expected positions (N, 3) and quaternions (N, 4) with the same N");
     auto qa = quaternions.unchecked<2>();
     std::vector<Eigen::Quaterniond> rotations;
     for (py::ssize_t i = 0; i < quaternions.shape(0); ++i) {
@@ -137,11 +139,13 @@ class Evaluator {
       std::lock_guard<std::mutex> lock(mutex_);
       MapCell cell;
       for (py::ssize_t i = 0; i < n; ++i) {
-        const PoseOutcome outcome = evaluator_->evaluate_pose(positions[std::size_t(i)], rotations[std::size_t(i)], workspace_, cell);
+        const PoseOutcome outcome =
+            evaluator_->evaluate_pose(positions[std::size_t(i)], rotations[std::size_t(i)], workspace_, cell);
         o[i] = std::int8_t(outcome);
         const bool has = outcome == PoseOutcome::Rejected || outcome == PoseOutcome::Graspable;
         for (int j = 0; j < kMeasureCount; ++j)
-          mv[i * kMeasureCount + j] = has ? cell.measures[std::size_t(j)] : std::numeric_limits<double>::quiet_NaN();
+          mv[i * kMeasureCount + j] =
+              has ? cell.measures[std::size_t(j)] : std::numeric_limits<double>::quiet_NaN();
       }
     }
     return py::make_tuple(outcomes, measures);
@@ -150,7 +154,8 @@ class Evaluator {
   py::tuple evaluate_cell(std::int64_t cell_id) {
     const GridSpec& g = evaluator_->grid();
     if (cell_id < 0 || cell_id >= g.cell_count())
-      throw py::index_error("cell_id " + std::to_string(cell_id) + " outside the grid (" + std::to_string(g.cell_count()) + " cells)");
+      throw py::index_error("cell_id " + std::to_string(cell_id) + " outside the grid (" +
+                            std::to_string(g.cell_count()) + " cells)");
     MapCell cell;
     bool graspable = false, collision_free = false;
     {
@@ -188,14 +193,17 @@ class Evaluator {
 }  // namespace
 
 void bind_building(py::module_& m) {
-  m.def("map_grid", [](const std::shared_ptr<ObjectModel>& object, const GripperModel& gripper, const MapParams& params) {
-    return map_grid(*object, gripper, params);
-  }, py::arg("object"), py::arg("gripper"), py::arg_v("params", MapParams{}, "MapParams()"),
-        "The GridSpec a map of this object with this gripper uses: params.grid when set (checked),\n"
-        "else the object's bounds grown by the gripper's reach. Raises graspmap.Error.");
+  m.def(
+      "map_grid",
+      [](const std::shared_ptr<ObjectModel>& object, const GripperModel& gripper, const MapParams& params) {
+        return map_grid(*object, gripper, params);
+      },
+      py::arg("object"), py::arg("gripper"), py::arg_v("params", MapParams{}, "MapParams()"),
+      "The GridSpec a map of this object with this gripper uses: params.grid when set (checked),\n"
+      "else the object's bounds grown by the gripper's reach. Raises graspmap.Error.");
 
-  m.def("build_map", &py_build_map, py::arg("object"), py::arg("gripper"), py::arg_v("params", MapParams{}, "MapParams()"),
-        py::arg("progress") = py::none(),
+  m.def("build_map", &py_build_map, py::arg("object"), py::arg("gripper"),
+        py::arg_v("params", MapParams{}, "MapParams()"), py::arg("progress") = py::none(),
         "Builds the map of `object` (ObjectModel) with `gripper` (GripperModel) and `params` (MapParams).\n"
         "Deterministic: the same cells, bit for bit, for any params.threads, and the same as\n"
         "`graspmap compute` with the same settings. The map's input_file/input_hash are left empty.\n\n"
@@ -208,7 +216,8 @@ void bind_building(py::module_& m) {
         "(the calling thread checks for signals every 0.1 s of evaluation) and raises KeyboardInterrupt.\n"
         "Raises graspmap.Error for bad parameters.");
 
-  py::class_<Evaluator>(m, "CellEvaluator",
+  py::class_<Evaluator>(
+      m, "CellEvaluator",
       "Evaluates wrist poses as build_map does (simulation, measures, acceptance), at grid cells or\n"
       "at any pose between them, e.g. a planner's candidates. At a map cell's pose it gives that\n"
       "cell's values bit for bit.\n\n"
@@ -219,54 +228,68 @@ void bind_building(py::module_& m) {
                        const std::optional<GridSpec>& grid, const MapParams& params) {
              return std::make_unique<Evaluator>(std::move(object), gripper, grid, params);
            }),
-           py::arg("object"), py::arg("gripper"), py::arg("grid") = py::none(), py::arg_v("params", MapParams{}, "MapParams()"),
+           py::arg("object"), py::arg("gripper"), py::arg("grid") = py::none(),
+           py::arg_v("params", MapParams{}, "MapParams()"),
            "CellEvaluator(object, gripper, grid=None, params=MapParams()): grid None = map_grid(object,\n"
            "gripper, params). Use the map's grid and the map's params to reproduce a map's cells. The\n"
            "gripper and params are copied; the object is shared.")
-      .def("evaluate_pose",
-           [](Evaluator& e, const DoubleArray& position, const DoubleArray& quaternion) {
-             const Eigen::Quaterniond q = to_quaternion(quaternion, "evaluate_pose: quaternion");
-             Evaluator::check_rotation(q, "evaluate_pose");
-             return e.evaluate_pose(to_vector3(position, "evaluate_pose: position"), q);
-           },
-           py::arg("position"), py::arg("quaternion"),
-           "Evaluates the wrist at `position` (3,) (wrist origin, object frame, m) with orientation\n"
-           "`quaternion` (4,) in (w, x, y, z) order (normalised here). Returns (PoseOutcome, cell):\n"
-           "cell is a MapCell (cell_id -1) with the measures, supports and travels for Rejected and\n"
-           "Graspable, None for Collision and TooFewContacts.")
-      .def("evaluate_pose",
-           [](Evaluator& e, const DoubleArray& pose) { return e.evaluate_pose(to_isometry(pose, "evaluate_pose: pose")); },
-           py::arg("pose"), "The same for a 4x4 object_from_wrist matrix.")
-      .def("evaluate_poses",
-           [](Evaluator& e, const DoubleArray& positions, const DoubleArray& quaternions) {
-             return e.evaluate_poses(array_to_vectors(positions, "evaluate_poses: positions"), quaternions);
-           },
-           py::arg("positions"), py::arg("quaternions"),
-           "Evaluates N poses in one call: positions (N, 3), quaternions (N, 4) in (w, x, y, z) order.\n"
-           "Returns (outcomes, measures): outcomes (N,) int8 PoseOutcome values (PoseOutcome(int(o))),\n"
-           "measures (N, MEASURE_COUNT) float64, NaN rows for Collision and TooFewContacts.")
+      .def(
+          "evaluate_pose",
+          [](Evaluator& e, const DoubleArray& position, const DoubleArray& quaternion) {
+            const Eigen::Quaterniond q = to_quaternion(quaternion, "evaluate_pose: quaternion");
+            Evaluator::check_rotation(q, "evaluate_pose");
+            return e.evaluate_pose(to_vector3(position, "evaluate_pose: position"), q);
+          },
+          py::arg("position"), py::arg("quaternion"),
+          "Evaluates the wrist at `position` (3,) (wrist origin, object frame, m) with orientation\n"
+          "`quaternion` (4,) in (w, x, y, z) order (normalised here). Returns (PoseOutcome, cell):\n"
+          "cell is a MapCell (cell_id -1) with the measures, supports and travels for Rejected and\n"
+          "Graspable, None for Collision and TooFewContacts.")
+      .def(
+          "evaluate_pose",
+          [](Evaluator& e, const DoubleArray& pose) {
+            return e.evaluate_pose(to_isometry(pose, "evaluate_pose: pose"));
+          },
+          py::arg("pose"), "The same for a 4x4 object_from_wrist matrix.")
+      .def(
+          "evaluate_poses",
+          [](Evaluator& e, const DoubleArray& positions, const DoubleArray& quaternions) {
+            return e.evaluate_poses(array_to_vectors(positions, "evaluate_poses: positions"), quaternions);
+          },
+          py::arg("positions"), py::arg("quaternions"),
+          "Evaluates N poses in one call: positions (N, 3), quaternions (N, 4) in (w, x, y, z) order.\n"
+          "Returns (outcomes, measures): outcomes (N,) int8 PoseOutcome values (PoseOutcome(int(o))),\n"
+          "measures (N, MEASURE_COUNT) float64, NaN rows for Collision and TooFewContacts.")
       .def("evaluate_cell", &Evaluator::evaluate_cell, py::arg("cell_id"),
            "Evaluates a grid cell as build_map does: (graspable, collision_free, MapCell or None).")
-      .def_property_readonly("grid", [](const Evaluator& e) { return e.evaluator().grid(); }, "the GridSpec")
-      .def_property_readonly("orientations", [](const Evaluator& e) {
-        const auto& q = e.evaluator().orientations();
-        py::array_t<double> out({py::ssize_t(q.size()), py::ssize_t(4)});
-        auto a = out.mutable_unchecked<2>();
-        for (std::size_t i = 0; i < q.size(); ++i) {
-          a(py::ssize_t(i), 0) = q[i].w();
-          a(py::ssize_t(i), 1) = q[i].x();
-          a(py::ssize_t(i), 2) = q[i].y();
-          a(py::ssize_t(i), 3) = q[i].z();
-        }
-        return out;
-      }, "(orientation_count, 4) the grid's orientations in (w, x, y, z) order")
-      .def_property_readonly("applies_acceptance", [](const Evaluator& e) { return e.evaluator().applies_acceptance(); },
-                             "whether params.acceptance is applied (always for complete objects)")
-      .def_property_readonly("has_observation", [](const Evaluator& e) { return e.evaluator().observation() != nullptr; },
-                             "whether unobserved flags are computed (single-view object with observation enabled)")
+      .def_property_readonly(
+          "grid", [](const Evaluator& e) { return e.evaluator().grid(); }, "the GridSpec")
+      .def_property_readonly(
+          "orientations",
+          [](const Evaluator& e) {
+            const auto& q = e.evaluator().orientations();
+            py::array_t<double> out({py::ssize_t(q.size()), py::ssize_t(4)});
+            auto a = out.mutable_unchecked<2>();
+            for (std::size_t i = 0; i < q.size(); ++i) {
+              a(py::ssize_t(i), 0) = q[i].w();
+              a(py::ssize_t(i), 1) = q[i].x();
+              a(py::ssize_t(i), 2) = q[i].y();
+              a(py::ssize_t(i), 3) = q[i].z();
+            }
+            return out;
+          },
+          "(orientation_count, 4) the grid's orientations in (w, x, y, z) order")
+      .def_property_readonly(
+          "applies_acceptance", [](const Evaluator& e) { return e.evaluator().applies_acceptance(); },
+          "whether params.acceptance is applied (always for complete objects)")
+      .def_property_readonly(
+          "has_observation", [](const Evaluator& e) { return e.evaluator().observation() != nullptr; },
+          "whether unobserved flags are computed (single-view object with observation enabled)")
       .def_property_readonly("object", [](const Evaluator& e) { return e.object(); })
-      .def_property_readonly("gripper", [](const Evaluator& e) { return e.gripper(); }, "the evaluator's gripper (a copy)")
-      .def_property_readonly("params", [](const Evaluator& e) { return e.params(); }, "the evaluator's MapParams (a copy)");
+      .def_property_readonly(
+          "gripper", [](const Evaluator& e) { return e.gripper(); }, "the evaluator's gripper (a copy)")
+      .def_property_readonly(
+          "params", [](const Evaluator& e) { return e.params(); }, "the evaluator's MapParams (a copy)");
 }
 
 }  // namespace graspmap::python

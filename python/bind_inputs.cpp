@@ -78,8 +78,8 @@ py::dict shipped_grippers() {
 std::string resolve_gripper(const std::string& name_or_path) {
   std::error_code ec;
   if (fs::exists(name_or_path, ec)) return name_or_path;
-  const bool bare_name = name_or_path.find('/') == std::string::npos &&
-                         fs::path(name_or_path).extension() != ".yaml";
+  const bool bare_name =
+      name_or_path.find('/') == std::string::npos && fs::path(name_or_path).extension() != ".yaml";
   if (!bare_name) return name_or_path;  // load_gripper names the missing file
   const py::dict shipped = shipped_grippers();
   if (shipped.contains(name_or_path)) return shipped[py::str(name_or_path)].cast<std::string>();
@@ -131,7 +131,8 @@ py::array_t<std::int64_t> faces_to_array(const std::vector<Eigen::Vector3i>& fac
   return out;
 }
 
-std::vector<Eigen::Vector3i> array_to_faces(const py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>& a) {
+std::vector<Eigen::Vector3i> array_to_faces(
+    const py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>& a) {
   std::vector<Eigen::Vector3i> faces;
   if (a.size() == 0) return faces;
   if (a.ndim() != 2 || a.shape(1) != 3) throw py::value_error("Mesh.faces: expected an (M, 3) integer array");
@@ -151,7 +152,8 @@ ObjectModel prepare_from_cloud(const Cloud& cloud, const ObjectInputParams& para
 
 void bind_inputs(py::module_& m) {
   // ---- Cloud and Mesh
-  py::class_<Cloud>(m, "Cloud",
+  py::class_<Cloud>(
+      m, "Cloud",
       "A point cloud in the input frame (metres): points and optional outward unit normals as\n"
       "(N, 3) float64 arrays, an optional sensor viewpoint. The arrays are copies: assign a whole\n"
       "array to change them (cloud.points = P; assigned as they are).")
@@ -180,15 +182,19 @@ void bind_inputs(py::module_& m) {
       .def("__len__", [](const Cloud& c) { return c.points.size(); })
       .def("__repr__", &cloud_repr)
       .def("__copy__", [](const Cloud& c) { return c; })
-      .def("__deepcopy__", [](const Cloud& c, const py::dict&) { return c; }, py::arg("memo"));
+      .def(
+          "__deepcopy__", [](const Cloud& c, const py::dict&) { return c; }, py::arg("memo"));
 
-  py::class_<Mesh>(m, "Mesh", "A triangle mesh (input frame, metres): vertices (N, 3) float64, faces (M, 3) int64.")
-      .def(py::init([](const DoubleArray& v, const py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>& f) {
+  py::class_<Mesh>(m, "Mesh",
+                   "A triangle mesh (input frame, metres): vertices (N, 3) float64, faces (M, 3) int64.")
+      .def(py::init([](const DoubleArray& v,
+                       const py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>& f) {
              Mesh mesh;
              mesh.vertices = array_to_vectors(v, "Mesh.vertices");
              mesh.faces = array_to_faces(f);
              return mesh;
-           }), py::arg("vertices"), py::arg("faces"))
+           }),
+           py::arg("vertices"), py::arg("faces"))
       .def_property(
           "vertices", [](const Mesh& mesh) { return vectors_to_array(mesh.vertices); },
           [](Mesh& mesh, const DoubleArray& a) { mesh.vertices = array_to_vectors(a, "Mesh.vertices"); },
@@ -200,7 +206,8 @@ void bind_inputs(py::module_& m) {
           },
           "(M, 3) int64 vertex indices (a copy)")
       .def("__repr__", [](const Mesh& mesh) {
-        return "Mesh(" + std::to_string(mesh.vertices.size()) + " vertices, " + std::to_string(mesh.faces.size()) + " faces)";
+        return "Mesh(" + std::to_string(mesh.vertices.size()) + " vertices, " +
+               std::to_string(mesh.faces.size()) + " faces)";
       });
 
   // ---- files
@@ -211,21 +218,25 @@ void bind_inputs(py::module_& m) {
         "Reads a mesh (.obj, .stl, .off, .ply with faces). Raises graspmap.Error.");
   m.def("is_mesh_file", &is_mesh_file, py::arg("path"),
         "True for a mesh format (.obj, .stl, .off, or a .ply with faces).");
-  m.def("read_object_file", &read_object_file, py::arg("path"), py::arg_v("sampling", SamplingParams{}, "SamplingParams()"), Release(),
+  m.def("read_object_file", &read_object_file, py::arg("path"),
+        py::arg_v("sampling", SamplingParams{}, "SamplingParams()"), Release(),
         "Reads either kind of file: meshes are sampled with `sampling` (SamplingParams), clouds are\n"
         "read as they are. Raises graspmap.Error.");
-  m.def("sample_mesh", &sample_mesh, py::arg("mesh"), py::arg_v("params", SamplingParams{}, "SamplingParams()"), py::arg("source") = "",
-        Release(),
+  m.def("sample_mesh", &sample_mesh, py::arg("mesh"),
+        py::arg_v("params", SamplingParams{}, "SamplingParams()"), py::arg("source") = "", Release(),
         "Samples points evenly over the mesh surface, with outward normals from the faces; `source`\n"
         "names the cloud in messages. Deterministic for params.seed.");
-  m.def("write_pcd", [](const Cloud& cloud, const std::string& path, bool binary, bool normals) {
-    PcdWriteOptions options;
-    options.binary = binary;
-    options.normals = normals;
-    write_pcd(cloud, path, options);
-  }, py::arg("cloud"), py::arg("path"), py::arg("binary") = true, py::arg("normals") = true,
-        "Writes an unorganised PCD file (float32 fields; normals when the cloud has them and\n"
-        "`normals`), atomically. Raises graspmap.Error.");
+  m.def(
+      "write_pcd",
+      [](const Cloud& cloud, const std::string& path, bool binary, bool normals) {
+        PcdWriteOptions options;
+        options.binary = binary;
+        options.normals = normals;
+        write_pcd(cloud, path, options);
+      },
+      py::arg("cloud"), py::arg("path"), py::arg("binary") = true, py::arg("normals") = true,
+      "Writes an unorganised PCD file (float32 fields; normals when the cloud has them and\n"
+      "`normals`), atomically. Raises graspmap.Error.");
   m.def("file_hash", &file_fnv1a64, py::arg("path"),
         "FNV-1a 64-bit hash of the file's bytes as 16 hex digits: what maps store as input_hash.");
   m.def("load_grade_weights", &load_grade_weights, py::arg("path"),
@@ -234,63 +245,82 @@ void bind_inputs(py::module_& m) {
   // ---- preprocessing
   m.def("downsample", &downsample, py::arg("cloud"), py::arg("spacing"),
         "Voxel-grid downsampling: one point per occupied cube of side `spacing` (m); a new Cloud.");
-  m.def("estimate_normals", [](Cloud& cloud, const NormalParams& params) { estimate_normals(cloud, params); },
-        py::arg("cloud"), py::arg_v("params", NormalParams{}, "NormalParams()"),
-        "Estimates and orients unit normals IN PLACE (replaces cloud.normals): toward params.viewpoint\n"
-        "or cloud.viewpoint when given, else outward. Raises graspmap.Error for < 3 points.");
-  m.def("segment_object", &segment_object, py::arg("scene"), py::arg_v("params", SegmentParams{}, "SegmentParams()"),
+  m.def(
+      "estimate_normals", [](Cloud& cloud, const NormalParams& params) { estimate_normals(cloud, params); },
+      py::arg("cloud"), py::arg_v("params", NormalParams{}, "NormalParams()"),
+      "Estimates and orients unit normals IN PLACE (replaces cloud.normals): toward params.viewpoint\n"
+      "or cloud.viewpoint when given, else outward. Raises graspmap.Error for < 3 points.");
+  m.def("segment_object", &segment_object, py::arg("scene"),
+        py::arg_v("params", SegmentParams{}, "SegmentParams()"),
         "Removes the dominant plane and returns the chosen cluster as a new Cloud.");
 
   // ---- the object model
-  py::class_<ObjectModel, std::shared_ptr<ObjectModel>>(m, "ObjectModel",
+  py::class_<ObjectModel, std::shared_ptr<ObjectModel>>(
+      m, "ObjectModel",
       "The object in its object frame (origin at the centroid unless given): points, outward normals,\n"
       "the frame, radius, spacing, noise. Immutable; build it with prepare_object or load_object.")
-      .def(py::init([](const Cloud& cloud, const ObjectParams& params) { return ObjectModel(cloud, params); }),
-           py::arg("cloud"), py::arg_v("params", ObjectParams{}, "ObjectParams()"),
-           "Builds the model from a cloud WITH normals (see estimate_normals / prepare_object).")
-      .def_property_readonly("points", [](const ObjectModel& o) { return vectors_to_array(o.points()); },
-                             "(N, 3) float64 points, object frame (a copy)")
-      .def_property_readonly("normals", [](const ObjectModel& o) { return vectors_to_array(o.normals()); },
-                             "(N, 3) float64 outward unit normals, object frame (a copy)")
-      .def_property_readonly("input_from_object", [](const ObjectModel& o) { return isometry_to_array(o.input_from_object()); },
-                             "4x4 pose of the object frame in the input frame: p_input = T @ [p_object, 1]")
-      .def_property_readonly("radius", &ObjectModel::radius, "largest distance of a point from the origin (m): rho")
+      .def(
+          py::init([](const Cloud& cloud, const ObjectParams& params) { return ObjectModel(cloud, params); }),
+          py::arg("cloud"), py::arg_v("params", ObjectParams{}, "ObjectParams()"),
+          "Builds the model from a cloud WITH normals (see estimate_normals / prepare_object).")
+      .def_property_readonly(
+          "points", [](const ObjectModel& o) { return vectors_to_array(o.points()); },
+          "(N, 3) float64 points, object frame (a copy)")
+      .def_property_readonly(
+          "normals", [](const ObjectModel& o) { return vectors_to_array(o.normals()); },
+          "(N, 3) float64 outward unit normals, object frame (a copy)")
+      .def_property_readonly(
+          "input_from_object", [](const ObjectModel& o) { return isometry_to_array(o.input_from_object()); },
+          "4x4 pose of the object frame in the input frame: p_input = T @ [p_object, 1]")
+      .def_property_readonly("radius", &ObjectModel::radius,
+                             "largest distance of a point from the origin (m): rho")
       .def_property_readonly("spacing", &ObjectModel::spacing, "median nearest-neighbour distance (m)")
       .def_property_readonly("noise", &ObjectModel::noise, "surface noise estimate (m)")
-      .def_property_readonly("bounds", [](const ObjectModel& o) {
-        const Eigen::AlignedBox3d b = o.bounds();
-        return py::make_tuple(Eigen::Vector3d(b.min()), Eigen::Vector3d(b.max()));
-      }, "(min, max) corners of the points' bounding box, object frame")
-      .def_property_readonly("viewpoint", [](const ObjectModel& o) { return o.viewpoint(); },
-                             "sensor viewpoint in the object frame (single views), or None")
-      .def("nearest", [](const ObjectModel& o, const DoubleArray& q, int k) {
-        std::vector<int> ids;
-        std::vector<double> d2;
-        o.nearest(to_vector3(q, "nearest"), k, ids, d2);
-        return py::make_tuple(py::array_t<int>(py::ssize_t(ids.size()), ids.data()),
-                              py::array_t<double>(py::ssize_t(d2.size()), d2.data()));
-      }, py::arg("point"), py::arg("k"),
-           "The k nearest points to `point` (object frame): (indices, squared distances), nearest first.")
+      .def_property_readonly(
+          "bounds",
+          [](const ObjectModel& o) {
+            const Eigen::AlignedBox3d b = o.bounds();
+            return py::make_tuple(Eigen::Vector3d(b.min()), Eigen::Vector3d(b.max()));
+          },
+          "(min, max) corners of the points' bounding box, object frame")
+      .def_property_readonly(
+          "viewpoint", [](const ObjectModel& o) { return o.viewpoint(); },
+          "sensor viewpoint in the object frame (single views), or None")
+      .def(
+          "nearest",
+          [](const ObjectModel& o, const DoubleArray& q, int k) {
+            std::vector<int> ids;
+            std::vector<double> d2;
+            o.nearest(to_vector3(q, "nearest"), k, ids, d2);
+            return py::make_tuple(py::array_t<int>(py::ssize_t(ids.size()), ids.data()),
+                                  py::array_t<double>(py::ssize_t(d2.size()), d2.data()));
+          },
+          py::arg("point"), py::arg("k"),
+          "The k nearest points to `point` (object frame): (indices, squared distances), nearest first.")
       .def("__len__", &ObjectModel::size)
       .def("__repr__", [](const ObjectModel& o) {
         return "ObjectModel(" + std::to_string(o.size()) + " points, radius " + std::to_string(o.radius()) +
                " m" + (o.viewpoint() ? ", single view" : "") + ")";
       });
 
-  m.def("prepare_object", &prepare_from_cloud, py::arg("cloud"), py::arg_v("params", ObjectInputParams{}, "ObjectInputParams()"),
+  m.def("prepare_object", &prepare_from_cloud, py::arg("cloud"),
+        py::arg_v("params", ObjectInputParams{}, "ObjectInputParams()"),
         "Cloud -> ObjectModel, in this order: viewpoint override, segmentation, downsampling, normals\n"
         "(estimated when missing or params.recompute_normals), ObjectModel. Raises graspmap.Error.");
-  m.def("prepare_object",
-        [](const DoubleArray& points, const std::optional<DoubleArray>& normals,
-           const std::optional<Eigen::Vector3d>& viewpoint, const ObjectInputParams& params, const std::string& source) {
-          return prepare_from_cloud(cloud_from_arrays(points, normals, viewpoint, source, false), params);
-        },
-        py::arg("points"), py::arg("normals") = py::none(), py::kw_only(), py::arg("viewpoint") = py::none(),
-        py::arg_v("params", ObjectInputParams{}, "ObjectInputParams()"), py::arg("source") = "",
-        "The same from numpy: points (N, 3) in metres, optional outward normals (N, 3) (estimated\n"
-        "when None), optional sensor viewpoint (3,) for a single view; the data are taken as\n"
-        "Cloud(points, normals, viewpoint) takes them (non-finite rows dropped, normals unit).");
-  m.def("load_object", &load_object, py::arg("path"), py::arg_v("params", ObjectInputParams{}, "ObjectInputParams()"), Release(),
+  m.def(
+      "prepare_object",
+      [](const DoubleArray& points, const std::optional<DoubleArray>& normals,
+         const std::optional<Eigen::Vector3d>& viewpoint, const ObjectInputParams& params,
+         const std::string& source) {
+        return prepare_from_cloud(cloud_from_arrays(points, normals, viewpoint, source, false), params);
+      },
+      py::arg("points"), py::arg("normals") = py::none(), py::kw_only(), py::arg("viewpoint") = py::none(),
+      py::arg_v("params", ObjectInputParams{}, "ObjectInputParams()"), py::arg("source") = "",
+      "The same from numpy: points (N, 3) in metres, optional outward normals (N, 3) (estimated\n"
+      "when None), optional sensor viewpoint (3,) for a single view; the data are taken as\n"
+      "Cloud(points, normals, viewpoint) takes them (non-finite rows dropped, normals unit).");
+  m.def("load_object", &load_object, py::arg("path"),
+        py::arg_v("params", ObjectInputParams{}, "ObjectInputParams()"), Release(),
         "Reads (read_object_file with params.sampling) and prepares (prepare_object) an object file:\n"
         "what `graspmap compute` does with its input. Raises graspmap.Error naming the file.");
 
@@ -303,17 +333,19 @@ void bind_inputs(py::module_& m) {
                ", size=" + py::repr(py::cast(Eigen::Vector3d(b.size))).cast<std::string>() + ")";
       });
   py::class_<Finger>(m, "Finger", "One finger in the wrist frame, open position (docs/gripper.md).")
-      .def_property_readonly("pad_center", [](const Finger& f) { return Eigen::Vector3d(f.pad_center); },
-                             "centre of the pad's contact face (wrist frame, m)")
-      .def_property_readonly("closing", [](const Finger& f) { return Eigen::Vector3d(f.closing); },
-                             "unit closing direction")
+      .def_property_readonly(
+          "pad_center", [](const Finger& f) { return Eigen::Vector3d(f.pad_center); },
+          "centre of the pad's contact face (wrist frame, m)")
+      .def_property_readonly(
+          "closing", [](const Finger& f) { return Eigen::Vector3d(f.closing); }, "unit closing direction")
       .def_readonly("travel", &Finger::travel, "how far the pad can move along `closing` (m)")
       .def_readonly("pad_width", &Finger::pad_width)
       .def_readonly("pad_height", &Finger::pad_height)
       .def_readonly("pad_thickness", &Finger::pad_thickness)
       .def_readonly("length", &Finger::length)
       .def_readonly("link_width", &Finger::link_width);
-  py::class_<GripperModel>(m, "GripperModel",
+  py::class_<GripperModel>(
+      m, "GripperModel",
       "A validated gripper (docs/gripper.md), read-only; load_gripper / parse_gripper build it.\n"
       "Wrist frame: origin at the palm centre, z = approach, x = closing direction of finger 1.")
       .def_readonly("name", &GripperModel::name)
@@ -323,17 +355,23 @@ void bind_inputs(py::module_& m) {
       .def_readonly("palm", &GripperModel::palm, "palm Box in the wrist frame (z <= 0)")
       .def_readonly("tcp_offset", &GripperModel::tcp_offset, "tool centre point along +z (m)")
       .def_readonly("yaml_text", &GripperModel::yaml_text, "the file's text, stored in maps")
-      .def("reach", &GripperModel::reach, "Largest distance from the wrist origin to the palm or an open finger's swept volume (m).")
-      .def("__repr__", [](const GripperModel& g) {
-        return "GripperModel(name=" + py::repr(py::str(g.name)).cast<std::string>() + ", kind=" +
-               py::repr(py::str(g.kind)).cast<std::string>() + ", fingers=" + std::to_string(g.fingers.size()) + ")";
-      })
+      .def("reach", &GripperModel::reach,
+           "Largest distance from the wrist origin to the palm or an open finger's swept volume (m).")
+      .def("__repr__",
+           [](const GripperModel& g) {
+             return "GripperModel(name=" + py::repr(py::str(g.name)).cast<std::string>() +
+                    ", kind=" + py::repr(py::str(g.kind)).cast<std::string>() +
+                    ", fingers=" + std::to_string(g.fingers.size()) + ")";
+           })
       .def("__copy__", [](const GripperModel& g) { return g; })
-      .def("__deepcopy__", [](const GripperModel& g, const py::dict&) { return g; }, py::arg("memo"));
-  m.def("load_gripper", [](const std::string& path) { return load_gripper(resolve_gripper(path)); }, py::arg("path"),
-        "Reads and validates a gripper YAML file. A bare name without '/' or '.yaml' that is not a\n"
-        "file names a shipped gripper ('robotiq-2f85', 'franka-hand', 'radial-3f'; see\n"
-        "shipped_grippers()). Raises graspmap.Error naming the file and the field.");
+      .def(
+          "__deepcopy__", [](const GripperModel& g, const py::dict&) { return g; }, py::arg("memo"));
+  m.def(
+      "load_gripper", [](const std::string& path) { return load_gripper(resolve_gripper(path)); },
+      py::arg("path"),
+      "Reads and validates a gripper YAML file. A bare name without '/' or '.yaml' that is not a\n"
+      "file names a shipped gripper ('robotiq-2f85', 'franka-hand', 'radial-3f'; see\n"
+      "shipped_grippers()). Raises graspmap.Error naming the file and the field.");
   m.def("parse_gripper", &parse_gripper, py::arg("text"), py::arg("source") = "<string>",
         "Parses and validates gripper YAML text; `source` names it in messages. Raises graspmap.Error.");
   m.def("gripper_dir", &gripper_dir,

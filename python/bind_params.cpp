@@ -87,80 +87,103 @@ MeasureValues to_measures(const DoubleArray& a, const char* what) {
 void bind_params(py::module_& m) {
   // ---- enums
   py::enum_<ScanMethod>(m, "ScanMethod", "Which cells a map evaluates (C++ graspmap::ScanMethod).")
-      .value("Surface", ScanMethod::Surface, "only cells reached by putting a finger pad on the surface (default)")
+      .value("Surface", ScanMethod::Surface,
+             "only cells reached by putting a finger pad on the surface (default)")
       .value("Volume", ScanMethod::Volume, "every cell of the grid: the exhaustive baseline")
-      .def_property_readonly("file_name", [](ScanMethod s) { return std::string(to_string(s)); },
-                             "the name in map files and the CLI: 'surface' or 'volume'");
-  py::enum_<Observation>(m, "Observation", "How much of the object the map's cloud showed (docs/observation.md).")
+      .def_property_readonly(
+          "file_name", [](ScanMethod s) { return std::string(to_string(s)); },
+          "the name in map files and the CLI: 'surface' or 'volume'");
+  py::enum_<Observation>(m, "Observation",
+                         "How much of the object the map's cloud showed (docs/observation.md).")
       .value("Unknown", Observation::Unknown, "read from a map written before the flags existed")
-      .value("Complete", Observation::Complete, "no viewpoint: the cloud is the whole object, flags not computed")
-      .value("SingleView", Observation::SingleView, "a viewpoint was known and the unobserved flags were computed")
+      .value("Complete", Observation::Complete,
+             "no viewpoint: the cloud is the whole object, flags not computed")
+      .value("SingleView", Observation::SingleView,
+             "a viewpoint was known and the unobserved flags were computed")
       .value("NotComputed", Observation::NotComputed, "a viewpoint, but the flags were switched off")
-      .def_property_readonly("file_name", [](Observation o) { return std::string(to_string(o)); },
-                             "the name in map files: 'single_view', 'complete', 'not_computed', '' for Unknown");
+      .def_property_readonly(
+          "file_name", [](Observation o) { return std::string(to_string(o)); },
+          "the name in map files: 'single_view', 'complete', 'not_computed', '' for Unknown");
   py::enum_<FrameMode>(m, "FrameMode", "Axes of the object frame (docs/conventions.md).")
       .value("Input", FrameMode::Input, "the input file's axes (default)")
       .value("PCA", FrameMode::PCA, "the points' principal axes");
   py::enum_<Closing>(m, "Closing", "How a gripper's fingers close.")
-      .value("Symmetric", Closing::Symmetric, "jaws close together, centring on the object (parallel grippers)")
+      .value("Symmetric", Closing::Symmetric,
+             "jaws close together, centring on the object (parallel grippers)")
       .value("Independent", Closing::Independent, "each finger closes until it touches");
-  py::enum_<PoseOutcome>(m, "PoseOutcome", "What became of an evaluated wrist pose, in the order the tests are applied.")
-      .value("Collision", PoseOutcome::Collision, "the open gripper (with the collision margin) holds object points")
-      .value("TooFewContacts", PoseOutcome::TooFewContacts, "fewer than two fingers touch the object when closing")
-      .value("Rejected", PoseOutcome::Rejected, "a grasp, but the acceptance tests (AcceptanceParams) turn it down")
+  py::enum_<PoseOutcome>(m, "PoseOutcome",
+                         "What became of an evaluated wrist pose, in the order the tests are applied.")
+      .value("Collision", PoseOutcome::Collision,
+             "the open gripper (with the collision margin) holds object points")
+      .value("TooFewContacts", PoseOutcome::TooFewContacts,
+             "fewer than two fingers touch the object when closing")
+      .value("Rejected", PoseOutcome::Rejected,
+             "a grasp, but the acceptance tests (AcceptanceParams) turn it down")
       .value("Graspable", PoseOutcome::Graspable, "a grasp the map keeps");
 
   // ---- measures and grade weights
   m.attr("MEASURE_COUNT") = int(kMeasureCount);
-  m.def("measure_names", [] {
-    std::vector<std::string> names;
-    for (const auto& n : measure_names()) names.emplace_back(n);
-    return names;
-  }, "The measure names in column order of GraspMap.measures and MapCell.measures (docs/measures.md).");
+  m.def(
+      "measure_names",
+      [] {
+        std::vector<std::string> names;
+        for (const auto& n : measure_names()) names.emplace_back(n);
+        return names;
+      },
+      "The measure names in column order of GraspMap.measures and MapCell.measures (docs/measures.md).");
   m.def("measure_index", &measure_index, py::arg("name"),
         "Column of the measure named `name` (KeyError for an unknown name).");
 
-  py::class_<GradeWeights>(m, "GradeWeights",
-                           "Grade weights: grade = sum_k w_k * normalised(measure_k) / sum_k w_k (docs/measures.md).\n"
-                           "GradeWeights() is all zeros; GradeWeights.defaults() the documented defaults.\n"
-                           "Index by measure name: w['alignment_min'] = 0.3.")
+  py::class_<GradeWeights>(
+      m, "GradeWeights",
+      "Grade weights: grade = sum_k w_k * normalised(measure_k) / sum_k w_k (docs/measures.md).\n"
+      "GradeWeights() is all zeros; GradeWeights.defaults() the documented defaults.\n"
+      "Index by measure name: w['alignment_min'] = 0.3.")
       .def(py::init<>())
       .def_static("defaults", &GradeWeights::defaults, "The documented default weights.")
       .def_property(
           "weights", [](const GradeWeights& w) { return measures_array(w.weights); },
           [](GradeWeights& w, const DoubleArray& a) { w.weights = to_measures(a, "GradeWeights.weights"); },
           "Weight per measure, in measure_names() order (a copy; the 'grade' entry is ignored).")
-      .def("__getitem__", [](const GradeWeights& w, const std::string& name) {
-        return w.weights[std::size_t(measure_index(name))];
-      })
-      .def("__setitem__", [](GradeWeights& w, const std::string& name, double v) {
-        w.weights[std::size_t(measure_index(name))] = v;
-      })
-      .def("as_dict", [](const GradeWeights& w) {
-        py::dict d;
-        for (int i = 1; i < kMeasureCount; ++i) d[py::str(std::string(measure_names()[std::size_t(i)]))] = w.weights[std::size_t(i)];
-        return d;
-      }, "{measure name: weight}, without 'grade'.")
-      .def("__repr__", [](const GradeWeights& w) {
-        std::string text = "GradeWeights(";
-        bool first = true;
-        for (int i = 1; i < kMeasureCount; ++i)
-          if (w.weights[std::size_t(i)] != 0) {
-            text += (first ? "" : ", ") + std::string(measure_names()[std::size_t(i)]) + "=" +
-                    py::repr(py::float_(w.weights[std::size_t(i)])).cast<std::string>();
-            first = false;
-          }
-        return text + ")";
-      })
+      .def("__getitem__", [](const GradeWeights& w,
+                             const std::string& name) { return w.weights[std::size_t(measure_index(name))]; })
+      .def("__setitem__", [](GradeWeights& w, const std::string& name,
+                             double v) { w.weights[std::size_t(measure_index(name))] = v; })
+      .def(
+          "as_dict",
+          [](const GradeWeights& w) {
+            py::dict d;
+            for (int i = 1; i < kMeasureCount; ++i)
+              d[py::str(std::string(measure_names()[std::size_t(i)]))] = w.weights[std::size_t(i)];
+            return d;
+          },
+          "{measure name: weight}, without 'grade'.")
+      .def("__repr__",
+           [](const GradeWeights& w) {
+             std::string text = "GradeWeights(";
+             bool first = true;
+             for (int i = 1; i < kMeasureCount; ++i)
+               if (w.weights[std::size_t(i)] != 0) {
+                 text += (first ? "" : ", ") + std::string(measure_names()[std::size_t(i)]) + "=" +
+                         py::repr(py::float_(w.weights[std::size_t(i)])).cast<std::string>();
+                 first = false;
+               }
+             return text + ")";
+           })
       .def("__copy__", [](const GradeWeights& w) { return w; })
-      .def("__deepcopy__", [](const GradeWeights& w, const py::dict&) { return w; }, py::arg("memo"));
-  m.def("combine_grade", [](const DoubleArray& values, const GradeWeights& weights) {
-    return combine_grade(to_measures(values, "combine_grade"), weights);
-  }, py::arg("measures"), py::arg("weights"),
-        "The grade of a row of measures (MEASURE_COUNT values) under `weights` (docs/measures.md).");
+      .def(
+          "__deepcopy__", [](const GradeWeights& w, const py::dict&) { return w; }, py::arg("memo"));
+  m.def(
+      "combine_grade",
+      [](const DoubleArray& values, const GradeWeights& weights) {
+        return combine_grade(to_measures(values, "combine_grade"), weights);
+      },
+      py::arg("measures"), py::arg("weights"),
+      "The grade of a row of measures (MEASURE_COUNT values) under `weights` (docs/measures.md).");
 
   // ---- grid
-  auto grid = StructBinder<GridSpec>(m, "GridSpec",
+  auto grid = StructBinder<GridSpec>(
+      m, "GridSpec",
       "The map's grid: voxels (x fastest) times the orientations of an SO(3) grid.\n"
       "cell_id = voxel_index * orientation_count + orientation (docs/conventions.md).");
   grid.value("origin", &GridSpec::origin, "centre of voxel (0,0,0), object frame (m), float64 (3,)")
@@ -170,113 +193,149 @@ void bind_params(py::module_& m) {
   grid.cls()
       .def("voxel_count", &GridSpec::voxel_count)
       .def("cell_count", &GridSpec::cell_count)
-      .def("voxel_index", [](const GridSpec& g, const Eigen::Vector3i& v) { return g.voxel_index(v); },
-           py::arg("coords"), "Linear voxel index of integer voxel coordinates (x fastest).")
+      .def(
+          "voxel_index", [](const GridSpec& g, const Eigen::Vector3i& v) { return g.voxel_index(v); },
+          py::arg("coords"), "Linear voxel index of integer voxel coordinates (x fastest).")
       .def("voxel_coords", &GridSpec::voxel_coords, py::arg("voxel_index"))
-      .def("voxel_center", &GridSpec::voxel_center, py::arg("voxel_index"), "Centre of a voxel, object frame (m).")
+      .def("voxel_center", &GridSpec::voxel_center, py::arg("voxel_index"),
+           "Centre of a voxel, object frame (m).")
       .def("cell_id", &GridSpec::cell_id, py::arg("voxel_index"), py::arg("orientation"))
-      .def("split_cell_id", [](const GridSpec& g, std::int64_t id) {
-        return py::make_tuple(id / g.orientation_count, int(id % g.orientation_count));
-      }, py::arg("cell_id"), "(voxel_index, orientation) of a cell id.");
+      .def(
+          "split_cell_id",
+          [](const GridSpec& g, std::int64_t id) {
+            return py::make_tuple(id / g.orientation_count, int(id % g.orientation_count));
+          },
+          py::arg("cell_id"), "(voxel_index, orientation) of a cell id.");
   grid.finish();
-  m.def("orientation_grid", [](int n) {
-    const std::vector<Eigen::Quaterniond> q = orientation_grid(n);
-    py::array_t<double> out({py::ssize_t(q.size()), py::ssize_t(4)});
-    auto a = out.mutable_unchecked<2>();
-    for (std::size_t i = 0; i < q.size(); ++i) {
-      a(py::ssize_t(i), 0) = q[i].w();
-      a(py::ssize_t(i), 1) = q[i].x();
-      a(py::ssize_t(i), 2) = q[i].y();
-      a(py::ssize_t(i), 3) = q[i].z();
-    }
-    return out;
-  }, py::arg("n"),
-        "The map's n orientations as an (n, 4) array of quaternions in (w, x, y, z) order; row i is\n"
-        "orientation i of every voxel. Raises graspmap.Error for an invalid n (docs/so3-grid.md).");
+  m.def(
+      "orientation_grid",
+      [](int n) {
+        const std::vector<Eigen::Quaterniond> q = orientation_grid(n);
+        py::array_t<double> out({py::ssize_t(q.size()), py::ssize_t(4)});
+        auto a = out.mutable_unchecked<2>();
+        for (std::size_t i = 0; i < q.size(); ++i) {
+          a(py::ssize_t(i), 0) = q[i].w();
+          a(py::ssize_t(i), 1) = q[i].x();
+          a(py::ssize_t(i), 2) = q[i].y();
+          a(py::ssize_t(i), 3) = q[i].z();
+        }
+        return out;
+      },
+      py::arg("n"),
+      "The map's n orientations as an (n, 4) array of quaternions in (w, x, y, z) order; row i is\n"
+      "orientation i of every voxel. Raises graspmap.Error for an invalid n (docs/so3-grid.md).");
   m.def("is_valid_orientation_count", &is_valid_orientation_count, py::arg("n"),
         "True for 72 * 8^l (Hopf grids) and the aligned sizes 88, 600, 4632, ...");
 
   // ---- object input
-  StructBinder<SamplingParams>(m, "SamplingParams", "How meshes are turned into clouds; spacing is used when > 0.")
+  StructBinder<SamplingParams>(m, "SamplingParams",
+                               "How meshes are turned into clouds; spacing is used when > 0.")
       .field("point_count", &SamplingParams::point_count, "points sampled over the surface (default 5000)")
-      .field("spacing", &SamplingParams::spacing, "if > 0: sample so that neighbours are about this far apart (m)")
+      .field("spacing", &SamplingParams::spacing,
+             "if > 0: sample so that neighbours are about this far apart (m)")
       .field("seed", &SamplingParams::seed, "the sampler is deterministic for a seed")
       .finish();
-  StructBinder<SegmentParams>(m, "SegmentParams", "Scene segmentation: dominant plane (RANSAC), then Euclidean clusters.")
-      .field("plane_distance", &SegmentParams::plane_distance, "RANSAC inlier distance of the dominant plane (m)")
-      .field("plane_iterations", &SegmentParams::plane_iterations, "RANSAC iterations (seeded, deterministic)")
-      .field("cluster_distance", &SegmentParams::cluster_distance, "Euclidean clustering neighbour distance (m)")
+  StructBinder<SegmentParams>(m, "SegmentParams",
+                              "Scene segmentation: dominant plane (RANSAC), then Euclidean clusters.")
+      .field("plane_distance", &SegmentParams::plane_distance,
+             "RANSAC inlier distance of the dominant plane (m)")
+      .field("plane_iterations", &SegmentParams::plane_iterations,
+             "RANSAC iterations (seeded, deterministic)")
+      .field("cluster_distance", &SegmentParams::cluster_distance,
+             "Euclidean clustering neighbour distance (m)")
       .field("min_cluster_points", &SegmentParams::min_cluster_points, "smaller clusters are ignored")
-      .value("pick", &SegmentParams::pick, "keep the cluster nearest this point (input frame); None: the largest")
+      .value("pick", &SegmentParams::pick,
+             "keep the cluster nearest this point (input frame); None: the largest")
       .field("seed", &SegmentParams::seed, "RANSAC seed")
       .finish();
   StructBinder<NormalParams>(m, "NormalParams", "Normal estimation by k-nearest-neighbour PCA.")
       .field("k", &NormalParams::k, "neighbours used in the PCA fit")
-      .value("viewpoint", &NormalParams::viewpoint, "orient toward this point (single views); None: the cloud's viewpoint, else outward")
+      .value("viewpoint", &NormalParams::viewpoint,
+             "orient toward this point (single views); None: the cloud's viewpoint, else outward")
       .finish();
   StructBinder<ObjectParams>(m, "ObjectParams", "How the object model and its frame are built.")
-      .field("frame", &ObjectParams::frame, "FrameMode.Input (input axes, default) or FrameMode.PCA (principal axes)")
+      .field("frame", &ObjectParams::frame,
+             "FrameMode.Input (input axes, default) or FrameMode.PCA (principal axes)")
       .field("min_points", &ObjectParams::min_points, "fewer points than this is an error")
       .value("input_from_object", &ObjectParams::input_from_object,
              "a given object frame as a 4x4 rigid matrix (p_input = T @ p_object), e.g. another map's\n"
              "input_from_object; None: the centroid frame. `frame` is then ignored.")
       .finish();
-  StructBinder<ObjectInputParams>(m, "ObjectInputParams",
+  StructBinder<ObjectInputParams>(
+      m, "ObjectInputParams",
       "The cloud -> object-model steps (prepare_object, load_object), applied in this order:\n"
       "viewpoint override, segmentation, downsampling, normals, ObjectModel.")
       .field("sampling", &ObjectInputParams::sampling, "SamplingParams, for meshes")
       .field("downsample", &ObjectInputParams::downsample, "voxel spacing (m); 0 = keep every point")
       .field("segment", &ObjectInputParams::segment, "remove the dominant plane, keep one cluster")
       .field("segmentation", &ObjectInputParams::segmentation, "SegmentParams")
-      .value("viewpoint", &ObjectInputParams::viewpoint, "sensor position (input frame) overriding the cloud's; None: keep it")
-      .field("recompute_normals", &ObjectInputParams::recompute_normals, "ignore the cloud's normals and estimate them")
+      .value("viewpoint", &ObjectInputParams::viewpoint,
+             "sensor position (input frame) overriding the cloud's; None: keep it")
+      .field("recompute_normals", &ObjectInputParams::recompute_normals,
+             "ignore the cloud's normals and estimate them")
       .field("normals", &ObjectInputParams::normals, "NormalParams")
       .field("object", &ObjectInputParams::object, "ObjectParams")
       .finish();
 
   // ---- map building
-  StructBinder<SimulationParams>(m, "SimulationParams", "Contact simulation of one wrist pose (docs/simulation.md).")
+  StructBinder<SimulationParams>(m, "SimulationParams",
+                                 "Contact simulation of one wrist pose (docs/simulation.md).")
       .field("collision_margin", &SimulationParams::collision_margin,
-             "the open gripper's boxes grown by this must hold no point (m); negative: points that deep are tolerated")
+             "the open gripper's boxes grown by this must hold no point (m); negative: points that deep are "
+             "tolerated")
       .field("compliance", &SimulationParams::compliance, "pad compliance depth (m)")
-      .field("noise_band", &SimulationParams::noise_band, "the patch band adds this many times the surface noise")
+      .field("noise_band", &SimulationParams::noise_band,
+             "the patch band adds this many times the surface noise")
       .finish();
   StructBinder<MeasureParams>(m, "MeasureParams", "Quality measures (docs/measures.md).")
       .field("friction", &MeasureParams::friction, "mu, for the friction-cone test and the wrench measures")
       .field("cone_edges", &MeasureParams::cone_edges, "friction cone edges m")
       .field("max_contacts_per_patch", &MeasureParams::max_contacts_per_patch, "patch reduction bound")
-      .field("wrench", &MeasureParams::wrench, "compute the classical wrench measures (ms per cell; NaN when off)")
+      .field("wrench", &MeasureParams::wrench,
+             "compute the classical wrench measures (ms per cell; NaN when off)")
       .field("linf", &MeasureParams::linf, "with wrench: also epsilon_linf (costly; 0 when off)")
       .finish();
-  StructBinder<SurfaceScanParams>(m, "SurfaceScanParams", "The surface scan's candidate generation (docs/map-builder.md).")
+  StructBinder<SurfaceScanParams>(m, "SurfaceScanParams",
+                                  "The surface scan's candidate generation (docs/map-builder.md).")
       .field("normal_cone", &SurfaceScanParams::normal_cone,
              "max angle between a finger's force and a point's inward normal (radians; default 75 degrees)")
       .field("sample_spacing", &SurfaceScanParams::sample_spacing,
              "surface sample spacing (m); 0 = 1.5 x resolution, at most half the smallest pad side")
       .field("margin_factor", &SurfaceScanParams::margin_factor, "sweeps grown by this many sample spacings")
       .finish();
-  StructBinder<AcceptanceParams>(m, "AcceptanceParams", "Which simulated grasps a map keeps (docs/map-builder.md).")
-      .field("min_support", &AcceptanceParams::min_support, "worst finger's support must reach this (0 = off)")
+  StructBinder<AcceptanceParams>(m, "AcceptanceParams",
+                                 "Which simulated grasps a map keeps (docs/map-builder.md).")
+      .field("min_support", &AcceptanceParams::min_support,
+             "worst finger's support must reach this (0 = off)")
       .field("friction_cone", &AcceptanceParams::friction_cone, "the friction-cone test must pass")
       .field("max_centroid_distance", &AcceptanceParams::max_centroid_distance,
              "contacts' centroid within this many object radii of the object's (>= 1 = off)")
       .field("single_view", &AcceptanceParams::single_view, "apply these tests to single-view clouds too")
       .finish();
-  StructBinder<ObservationParams>(m, "ObservationParams", "Unobserved-space flags of single-view clouds (docs/observation.md).")
+  StructBinder<ObservationParams>(m, "ObservationParams",
+                                  "Unobserved-space flags of single-view clouds (docs/observation.md).")
       .field("enabled", &ObservationParams::enabled, "compute the flags when the object has a viewpoint")
       .field("bin_factor", &ObservationParams::bin_factor, "bin side = this x the points' angular spacing")
-      .field("dilation", &ObservationParams::dilation, "empty bins take the nearest range within this many bins")
-      .field("tolerance", &ObservationParams::tolerance, "behind the surface by more than this is unobserved (m); 0 = 3 x spacing")
-      .field("fov_margin", &ObservationParams::fov_margin, "observed extent margin (m); 0 = the gripper's reach")
-      .field("face_points", &ObservationParams::face_points, "samples per side of a pad's contact face (>= 2)")
-      .field("path_step", &ObservationParams::path_step, "sample step along a closing path (m); 0 = the point spacing")
+      .field("dilation", &ObservationParams::dilation,
+             "empty bins take the nearest range within this many bins")
+      .field("tolerance", &ObservationParams::tolerance,
+             "behind the surface by more than this is unobserved (m); 0 = 3 x spacing")
+      .field("fov_margin", &ObservationParams::fov_margin,
+             "observed extent margin (m); 0 = the gripper's reach")
+      .field("face_points", &ObservationParams::face_points,
+             "samples per side of a pad's contact face (>= 2)")
+      .field("path_step", &ObservationParams::path_step,
+             "sample step along a closing path (m); 0 = the point spacing")
       .finish();
-  StructBinder<MapParams>(m, "MapParams",
+  StructBinder<MapParams>(
+      m, "MapParams",
       "Everything build_map needs besides the object and the gripper; the defaults are the CLI's.")
       .field("method", &MapParams::method, "ScanMethod.Surface (default) or ScanMethod.Volume")
       .field("resolution", &MapParams::resolution, "voxel side (m)")
-      .field("orientations", &MapParams::orientations, "orientations per voxel: 72 * 8^l, or aligned 88, 600, ...")
-      .field("threads", &MapParams::threads, "worker threads, 0 = all hardware threads (results identical for any value)")
+      .field("orientations", &MapParams::orientations,
+             "orientations per voxel: 72 * 8^l, or aligned 88, 600, ...")
+      .field("threads", &MapParams::threads,
+             "worker threads, 0 = all hardware threads (results identical for any value)")
       .field("simulation", &MapParams::simulation, "SimulationParams")
       .field("measures", &MapParams::measures, "MeasureParams")
       .field("weights", &MapParams::weights, "GradeWeights (default GradeWeights.defaults())")

@@ -71,7 +71,8 @@ void add_struct_protocol(py::class_<T, Options...>& cls, std::vector<std::string
     return text + ")";
   });
   cls.def("__copy__", [](const T& self) { return T(self); });
-  cls.def("__deepcopy__", [](const T& self, const py::dict&) { return T(self); }, py::arg("memo"));
+  cls.def(
+      "__deepcopy__", [](const T& self, const py::dict&) { return T(self); }, py::arg("memo"));
 }
 
 void bind_params(py::module_& m);

@@ -21,8 +21,10 @@ std::vector<Eigen::Vector3d> array_to_vectors(const DoubleArray& a, const char* 
   std::vector<Eigen::Vector3d> v;
   if (a.size() == 0) return v;
   if (a.ndim() != 2 || a.shape(1) != 3)
-    throw py::value_error(std::string(what) + ": expected an (N, 3) array, got shape " +
-                          py::str(py::tuple(py::cast(std::vector<py::ssize_t>(a.shape(), a.shape() + a.ndim())))).cast<std::string>());
+    throw py::value_error(
+        std::string(what) + ": expected an (N, 3) array, got shape " +
+        py::str(py::tuple(py::cast(std::vector<py::ssize_t>(a.shape(), a.shape() + a.ndim()))))
+            .cast<std::string>());
   auto r = a.unchecked<2>();
   v.resize(std::size_t(a.shape(0)));
   for (py::ssize_t i = 0; i < a.shape(0); ++i) v[std::size_t(i)] = {r(i, 0), r(i, 1), r(i, 2)};
@@ -32,8 +34,10 @@ std::vector<Eigen::Vector3d> array_to_vectors(const DoubleArray& a, const char* 
 namespace {
 void require_length(const DoubleArray& a, py::ssize_t n, const char* what) {
   if (a.ndim() != 1 || a.shape(0) != n)
-    throw py::value_error(std::string(what) + ": expected " + std::to_string(n) + " numbers, got an array of shape " +
-                          py::str(py::tuple(py::cast(std::vector<py::ssize_t>(a.shape(), a.shape() + a.ndim())))).cast<std::string>());
+    throw py::value_error(
+        std::string(what) + ": expected " + std::to_string(n) + " numbers, got an array of shape " +
+        py::str(py::tuple(py::cast(std::vector<py::ssize_t>(a.shape(), a.shape() + a.ndim()))))
+            .cast<std::string>());
 }
 }  // namespace
 
@@ -103,7 +107,8 @@ PYBIND11_MODULE(graspmap, m) {
   error.doc() =
       "Bad input or a runtime failure in graspmap (C++ graspmap::Error). A RuntimeError; the\n"
       "message is one line naming the file and/or field, then the problem.";
-  cancelled.doc() = "Map building was cancelled: the progress callback returned False (C++ graspmap::Cancelled).";
+  cancelled.doc() =
+      "Map building was cancelled: the progress callback returned False (C++ graspmap::Cancelled).";
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);

@@ -72,7 +72,8 @@ TEST_F(AcceptanceBox, KeptCellsAreExactlyTheTouchingCellsThatPassEveryTest) {
     const auto it = kept_ids.find(c.cell_id);
     ASSERT_EQ(it != kept_ids.end(), pass) << "cell " << c.cell_id;
     if (pass) {  // the same evaluation, bit for bit
-      EXPECT_EQ(std::memcmp(it->second->measures.data(), c.measures.data(), sizeof(double) * kMeasureCount), 0);
+      EXPECT_EQ(std::memcmp(it->second->measures.data(), c.measures.data(), sizeof(double) * kMeasureCount),
+                0);
     }
   }
   EXPECT_EQ(passing, kept.cells.size());
@@ -167,7 +168,7 @@ TEST(Acceptance, NoisyScansKeepTheirGraspsThroughTheNoiseBand) {
   std::normal_distribution<double> noise(0.0, 0.002);
   for (std::size_t i = 0; i < noisy.points.size(); ++i) noisy.points[i] += noise(rng) * noisy.normals[i];
   const ObjectModel clean_model(clean), noisy_model(noisy);
-  EXPECT_LT(clean_model.noise(), 1e-6);  // flat faces: only the edges bend
+  EXPECT_LT(clean_model.noise(), 1e-6);    // flat faces: only the edges bend
   EXPECT_GT(noisy_model.noise(), 0.0012);  // RMS from a 10-point plane fit: about 0.8 sigma
   EXPECT_LT(noisy_model.noise(), 0.0022);
   const GripperModel gripper = test::parallel_gripper();

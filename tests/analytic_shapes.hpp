@@ -62,7 +62,8 @@ inline Cloud cylinder_cloud(double radius, double height, double step) {
   for (int i = 0; i <= rings; ++i)
     for (int j = 0; j < around; ++j) {
       const double a = 2 * M_PI * j / around;
-      cloud.points.emplace_back(radius * std::cos(a), radius * std::sin(a), -0.5 * height + height * i / rings);
+      cloud.points.emplace_back(radius * std::cos(a), radius * std::sin(a),
+                                -0.5 * height + height * i / rings);
       cloud.normals.emplace_back(std::cos(a), std::sin(a), 0);
     }
   for (double x = -radius + step / 2; x < radius; x += step)

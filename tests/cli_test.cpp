@@ -8,8 +8,8 @@
 
 #include "analytic_shapes.hpp"
 #include "cli_runner.hpp"
-#include "graspmap/map.hpp"
 #include "graspmap/cloud_io.hpp"
+#include "graspmap/map.hpp"
 #include "graspmap/map_io.hpp"
 #include "test_util.hpp"
 
@@ -160,8 +160,10 @@ TEST(Cli, AcceptanceAndMarginOptions) {
   }
   // Defaults, then every test off: the loose map holds the default one and more.
   ASSERT_EQ(run_cli(common + " -o " + dir.file("strict.h5"), dir).code, 0);
-  const CliRun loose = run_cli(common + " --min-support 0 --max-centroid-distance 1 --keep-outside-friction-cone"
-                                        " --collision-margin -0.001 --orientations 72 --json -o " + dir.file("loose.h5"),
+  const CliRun loose = run_cli(common +
+                                   " --min-support 0 --max-centroid-distance 1 --keep-outside-friction-cone"
+                                   " --collision-margin -0.001 --orientations 72 --json -o " +
+                                   dir.file("loose.h5"),
                                dir);
   ASSERT_EQ(loose.code, 0) << loose.err;
   const CliRun strict_info = run_cli("info " + dir.file("strict.h5") + " --json", dir);
@@ -190,8 +192,8 @@ TEST(Cli, QualityPrintsEveryWrenchMeasure) {
   const CliRun r = run_cli("quality " + file, dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  for (const char* name : {"force_closure", "epsilon_l1", "epsilon_linf", "gws_volume_l1",
-                           "min_singular_value", "isotropy"})
+  for (const char* name :
+       {"force_closure", "epsilon_l1", "epsilon_linf", "gws_volume_l1", "min_singular_value", "isotropy"})
     EXPECT_TRUE(j.contains(name)) << name;
   EXPECT_TRUE(j["force_closure"].get<bool>());
   EXPECT_GT(j["epsilon_l1"].get<double>(), 0.0);
@@ -211,7 +213,7 @@ TEST(Cli, ScanMakesPartialCloudsThatComputeMaps) {
   const Cloud view = read_cloud(dir.file("view.pcd"));
   ASSERT_GT(view.points.size(), 1000u);
   ASSERT_TRUE(view.viewpoint.has_value());
-  EXPECT_NEAR(view.viewpoint->x(), 0.6, 0.01);  // the camera sits on +x, 0.6 m from the centre
+  EXPECT_NEAR(view.viewpoint->x(), 0.6, 0.01);                // the camera sits on +x, 0.6 m from the centre
   for (const auto& p : view.points) EXPECT_GT(p.x(), -0.01);  // only the +x side is seen
   r = run_cli("compute " + dir.file("view.pcd") + " --resolution 0.01 -q -o " + dir.file("view.h5"), dir);
   ASSERT_EQ(r.code, 0) << r.err;

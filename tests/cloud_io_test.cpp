@@ -7,9 +7,9 @@
 #include <random>
 #include <set>
 
+#include "geometry/point_index.hpp"
 #include "graspmap/cloud.hpp"
 #include "graspmap/cloud_io.hpp"
-#include "geometry/point_index.hpp"
 #include "test_util.hpp"
 
 namespace graspmap {
@@ -116,7 +116,10 @@ std::string organised_binary_pcd(bool doubles_xyz) {
     const bool nan = i == 1 || i == 4;
     for (int a = 0; a < 3; ++a) {
       const float v = nan ? kNaN : float(i * 10 + a);
-      if (doubles_xyz) append_bytes(s, double(v)); else append_bytes(s, v);
+      if (doubles_xyz)
+        append_bytes(s, double(v));
+      else
+        append_bytes(s, v);
     }
     append_bytes(s, std::uint32_t(0xff00ff00u));
     append_bytes(s, 123.0);
@@ -141,16 +144,22 @@ std::string compressed_pcd(int n, std::string* raw_out = nullptr) {
   std::string raw;
   for (int f = 0; f < 7; ++f)
     for (int i = 0; i < n; ++i) {
-      if (f == 6) { append_bytes(raw, std::uint32_t(0x11223344)); continue; }
+      if (f == 6) {
+        append_bytes(raw, std::uint32_t(0x11223344));
+        continue;
+      }
       float v = 0;
-      if (f < 3) v = (i == 3) ? kNaN : float(i % 4) * 0.25f + float(f);  // repetitive
-      else v = (f == 5) ? 1.0f : 0.0f;
+      if (f < 3)
+        v = (i == 3) ? kNaN : float(i % 4) * 0.25f + float(f);  // repetitive
+      else
+        v = (f == 5) ? 1.0f : 0.0f;
       append_bytes(raw, v);
     }
   const std::string packed = lzf_compress(raw);
-  std::string s = "VERSION 0.7\nFIELDS x y z normal_x normal_y normal_z rgba\nSIZE 4 4 4 4 4 4 4\n"
-                  "TYPE F F F F F F U\nCOUNT 1 1 1 1 1 1 1\nWIDTH " + std::to_string(n) +
-                  "\nHEIGHT 1\nPOINTS " + std::to_string(n) + "\nDATA binary_compressed\n";
+  std::string s =
+      "VERSION 0.7\nFIELDS x y z normal_x normal_y normal_z rgba\nSIZE 4 4 4 4 4 4 4\n"
+      "TYPE F F F F F F U\nCOUNT 1 1 1 1 1 1 1\nWIDTH " +
+      std::to_string(n) + "\nHEIGHT 1\nPOINTS " + std::to_string(n) + "\nDATA binary_compressed\n";
   append_bytes(s, std::uint32_t(packed.size()));
   append_bytes(s, std::uint32_t(raw.size()));
   if (raw_out) *raw_out = raw;
@@ -178,36 +187,41 @@ TEST(CloudPcd, MalformedFilesNameFileAndProblem) {
   const std::string head = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n";
   EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("obj.pcd", head + "WIDTH 1\nPOINTS abc\nDATA ascii\n1 2 3\n")),
                         "obj.pcd: ", "header field 'POINTS'", "non-negative integer", "'abc'");
-  EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("huge.pcd", head + "WIDTH 1000000000000\nHEIGHT 1\n"
-                                                         "POINTS 1000000000000\nDATA binary\n" +
-                                                         std::string(24, '\0'))),
+  EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("huge.pcd", head +
+                                                             "WIDTH 1000000000000\nHEIGHT 1\n"
+                                                             "POINTS 1000000000000\nDATA binary\n" +
+                                                             std::string(24, '\0'))),
                         "huge.pcd: ", "truncated", "1000000000000 points", "ends after 2");
-  EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("short.pcd", head + "WIDTH 3\nPOINTS 3\nDATA ascii\n1 2 3\n4 5 6\n")),
-                        "short.pcd: ", "truncated", "expected 3 points", "ends after 2");
+  EXPECT_GRASPMAP_ERROR(
+      read_cloud(dir.write("short.pcd", head + "WIDTH 3\nPOINTS 3\nDATA ascii\n1 2 3\n4 5 6\n")),
+      "short.pcd: ", "truncated", "expected 3 points", "ends after 2");
   EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("vals.pcd", head + "WIDTH 1\nPOINTS 1\nDATA ascii\n1 2\n")),
                         "vals.pcd: ", "point 1", "expected 3 values, got 2");
   EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("num.pcd", head + "WIDTH 1\nPOINTS 1\nDATA ascii\n1 zz 3\n")),
                         "num.pcd: ", "field 'y'", "'zz'");
   EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("nodata.pcd", head + "WIDTH 1\nPOINTS 1\n")),
                         "nodata.pcd: ", "no DATA");
-  EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("noz.pcd", "FIELDS x y\nSIZE 4 4\nTYPE F F\nWIDTH 1\n"
-                                                        "POINTS 1\nDATA ascii\n1 2\n")),
+  EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("noz.pcd",
+                                             "FIELDS x y\nSIZE 4 4\nTYPE F F\nWIDTH 1\n"
+                                             "POINTS 1\nDATA ascii\n1 2\n")),
                         "noz.pcd: ", "no 'z' field");
   EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("wh.pcd", head + "WIDTH 4\nHEIGHT 2\nPOINTS 7\nDATA ascii\n")),
                         "wh.pcd: ", "WIDTH x HEIGHT", "POINTS 7");
-  EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("type.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F Q F\n"
-                                                         "WIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n")),
+  EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("type.pcd",
+                                             "FIELDS x y z\nSIZE 4 4 4\nTYPE F Q F\n"
+                                             "WIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n")),
                         "type.pcd: ", "'TYPE'", "'Q'");
   EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("size.pcd", "FIELDS x y z\nSIZE 4 4\nTYPE F F F\n")),
                         "size.pcd: ", "'SIZE'", "expected 3 values");
   EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("fmt.pcd", head + "WIDTH 1\nPOINTS 1\nDATA zip\n")),
                         "fmt.pcd: ", "'DATA'", "'zip'");
-  EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("junk.pcd", "hello world\n")), "junk.pcd: ",
-                        "unknown keyword 'hello'");
+  EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("junk.pcd", "hello world\n")),
+                        "junk.pcd: ", "unknown keyword 'hello'");
   EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("empty.pcd", head + "WIDTH 0\nPOINTS 0\nDATA ascii\n")),
                         "empty.pcd: ", "no finite points");
-  EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("nan.pcd", head + "WIDTH 1\nPOINTS 1\nDATA ascii\nnan nan nan\n")),
-                        "nan.pcd: ", "no finite points");
+  EXPECT_GRASPMAP_ERROR(
+      read_cloud(dir.write("nan.pcd", head + "WIDTH 1\nPOINTS 1\nDATA ascii\nnan nan nan\n")),
+      "nan.pcd: ", "no finite points");
 }
 
 TEST(CloudPcd, MalformedCompressedData) {
@@ -225,8 +239,7 @@ TEST(CloudPcd, MalformedCompressedData) {
   corrupt[sizes + 9] = char(0x00);
   corrupt[sizes + 10] = char(0xff);
   EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("z.pcd", corrupt)), "z.pcd: ", "corrupt LZF");
-  EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("t.pcd", good.substr(0, sizes + 4))), "t.pcd: ",
-                        "truncated");
+  EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("t.pcd", good.substr(0, sizes + 4))), "t.pcd: ", "truncated");
   // A huge claimed size in a tiny file must fail before allocating anything.
   std::string huge = good.substr(0, sizes);
   huge.replace(huge.find("WIDTH 40"), 8, "WIDTH 100000000");
@@ -267,14 +280,21 @@ std::string binary_ply(bool big) {
                   "property uchar red\nproperty float nx\nproperty float ny\nproperty float nz\n"
                   "element face 2\nproperty uchar flags\nproperty list uint8 uint32 vertex_index\n"
                   "element edge 1\nproperty int a\nend_header\n";
-  append_bytes(s, std::uint8_t(2), big); append_bytes(s, std::int32_t(1), big);
-  append_bytes(s, std::int32_t(2), big); append_bytes(s, std::int16_t(-3), big);
-  append_bytes(s, std::uint8_t(0), big); append_bytes(s, std::int16_t(4), big);
+  append_bytes(s, std::uint8_t(2), big);
+  append_bytes(s, std::int32_t(1), big);
+  append_bytes(s, std::int32_t(2), big);
+  append_bytes(s, std::int16_t(-3), big);
+  append_bytes(s, std::uint8_t(0), big);
+  append_bytes(s, std::int16_t(4), big);
   const float xy[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
   for (int i = 0; i < 4; ++i) {
-    append_bytes(s, xy[i][0], big); append_bytes(s, xy[i][1], big);
-    append_bytes(s, double(i) * 0.5, big); append_bytes(s, std::uint8_t(200), big);
-    append_bytes(s, 0.0f, big); append_bytes(s, 0.0f, big); append_bytes(s, -2.0f, big);
+    append_bytes(s, xy[i][0], big);
+    append_bytes(s, xy[i][1], big);
+    append_bytes(s, double(i) * 0.5, big);
+    append_bytes(s, std::uint8_t(200), big);
+    append_bytes(s, 0.0f, big);
+    append_bytes(s, 0.0f, big);
+    append_bytes(s, -2.0f, big);
   }
   append_bytes(s, std::uint8_t(9), big);  // a quad: fan-triangulated
   append_bytes(s, std::uint8_t(4), big);
@@ -308,37 +328,46 @@ TEST(CloudPly, BinaryLittleAndBigEndianCloudAndMesh) {
 
 TEST(CloudPly, MalformedFilesNameFileAndProblem) {
   TempDir dir;
-  const std::string head = "ply\nformat binary_little_endian 1.0\nelement vertex 1200\n"
-                           "property float x\nproperty float y\nproperty float z\nend_header\n";
+  const std::string head =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 1200\n"
+      "property float x\nproperty float y\nproperty float z\nend_header\n";
   EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("x.ply", head + std::string(37 * 12 + 5, '\0'))),
                         "x.ply: truncated: expected 1200 vertices, file ends after 37");
-  EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("big.ply", "ply\nformat ascii 1.0\nelement vertex 1000000000000\n"
-                                                        "property float x\nproperty float y\n"
-                                                        "property float z\nend_header\n1 2 3\n")),
+  EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("big.ply",
+                                             "ply\nformat ascii 1.0\nelement vertex 1000000000000\n"
+                                             "property float x\nproperty float y\n"
+                                             "property float z\nend_header\n1 2 3\n")),
                         "big.ply: truncated", "ends after 1");
-  EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("t.ply", "ply\nformat ascii 1.0\nelement vertex 1\n"
-                                                      "property flt x\nend_header\n")),
+  EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("t.ply",
+                                             "ply\nformat ascii 1.0\nelement vertex 1\n"
+                                             "property flt x\nend_header\n")),
                         "t.ply: ", "header line 4", "unknown property type 'flt'");
-  EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("e.ply", "ply\nformat ascii 1.0\nelement vertex 1\n"
-                                                      "property float x\n")),
+  EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("e.ply",
+                                             "ply\nformat ascii 1.0\nelement vertex 1\n"
+                                             "property float x\n")),
                         "e.ply: ", "end_header");
   EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("n.ply", "plyx\n")), "n.ply: ", "not a PLY file");
-  EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("f.ply", "ply\nformat binary_middle_endian 1.0\n")), "f.ply: ", "format");
-  EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("nz.ply", "ply\nformat ascii 1.0\nelement vertex 1\n"
-                                                       "property float x\nproperty float y\nend_header\n1 2\n")),
+  EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("f.ply", "ply\nformat binary_middle_endian 1.0\n")),
+                        "f.ply: ", "format");
+  EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("nz.ply",
+                                             "ply\nformat ascii 1.0\nelement vertex 1\n"
+                                             "property float x\nproperty float y\nend_header\n1 2\n")),
                         "nz.ply: ", "no scalar property 'z'");
-  EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("v.ply", "ply\nformat ascii 1.0\nelement vertex 1\n"
-                                                      "property float x\nproperty float y\nproperty float z\n"
-                                                      "end_header\n1 2 abc\n")),
+  EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("v.ply",
+                                             "ply\nformat ascii 1.0\nelement vertex 1\n"
+                                             "property float x\nproperty float y\nproperty float z\n"
+                                             "end_header\n1 2 abc\n")),
                         "v.ply: ", "vertex 0", "'abc'");
-  EXPECT_GRASPMAP_ERROR(read_mesh(dir.write("i.ply", "ply\nformat ascii 1.0\nelement vertex 3\n"
-                                                     "property float x\nproperty float y\nproperty float z\n"
-                                                     "element face 1\nproperty list uchar int vertex_indices\n"
-                                                     "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n")),
+  EXPECT_GRASPMAP_ERROR(read_mesh(dir.write("i.ply",
+                                            "ply\nformat ascii 1.0\nelement vertex 3\n"
+                                            "property float x\nproperty float y\nproperty float z\n"
+                                            "element face 1\nproperty list uchar int vertex_indices\n"
+                                            "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n")),
                         "i.ply: ", "face 0", "index 3 out of range");
-  const std::string no_faces = dir.write("nf.ply", "ply\nformat ascii 1.0\nelement vertex 3\n"
-                                                   "property float x\nproperty float y\nproperty float z\n"
-                                                   "end_header\n0 0 0\n1 0 0\n0 1 0\n");
+  const std::string no_faces = dir.write("nf.ply",
+                                         "ply\nformat ascii 1.0\nelement vertex 3\n"
+                                         "property float x\nproperty float y\nproperty float z\n"
+                                         "end_header\n0 0 0\n1 0 0\n0 1 0\n");
   EXPECT_FALSE(is_mesh_file(no_faces));
   EXPECT_GRASPMAP_ERROR(read_mesh(no_faces), "nf.ply: ", "no faces");
 }
@@ -352,7 +381,8 @@ TEST(CloudText, XyzCommentsBlankLinesCommasAndNormals) {
   expect_near(a.points[1], V3(4, 5, 6));
   expect_near(a.points[2], V3(7, 8, 9));
   EXPECT_TRUE(a.normals.empty());
-  const Cloud b = read_cloud(dir.write("b.txt", "x,y,z,nx,ny,nz\n1, 2, 3, 0, 2, 0\nnan 0 0 1 0 0\n4 5 6 0 0 -1\n"));
+  const Cloud b =
+      read_cloud(dir.write("b.txt", "x,y,z,nx,ny,nz\n1, 2, 3, 0, 2, 0\nnan 0 0 1 0 0\n4 5 6 0 0 -1\n"));
   ASSERT_EQ(b.points.size(), 2u);  // the NaN point is dropped with its normal
   ASSERT_EQ(b.normals.size(), 2u);
   expect_near(b.normals[0], V3(0, 1, 0));
@@ -366,8 +396,8 @@ TEST(CloudText, MalformedFiles) {
   EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("empty.xyz", "# nothing\n\n")), "empty.xyz: no finite points");
   EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("bad.xyz", "1 2 3\n4 five 6\n")), "bad.xyz: ", "line 2",
                         "'five'");
-  EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("cols.xyz", "1 2 3\n4 5 6 7 8 9\n")), "cols.xyz: ",
-                        "line 2", "expected 3 values, got 6");
+  EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("cols.xyz", "1 2 3\n4 5 6 7 8 9\n")), "cols.xyz: ", "line 2",
+                        "expected 3 values, got 6");
   EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("four.txt", "1 2 3 4\n")), "four.txt: ", "line 1",
                         "3 or 6 values");
 }
@@ -394,12 +424,12 @@ TEST(CloudRead, UnknownFormatAndMissingFile) {
 const char* kCubeObj =
     "# cube\nmtllib x.mtl\no cube\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\n"
     "v 0 1 1\nvt 0 0\nvn 0 0 1\ns off\n"
-    "f 1 4 3 2\n"                    // bottom (-z)
-    "f 5/1 6/1 7/1 8/1\n"            // top (+z)
-    "f 1//1 2//1 6//1 5//1\n"        // -y
-    "f 2/1/1 3/1/1 7/1/1 6/1/1\n"    // +x
-    "f -5 -1 -2 -6\n"                // 4 8 7 3: +y (relative to the 8 vertices)
-    "f 1 5 8\nf 1 8 4\n";            // -x as two triangles
+    "f 1 4 3 2\n"                  // bottom (-z)
+    "f 5/1 6/1 7/1 8/1\n"          // top (+z)
+    "f 1//1 2//1 6//1 5//1\n"      // -y
+    "f 2/1/1 3/1/1 7/1/1 6/1/1\n"  // +x
+    "f -5 -1 -2 -6\n"              // 4 8 7 3: +y (relative to the 8 vertices)
+    "f 1 5 8\nf 1 8 4\n";          // -x as two triangles
 
 TEST(CloudMesh, ObjReferencesAndFanTriangulation) {
   TempDir dir;
@@ -424,8 +454,7 @@ void expect_outward_cube_samples(const Cloud& c, std::size_t count) {
     c.normals[i].cwiseAbs().maxCoeff(&axis);
     EXPECT_NEAR(std::fabs(c.normals[i][axis]), 1.0, 1e-9);
     const double side = c.normals[i][axis] > 0 ? 1.0 : 0.0;
-    EXPECT_NEAR(p[axis], side, 1e-9) << "point " << p.transpose() << " normal "
-                                     << c.normals[i].transpose();
+    EXPECT_NEAR(p[axis], side, 1e-9) << "point " << p.transpose() << " normal " << c.normals[i].transpose();
   }
 }
 
@@ -530,18 +559,20 @@ TEST(CloudMesh, StlAsciiAndBinaryMergeVertices) {
     for (std::size_t i = 0; i < c.points.size(); ++i)  // outward: away from the inside point
       EXPECT_GT(c.normals[i].dot(c.points[i] - V3(0.2, 0.2, 0.2)), 0);
   }
-  EXPECT_GRASPMAP_ERROR(read_mesh(dir.write("c.stl", binary.substr(0, 84 + 50 * 3))), "c.stl: ",
-                        "4 triangles", "file has 234 bytes");
+  EXPECT_GRASPMAP_ERROR(read_mesh(dir.write("c.stl", binary.substr(0, 84 + 50 * 3))),
+                        "c.stl: ", "4 triangles", "file has 234 bytes");
   EXPECT_GRASPMAP_ERROR(read_mesh(dir.write("d.stl", "tiny")), "d.stl: ", "not an STL");
   EXPECT_GRASPMAP_ERROR(read_mesh(dir.write("e.stl", "solid x\nendsolid x\n")), "e.stl: ", "no faces");
-  EXPECT_GRASPMAP_ERROR(read_mesh(dir.write("f.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 1 2\n")),
-                        "f.stl: ", "line 4", "3 coordinates");
+  EXPECT_GRASPMAP_ERROR(
+      read_mesh(dir.write("f.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 1 2\n")),
+      "f.stl: ", "line 4", "3 coordinates");
 }
 
 TEST(CloudMesh, OffFiles) {
   TempDir dir;
-  const Mesh m = read_mesh(dir.write("t.off", "OFF\n# tetra\n4 4 6\n0 0 0\n1 0 0\n0 1 0\n0 0 1 255 0 0\n"
-                                              "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3 0.5 0.5 0.5\n"));
+  const Mesh m = read_mesh(dir.write("t.off",
+                                     "OFF\n# tetra\n4 4 6\n0 0 0\n1 0 0\n0 1 0\n0 0 1 255 0 0\n"
+                                     "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3 0.5 0.5 0.5\n"));
   ASSERT_EQ(m.vertices.size(), 4u);
   ASSERT_EQ(m.faces.size(), 4u);
   EXPECT_EQ(m.faces[3], Eigen::Vector3i(1, 2, 3));
@@ -549,20 +580,20 @@ TEST(CloudMesh, OffFiles) {
   EXPECT_EQ(q.faces.size(), 2u);
   EXPECT_GRASPMAP_ERROR(read_mesh(dir.write("r.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n")),
                         "r.off: ", "line 6", "index 7 out of range");
-  EXPECT_GRASPMAP_ERROR(read_mesh(dir.write("s.off", "OFF\n1200 1 0\n0 0 0\n")), "s.off: ",
-                        "truncated: expected 1200 vertices, file ends after 1");
+  EXPECT_GRASPMAP_ERROR(read_mesh(dir.write("s.off", "OFF\n1200 1 0\n0 0 0\n")),
+                        "s.off: ", "truncated: expected 1200 vertices, file ends after 1");
   EXPECT_GRASPMAP_ERROR(read_mesh(dir.write("u.off", "OFX\n")), "u.off: ", "not an OFF file");
 }
 
 TEST(CloudMesh, MalformedObj) {
   TempDir dir;
   EXPECT_GRASPMAP_ERROR(read_mesh(dir.write("v.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n")), "v.obj: ", "no faces");
-  EXPECT_GRASPMAP_ERROR(read_mesh(dir.write("i.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n")), "i.obj: ",
-                        "line 4", "index 4 out of range");
-  EXPECT_GRASPMAP_ERROR(read_mesh(dir.write("n.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -1 -2 -4\n")), "n.obj: ",
-                        "index -4 out of range");
-  EXPECT_GRASPMAP_ERROR(read_mesh(dir.write("z.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n")), "z.obj: ",
-                        "bad face vertex reference '0'");
+  EXPECT_GRASPMAP_ERROR(read_mesh(dir.write("i.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n")),
+                        "i.obj: ", "line 4", "index 4 out of range");
+  EXPECT_GRASPMAP_ERROR(read_mesh(dir.write("n.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -1 -2 -4\n")),
+                        "n.obj: ", "index -4 out of range");
+  EXPECT_GRASPMAP_ERROR(read_mesh(dir.write("z.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n")),
+                        "z.obj: ", "bad face vertex reference '0'");
   EXPECT_GRASPMAP_ERROR(read_mesh(dir.write("c.obj", "v 0 zero 0\n")), "c.obj: ", "line 1", "'zero'");
 }
 
@@ -580,8 +611,9 @@ TEST(CloudRobustness, TruncatedAndCorruptedFilesOnlyThrowError) {
       {"f.obj", kCubeObj},
       {"f.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 1\n3 0 1 2\n3 0 2 3\n"},
       {"f.xyz", "1 2 3 0 0 1\n4 5 6 0 1 0\n"},
-      {"f.stl", "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\n"
-                "endloop\nendfacet\nendsolid t\n"}};
+      {"f.stl",
+       "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\n"
+       "endloop\nendfacet\nendsolid t\n"}};
   std::mt19937 rng(7);
   SamplingParams sp;
   sp.point_count = 20;
@@ -589,13 +621,19 @@ TEST(CloudRobustness, TruncatedAndCorruptedFilesOnlyThrowError) {
     ASSERT_NO_THROW(read_object_file(dir.write(name, bytes), sp)) << name;
     for (std::size_t len = 0; len < bytes.size(); len += 1 + len / 64) {
       const std::string path = dir.write(name, bytes.substr(0, len));
-      try { read_object_file(path, sp); } catch (const Error&) {}
+      try {
+        read_object_file(path, sp);
+      } catch (const Error&) {
+      }
     }
     for (int trial = 0; trial < 300; ++trial) {
       std::string bad = bytes;
       for (int k = 0; k < 3; ++k) bad[rng() % bad.size()] = char(rng());
       const std::string path = dir.write(name, bad);
-      try { read_object_file(path, sp); } catch (const Error&) {}
+      try {
+        read_object_file(path, sp);
+      } catch (const Error&) {
+      }
     }
   }
 }

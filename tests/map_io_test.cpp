@@ -21,10 +21,10 @@
 
 #include "graspmap/atomic_file.hpp"
 #include "graspmap/error.hpp"
-#include "graspmap/map.hpp"
-#include "graspmap/so3_grid.hpp"
 #include "graspmap/file_hash.hpp"
+#include "graspmap/map.hpp"
 #include "graspmap/map_io.hpp"
+#include "graspmap/so3_grid.hpp"
 #include "test_util.hpp"
 
 namespace graspmap {
@@ -47,8 +47,8 @@ void write_text(const std::string& path, const std::string& text) {
 /// A map on a 4x3x2 grid of 72 orientations with `cells` cells spread over it.
 GraspMap sample_map(int cells, int fingers = 3, unsigned seed = 7) {
   GraspMap m;
-  m.grid = make_grid(Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.03, 0.02, 0.01)),
-                     0.005, 0.01, 72);
+  m.grid = make_grid(Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.03, 0.02, 0.01)), 0.005,
+                     0.01, 72);
   m.method = ScanMethod::Surface;
   m.version = "0.1.0-test";
   m.gripper_name = "test-jaw \u00e9";  // non-ASCII on purpose
@@ -176,7 +176,8 @@ TEST(MapIo, RoundTripWithoutFingersAndEmptyMetadata) {
 TEST(MapIo, ManyCellsAreChunkedAndCompressed) {
   TempDir dir;
   GraspMap m;
-  m.grid = make_grid(Eigen::AlignedBox3d(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.2, 0.2, 0.2)), 0, 0.01, 72);
+  m.grid =
+      make_grid(Eigen::AlignedBox3d(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.2, 0.2, 0.2)), 0, 0.01, 72);
   m.finger_count = 2;
   for (std::int64_t id = 0; id < 20000; ++id) {
     MapCell c;
@@ -203,7 +204,8 @@ TEST(MapIo, ManyCellsAreChunkedAndCompressed) {
     unsigned flags = 0, values[4] = {0};
     std::size_t nvalues = 4;
     char name[64];
-    const H5Z_filter_t f = H5Pget_filter2(plist, unsigned(i), &flags, &nvalues, values, sizeof name, name, nullptr);
+    const H5Z_filter_t f =
+        H5Pget_filter2(plist, unsigned(i), &flags, &nvalues, values, sizeof name, name, nullptr);
     if (f == H5Z_FILTER_DEFLATE) {
       deflate = true;
       EXPECT_EQ(values[0], 4u);
@@ -230,13 +232,16 @@ TEST(MapIo, InconsistentCellsAreRefusedBeforeWriting) {
   TempDir dir;
   GraspMap m = sample_map(5);
   m.cells[2].finger_support.pop_back();
-  EXPECT_NE(test::error_message([&] { write_map(m, dir.file("bad.h5")); }).find("finger_count"), std::string::npos);
+  EXPECT_NE(test::error_message([&] { write_map(m, dir.file("bad.h5")); }).find("finger_count"),
+            std::string::npos);
   m = sample_map(5);
   m.cells.push_back(m.cells.back());  // duplicate id
-  EXPECT_NE(test::error_message([&] { write_map(m, dir.file("bad.h5")); }).find("appears twice"), std::string::npos);
+  EXPECT_NE(test::error_message([&] { write_map(m, dir.file("bad.h5")); }).find("appears twice"),
+            std::string::npos);
   m = sample_map(5);
   m.cells.back().cell_id = m.grid.cell_count();
-  EXPECT_NE(test::error_message([&] { write_map(m, dir.file("bad.h5")); }).find("outside the grid"), std::string::npos);
+  EXPECT_NE(test::error_message([&] { write_map(m, dir.file("bad.h5")); }).find("outside the grid"),
+            std::string::npos);
   EXPECT_TRUE(dir.entries().empty());
 }
 
@@ -276,7 +281,8 @@ TEST(MapIoAtomic, FailedOverwriteKeepsTheOldFile) {
   ASSERT_GT(old_bytes.size(), 0u);
 
   GraspMap big = sample_map(0);
-  big.grid = make_grid(Eigen::AlignedBox3d(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.3, 0.3, 0.3)), 0, 0.01, 72);
+  big.grid =
+      make_grid(Eigen::AlignedBox3d(Eigen::Vector3d::Zero(), Eigen::Vector3d(0.3, 0.3, 0.3)), 0, 0.01, 72);
   big.finger_count = 0;
   for (std::int64_t id = 0; id < 50000; ++id) {
     MapCell c;
@@ -350,7 +356,8 @@ TEST(MapIoAtomic, WriteFileAtomically) {
   write_file_atomically(path, "");
   EXPECT_EQ(read_text(path), "");
   const std::string bad = dir.file("missing/report.json");
-  EXPECT_EQ(test::error_message([&] { write_file_atomically(bad, "z"); }).rfind(bad + ": cannot write", 0), 0u);
+  EXPECT_EQ(test::error_message([&] { write_file_atomically(bad, "z"); }).rfind(bad + ": cannot write", 0),
+            0u);
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"report.json"});
 }
 
@@ -369,8 +376,14 @@ TEST(MapIoRead, TextFileIsNotHdf5) {
 
 TEST(MapIoRead, MissingFileAndFolder) {
   TempDir dir;
-  EXPECT_EQ(test::error_message([&] { read_map(dir.file("none.h5")); }).rfind(dir.file("none.h5") + ": cannot open", 0), 0u);
-  EXPECT_EQ(test::error_message([&] { read_map(dir.path().string()); }).rfind(dir.path().string() + ": cannot open", 0), 0u);
+  EXPECT_EQ(test::error_message([&] {
+              read_map(dir.file("none.h5"));
+            }).rfind(dir.file("none.h5") + ": cannot open", 0),
+            0u);
+  EXPECT_EQ(test::error_message([&] {
+              read_map(dir.path().string());
+            }).rfind(dir.path().string() + ": cannot open", 0),
+            0u);
 }
 
 TEST(MapIoRead, TruncatedCopiesAreRefused) {
@@ -378,7 +391,8 @@ TEST(MapIoRead, TruncatedCopiesAreRefused) {
   const std::string path = dir.file("map.h5");
   write_map(sample_map(30), path);
   const std::string bytes = read_text(path);
-  for (std::size_t keep : {std::size_t(0), std::size_t(7), std::size_t(100), bytes.size() / 2, bytes.size() - 1}) {
+  for (std::size_t keep :
+       {std::size_t(0), std::size_t(7), std::size_t(100), bytes.size() / 2, bytes.size() - 1}) {
     const std::string cut = dir.file("cut.h5");
     write_text(cut, bytes.substr(0, keep));
     EXPECT_EQ(test::error_message([&] { read_map(cut); }), cut + ": not an HDF5 file (or truncated)") << keep;
@@ -399,7 +413,8 @@ std::string edited_map(const TempDir& dir, const std::function<void(hid_t)>& edi
 
 TEST(MapIoRead, MissingDatasetIsNamed) {
   TempDir dir;
-  const std::string path = edited_map(dir, [](hid_t f) { EXPECT_GE(H5Ldelete(f, "/cells/measures", H5P_DEFAULT), 0); });
+  const std::string path =
+      edited_map(dir, [](hid_t f) { EXPECT_GE(H5Ldelete(f, "/cells/measures", H5P_DEFAULT), 0); });
   EXPECT_EQ(test::error_message([&] { read_map(path); }), path + ": missing dataset '/cells/measures'");
 }
 
@@ -414,13 +429,15 @@ TEST(MapIoRead, MissingGroupAndAttributesAreNamed) {
     EXPECT_GE(H5Adelete(g, "resolution"), 0);
     H5Gclose(g);
   });
-  EXPECT_EQ(test::error_message([&] { read_map(path); }), path + ": missing attribute 'resolution' on '/grid'");
+  EXPECT_EQ(test::error_message([&] { read_map(path); }),
+            path + ": missing attribute 'resolution' on '/grid'");
   path = edited_map(dir, [](hid_t f) {
     const hid_t d = H5Dopen2(f, "/cells/measures", H5P_DEFAULT);
     EXPECT_GE(H5Adelete(d, "names"), 0);
     H5Dclose(d);
   });
-  EXPECT_EQ(test::error_message([&] { read_map(path); }), path + ": missing attribute 'names' on '/cells/measures'");
+  EXPECT_EQ(test::error_message([&] { read_map(path); }),
+            path + ": missing attribute 'names' on '/cells/measures'");
 }
 
 TEST(MapIoRead, WrongShapesAndFormatAreRefused) {
@@ -430,7 +447,8 @@ TEST(MapIoRead, WrongShapesAndFormatAreRefused) {
     EXPECT_GE(H5Ldelete(f, "/cells/position", H5P_DEFAULT), 0);
     const hsize_t dims[2] = {6, 2};
     const hid_t space = H5Screate_simple(2, dims, nullptr);
-    const hid_t ds = H5Dcreate2(f, "/cells/position", H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    const hid_t ds =
+        H5Dcreate2(f, "/cells/position", H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     H5Dclose(ds);
     H5Sclose(space);
   });
@@ -455,7 +473,8 @@ TEST(MapIoRead, NullVariableLengthStringsReadAsEmpty) {
     EXPECT_GE(H5Awrite(a, type, &none), 0);
     H5Aclose(a);
     EXPECT_GE(H5Ldelete(f, "/metadata/gripper_yaml", H5P_DEFAULT), 0);
-    const hid_t ds = H5Dcreate2(f, "/metadata/gripper_yaml", type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    const hid_t ds =
+        H5Dcreate2(f, "/metadata/gripper_yaml", type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     EXPECT_GE(H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, &none), 0);
     H5Dclose(ds);
     H5Sclose(space);
@@ -514,7 +533,10 @@ TEST(MapIoHash, Fnv1a64KnownValues) {
   for (std::size_t i = 0; i < big.size(); ++i) big[i] = char(i * 131 % 251);
   write_text(dir.file("big"), big);
   EXPECT_EQ(file_fnv1a64(dir.file("big")), hex16(fnv1a64(big)));
-  EXPECT_EQ(test::error_message([&] { file_fnv1a64(dir.file("none")); }).rfind(dir.file("none") + ": cannot read", 0), 0u);
+  EXPECT_EQ(test::error_message([&] {
+              file_fnv1a64(dir.file("none"));
+            }).rfind(dir.file("none") + ": cannot read", 0),
+            0u);
 }
 
 }  // namespace

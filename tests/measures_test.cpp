@@ -5,8 +5,8 @@
 #include <fstream>
 
 #include "graspmap/error.hpp"
-#include "graspmap/measures.hpp"
 #include "graspmap/grade_weights_io.hpp"
+#include "graspmap/measures.hpp"
 
 using namespace graspmap;
 
@@ -117,7 +117,7 @@ TEST(MeasuresPolygon, EquilateralTriangleIsMaximallyRegular) {
   mp.wrench = false;
   const MeasureValues v = evaluate_measures(f, o, mp, GradeWeights::defaults());
   EXPECT_NEAR(v[kPolygonShape], 1.0, 1e-12);
-  EXPECT_NEAR(v[kPolygonArea], 1.0, 1e-12);  // the largest triangle inside the radius-1 circle
+  EXPECT_NEAR(v[kPolygonArea], 1.0, 1e-12);   // the largest triangle inside the radius-1 circle
   EXPECT_TRUE(std::isnan(v[kForceClosure]));  // wrench measures off: "not computed"
 
   // A flattened triangle: angles 30-30-120 -> deviation 30+30+60 = 120 of 240 -> 0.5.
@@ -148,7 +148,8 @@ TEST(MeasuresPolygon, SquareOfFourFingers) {
 TEST(MeasuresPolygon, TwoFingerAnalogueUsesTheProjectedPatches) {
   // Both patches are 5x5 grids of 2 mm pitch: projected on the plane orthogonal to x they
   // overlap into one 8 mm square; the pad is 10 mm x 10 mm.
-  const MeasureValues v = evaluate_measures(box_grasp(), box_object(), MeasureParams{}, GradeWeights::defaults());
+  const MeasureValues v =
+      evaluate_measures(box_grasp(), box_object(), MeasureParams{}, GradeWeights::defaults());
   const double pad = 0.01 * 0.01;
   EXPECT_NEAR(v[kPolygonArea], 0.008 * 0.008 / pad, 1e-9);
   EXPECT_NEAR(v[kPolygonShape], 1.0, 1e-12);  // square: isotropic scatter

@@ -4,8 +4,8 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
-#include "graspmap/object_model.hpp"
 #include "geometry/point_index.hpp"
+#include "graspmap/object_model.hpp"
 #include "test_util.hpp"
 
 namespace graspmap {
@@ -87,8 +87,8 @@ TEST(ObjectModel, InputFrameCentroidRadiusSpacingBounds) {
 TEST(ObjectModel, PcaFrameAlongLongAxisRightHandedAndDeterministic) {
   const Cloud box = box_cloud(V3(0.2, 0.06, 0.04), 0.005, true);
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = (Eigen::AngleAxisd(0.7, V3(1, 2, 3).normalized()) *
-                Eigen::AngleAxisd(-1.1, V3::UnitX())).toRotationMatrix();
+  T.linear() = (Eigen::AngleAxisd(0.7, V3(1, 2, 3).normalized()) * Eigen::AngleAxisd(-1.1, V3::UnitX()))
+                   .toRotationMatrix();
   T.translation() = V3(0.5, -0.3, 1.2);
   Cloud input = transformed(box, T);
   input.viewpoint = V3(0, 0, 0);

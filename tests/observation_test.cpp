@@ -18,15 +18,15 @@
 #include <sstream>
 
 #include "analytic_shapes.hpp"
+#include "cli_runner.hpp"
+#include "graspmap/cloud_io.hpp"
+#include "graspmap/gripper_io.hpp"
 #include "graspmap/map.hpp"
 #include "graspmap/map_builder.hpp"
+#include "graspmap/map_io.hpp"
 #include "graspmap/observation.hpp"
 #include "graspmap/queries.hpp"
 #include "graspmap/sensor.hpp"
-#include "graspmap/cloud_io.hpp"
-#include "graspmap/gripper_io.hpp"
-#include "graspmap/map_io.hpp"
-#include "cli_runner.hpp"
 #include "test_util.hpp"
 
 namespace graspmap {
@@ -66,7 +66,7 @@ TEST(ObservationModel, ClassifiesFrontSurfaceBehindAndOutside) {
   EXPECT_EQ(model.classify({0.2, 0.01, -0.02}), Visibility::Free);      // between sensor and plane
   EXPECT_EQ(model.classify({0.003, 0.01, 0.01}), Visibility::Surface);  // on it, within tolerance
   EXPECT_EQ(model.classify({-0.005, 0.01, 0.01}), Visibility::Surface);
-  EXPECT_EQ(model.classify({-0.02, 0.01, 0.01}), Visibility::Behind);   // in its shadow
+  EXPECT_EQ(model.classify({-0.02, 0.01, 0.01}), Visibility::Behind);  // in its shadow
   EXPECT_EQ(model.classify({-0.3, 0.0, 0.0}), Visibility::Behind);
   // Beside the plane, behind it: the sensor saw past the plane's edge.
   EXPECT_EQ(model.classify({-0.05, 0.12, 0.0}), Visibility::Free);
@@ -228,7 +228,8 @@ TEST_F(ObservationBoxView, FlagsMatchTheGeometry) {
   EXPECT_LT((object_->input_from_object() * *map.viewpoint - kViewpoint).norm(), 1e-12);
   ASSERT_GT(map.cells.size(), 100u);
   double min_visible_x = 1;
-  for (const auto& p : object_->points()) min_visible_x = std::min(min_visible_x, (object_->input_from_object() * p).x());
+  for (const auto& p : object_->points())
+    min_visible_x = std::min(min_visible_x, (object_->input_from_object() * p).x());
   EXPECT_NEAR(min_visible_x, -0.0035355, 1e-6);
   // Literally behind the seen side: x below the lowest seen x by 12 mm, inside the outline.
   const auto behind_seen_side = [&](const Eigen::Vector3d& q) {
@@ -249,7 +250,8 @@ TEST_F(ObservationBoxView, FlagsMatchTheGeometry) {
       // Shadow test on the open pad's corners (sampled by any face grid): the finger starts
       // in unobserved space.
       for (int c = 0; c < 4; ++c) {
-        const Eigen::Vector3d corner = pad.at(0, (c & 1 ? 1 : -1) * pad.half_width, (c & 2 ? 1 : -1) * pad.half_height);
+        const Eigen::Vector3d corner =
+            pad.at(0, (c & 1 ? 1 : -1) * pad.half_width, (c & 2 ? 1 : -1) * pad.half_height);
         shadowed |= in_shadow(corner);
         behind |= behind_seen_side(corner);
       }
@@ -260,7 +262,8 @@ TEST_F(ObservationBoxView, FlagsMatchTheGeometry) {
       if (grasp.fingers[f].touching) {
         double first = 1;
         for (int i : grasp.fingers[f].patch)
-          first = std::min(first, (input_from_object * object_->points()[std::size_t(i)] - pad.origin).dot(pad.u));
+          first = std::min(first,
+                           (input_from_object * object_->points()[std::size_t(i)] - pad.origin).dot(pad.u));
         length += std::max(0.0, first);
       } else {
         length += gripper_->fingers[f].travel;
@@ -268,7 +271,8 @@ TEST_F(ObservationBoxView, FlagsMatchTheGeometry) {
       for (double s = 0; s <= length + 1e-12 && clear; s += 0.001)
         for (int i = 0; i <= 6 && clear; ++i)
           for (int j = 0; j <= 6 && clear; ++j)
-            clear = clearly_observed(pad.at(s, pad.half_width * (i / 3.0 - 1), pad.half_height * (j / 3.0 - 1)));
+            clear =
+                clearly_observed(pad.at(s, pad.half_width * (i / 3.0 - 1), pad.half_height * (j / 3.0 - 1)));
     }
     ASSERT_FALSE(shadowed && clear) << "oracle is inconsistent for cell " << cell.cell_id;
     flagged += cell.unobserved != 0;
@@ -342,7 +346,8 @@ TEST_F(ObservationBoxView, FullModelHasNoFlags) {
   for (std::size_t i = 0; i < unflagged.cells.size(); ++i) {
     ASSERT_EQ(unflagged.cells[i].unobserved, 0);
     ASSERT_EQ(std::memcmp(unflagged.cells[i].measures.data(), map_->cells[i].measures.data(),
-                          sizeof(double) * kMeasureCount), 0);
+                          sizeof(double) * kMeasureCount),
+              0);
   }
 }
 
@@ -438,7 +443,8 @@ TEST(ObservationScan, CanSeenFromPlusXHasFlaggedAndObservedCells) {
       const PadSweep pad = pad_sweep(pose, gripper.fingers[f]);
       bool corner_hidden = false;
       for (int k = 0; k < 4; ++k)
-        corner_hidden |= hidden(pad.at(0, (k & 1 ? 1 : -1) * pad.half_width, (k & 2 ? 1 : -1) * pad.half_height));
+        corner_hidden |=
+            hidden(pad.at(0, (k & 1 ? 1 : -1) * pad.half_width, (k & 2 ? 1 : -1) * pad.half_height));
       if (!corner_hidden) continue;
       ++hidden_fingers;
       EXPECT_TRUE(c.unobserved & (1u << f)) << "cell " << c.cell_id << " finger " << f + 1;
@@ -467,7 +473,8 @@ TEST(ObservationCli, InfoAndBestObservedOnly) {
   EXPECT_LT(flagged, graspable);
   r = run_cli("info " + dir.file("view.h5"), dir);
   EXPECT_NE(r.out.find("unobserved: " + std::to_string(flagged) + " of " + std::to_string(graspable)),
-            std::string::npos) << r.out;
+            std::string::npos)
+      << r.out;
 
   r = run_cli("best " + dir.file("view.h5") + " -k 100000 --observed-only --json", dir);
   ASSERT_EQ(r.code, 0) << r.err;
@@ -483,7 +490,8 @@ TEST(ObservationCli, InfoAndBestObservedOnly) {
   r = run_cli("best " + dir.file("view.h5") + " -k 5", dir);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(r.out.find("  observed\n") != std::string::npos ||
-              r.out.find("UNOBSERVED fingers") != std::string::npos) << r.out;
+              r.out.find("UNOBSERVED fingers") != std::string::npos)
+      << r.out;
 
   r = run_cli("info " + dir.file("full.h5") + " --json", dir);
   ASSERT_EQ(r.code, 0) << r.err;
@@ -498,7 +506,8 @@ TEST(ObservationCli, ScanComputeFlagsSomeCells) {
   TempDir dir;
   CliRun r = run_cli("scan " + kCan + " --direction 1,0,0 --distance 0.6 -o " + dir.file("view.pcd"), dir);
   ASSERT_EQ(r.code, 0) << r.err;
-  r = run_cli("compute " + dir.file("view.pcd") + " --resolution 0.01 -q --json -o " + dir.file("view.h5"), dir);
+  r = run_cli("compute " + dir.file("view.pcd") + " --resolution 0.01 -q --json -o " + dir.file("view.h5"),
+              dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["observation"], "single_view");

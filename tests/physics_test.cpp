@@ -8,15 +8,15 @@
 #include <cmath>
 #include <filesystem>
 #include <set>
-#include <variant>
 #include <string>
 #include <thread>
+#include <variant>
 #include <vector>
 
 #include "analytic_shapes.hpp"
 #include "graspmap/gripper.hpp"
-#include "graspmap/physics.hpp"
 #include "graspmap/gripper_io.hpp"
+#include "graspmap/physics.hpp"
 #include "physics/physics_hull.hpp"
 #include "physics/physics_overlap.hpp"
 #include "test_util.hpp"
@@ -32,7 +32,8 @@ std::vector<Eigen::Vector3d> box_corners(const Eigen::Vector3d& size,
                                          const Eigen::Vector3d& center = Eigen::Vector3d::Zero()) {
   std::vector<Eigen::Vector3d> corners;
   for (int c = 0; c < 8; ++c)
-    corners.push_back(center + Eigen::Vector3d((c & 1 ? 0.5 : -0.5) * size.x(), (c & 2 ? 0.5 : -0.5) * size.y(),
+    corners.push_back(center + Eigen::Vector3d((c & 1 ? 0.5 : -0.5) * size.x(),
+                                               (c & 2 ? 0.5 : -0.5) * size.y(),
                                                (c & 4 ? 0.5 : -0.5) * size.z()));
   return corners;
 }
@@ -142,10 +143,12 @@ TEST(PhysicsTrial, ObjectWiderThanTheApertureIsInfeasible) {
 
 TEST(PhysicsTrial, PenetrationWithinTheToleranceIsNotInfeasible) {
   // The pads' open faces 0.5 mm inside the box: below the 1 mm tolerance; 3 mm inside: above.
-  const PhysicsTrial trial(box_object({0.085 + 0.001, 0.06, 0.06}), parallel_gripper(0.085), short_protocol());
+  const PhysicsTrial trial(box_object({0.085 + 0.001, 0.06, 0.06}), parallel_gripper(0.085),
+                           short_protocol());
   TrialWorkspace ws;
   EXPECT_NE(trial.run(top_down_pose(kSquareWrist), ws).outcome, TrialOutcome::Infeasible);
-  const PhysicsTrial deeper(box_object({0.085 + 0.006, 0.06, 0.06}), parallel_gripper(0.085), short_protocol());
+  const PhysicsTrial deeper(box_object({0.085 + 0.006, 0.06, 0.06}), parallel_gripper(0.085),
+                            short_protocol());
   EXPECT_EQ(deeper.run(top_down_pose(kSquareWrist), ws).outcome, TrialOutcome::Infeasible);
 }
 
@@ -161,7 +164,8 @@ TEST(PhysicsTrial, NothingBetweenTheFingersIsNoGrasp) {
 
 TEST(PhysicsTrial, IndependentFingersAndThreeFingerRadialHandGraspToo) {
   // Independent parallel jaws on the box.
-  const PhysicsTrial independent(box_object(kBox), parallel_gripper(0.085, Closing::Independent), short_protocol());
+  const PhysicsTrial independent(box_object(kBox), parallel_gripper(0.085, Closing::Independent),
+                                 short_protocol());
   TrialWorkspace ws;
   EXPECT_EQ(independent.run(top_down_pose(kSquareWrist), ws).outcome, TrialOutcome::Success);
   // The radial three-finger hand (pads 4.4 cm tall, 5.3 cm in front of the palm) around a 6.6 cm
@@ -169,7 +173,8 @@ TEST(PhysicsTrial, IndependentFingersAndThreeFingerRadialHandGraspToo) {
   ObjectGeometry cylinder;
   cylinder.hulls.push_back(test::cylinder_cloud(0.033, 0.1, 0.005).points);
   cylinder.source = "test cylinder";
-  const PhysicsTrial radial(cylinder, load_gripper(std::string(GRASPMAP_SOURCE_DIR) + "/grippers/radial-3f.yaml"),
+  const PhysicsTrial radial(cylinder,
+                            load_gripper(std::string(GRASPMAP_SOURCE_DIR) + "/grippers/radial-3f.yaml"),
                             short_protocol());
   const TrialResult r = radial.run(top_down_pose({0, 0, 0.06}), ws);
   EXPECT_EQ(r.outcome, TrialOutcome::Success) << describe(r);
@@ -270,13 +275,15 @@ TEST(PhysicsTrial, RecordSamplesEveryStrideStepsThroughThePhasesInOrder) {
     while (at < order.size() && order[at] != ph) ++at;
     ASSERT_LT(at, order.size()) << "phase '" << ph << "' out of order";
   }
-  for (const std::string& ph : order) EXPECT_NE(std::find(rec.phase.begin(), rec.phase.end(), ph), rec.phase.end());
+  for (const std::string& ph : order)
+    EXPECT_NE(std::find(rec.phase.begin(), rec.phase.end(), ph), rec.phase.end());
   // First sample: everything where it was placed; pads at their open contact-face centres.
   EXPECT_EQ(rec.time[0], 0.0);
   EXPECT_TRUE(rec.object[0].isApprox(Eigen::Isometry3d::Identity(), 1e-12));
   EXPECT_TRUE(rec.wrist[0].isApprox(pose, 1e-12));
   const GripperModel g = parallel_gripper();
-  for (std::size_t k = 0; k < 2; ++k) EXPECT_LT((rec.pads[0][k] - pose * g.fingers[k].pad_center).norm(), 1e-12);
+  for (std::size_t k = 0; k < 2; ++k)
+    EXPECT_LT((rec.pads[0][k] - pose * g.fingers[k].pad_center).norm(), 1e-12);
   // Lifted by lift_height along +z at the hold; the pads closed on the 4 cm box faces.
   for (std::size_t i = 0; i < n; ++i)
     if (rec.phase[i] == "hold") {
@@ -313,7 +320,8 @@ TEST(PhysicsTrial, MjcfHasAutolimitsAndIsCompiledFromMemory) {
   EXPECT_NE(x.find("<joint joint1=\"finger_2\" joint2=\"finger_1\""), std::string::npos)
       << "symmetric jaws are coupled";
   EXPECT_NE(x.find("ctrlrange=\"0 20\""), std::string::npos) << "force limit = finger_force";
-  const PhysicsTrial independent(box_object(kBox), parallel_gripper(0.085, Closing::Independent), PhysicsParams{});
+  const PhysicsTrial independent(box_object(kBox), parallel_gripper(0.085, Closing::Independent),
+                                 PhysicsParams{});
   EXPECT_EQ(independent.mjcf().find("<equality>"), std::string::npos);
   // The same inputs give the same text.
   EXPECT_EQ(PhysicsTrial(box_object(kBox), parallel_gripper(), PhysicsParams{}).mjcf(), x);
@@ -326,8 +334,8 @@ TEST(PhysicsTrial, MujocoCompileErrorsAndBadInputsThrowOneLineErrors) {
                         "MuJoCo cannot compile the model", "inertia");
   PhysicsParams bad;
   bad.friction = -1;
-  EXPECT_GRASPMAP_ERROR(PhysicsTrial(box_object(kBox), parallel_gripper(), bad), "PhysicsParams::friction:",
-                        "-1");
+  EXPECT_GRASPMAP_ERROR(PhysicsTrial(box_object(kBox), parallel_gripper(), bad),
+                        "PhysicsParams::friction:", "-1");
   bad = PhysicsParams{};
   bad.timestep = std::nan("");
   EXPECT_GRASPMAP_ERROR(PhysicsTrial(box_object(kBox), parallel_gripper(), bad), "PhysicsParams::timestep:");
@@ -335,7 +343,8 @@ TEST(PhysicsTrial, MujocoCompileErrorsAndBadInputsThrowOneLineErrors) {
   bad.min_pads = 0;
   EXPECT_GRASPMAP_ERROR(PhysicsTrial(box_object(kBox), parallel_gripper(), bad), "PhysicsParams::min_pads:");
   bad.min_pads = 3;
-  EXPECT_GRASPMAP_ERROR(PhysicsTrial(box_object(kBox), parallel_gripper(), bad), "PhysicsParams::min_pads:", "2 fingers");
+  EXPECT_GRASPMAP_ERROR(PhysicsTrial(box_object(kBox), parallel_gripper(), bad),
+                        "PhysicsParams::min_pads:", "2 fingers");
   ObjectGeometry empty;
   empty.source = "nothing";
   EXPECT_GRASPMAP_ERROR(PhysicsTrial(empty, parallel_gripper(), PhysicsParams{}), "'nothing'", "no hulls");
@@ -370,7 +379,8 @@ TEST(PhysicsGeometry, LoadCollisionHullsNamesTheBadFolderOrFile) {
 TEST(PhysicsGeometry, LoadCollisionHullsMovesVerticesIntoTheObjectFrameInNameOrder) {
   const test::TempDir dir;
   dir.write("piece_b.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n");
-  dir.write("piece_a.OBJ", "v 5 5 5\nv 6 5 5\nv 5 6 5\nv 5 5 6\nv 5.1 5.1 5.1\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n");
+  dir.write("piece_a.OBJ",
+            "v 5 5 5\nv 6 5 5\nv 5 6 5\nv 5 5 6\nv 5.1 5.1 5.1\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n");
   dir.write("notes.md", "not a mesh");
   Eigen::Isometry3d object_from_input = Eigen::Isometry3d::Identity();
   object_from_input.translation() = Eigen::Vector3d(0, 0, -1);
@@ -381,7 +391,8 @@ TEST(PhysicsGeometry, LoadCollisionHullsMovesVerticesIntoTheObjectFrameInNameOrd
   ASSERT_EQ(g.hulls[0].size(), 4u) << "piece_a first; its interior vertex is dropped";
   ASSERT_EQ(g.hulls[1].size(), 4u);
   const auto contains = [](const std::vector<Eigen::Vector3d>& vs, const Eigen::Vector3d& p) {
-    return std::any_of(vs.begin(), vs.end(), [&](const Eigen::Vector3d& v) { return (v - p).norm() < 1e-12; });
+    return std::any_of(vs.begin(), vs.end(),
+                       [&](const Eigen::Vector3d& v) { return (v - p).norm() < 1e-12; });
   };
   EXPECT_TRUE(contains(g.hulls[0], object_from_input * Eigen::Vector3d(6, 5, 5)));
   EXPECT_TRUE(contains(g.hulls[0], Eigen::Vector3d(-5, 6, 4)));
@@ -480,9 +491,9 @@ TEST(PhysicsInertia, TwoPiecesShareTheMassByVolumeAndRotatedBoxesRotateTheTensor
   physics::ConvexSolid rotated;
   ASSERT_TRUE(physics::convex_solid(corners, rotated));
   const physics::MassProperties rp = physics::uniform_mass({rotated}, 1.0);
-  const Eigen::Matrix3d body = Eigen::Vector3d(1.0 / 12 * (0.0016 + 0.01), 1.0 / 12 * (0.0004 + 0.01),
-                                               1.0 / 12 * (0.0004 + 0.0016))
-                                   .asDiagonal();
+  const Eigen::Matrix3d body =
+      Eigen::Vector3d(1.0 / 12 * (0.0016 + 0.01), 1.0 / 12 * (0.0004 + 0.01), 1.0 / 12 * (0.0004 + 0.0016))
+          .asDiagonal();
   EXPECT_LT((rp.inertia - R * body * R.transpose()).norm(), 1e-12) << rp.inertia;
 }
 
@@ -610,7 +621,8 @@ TEST(PhysicsParamsTable, EveryFieldIsCheckedUnderItsName) {
     EXPECT_TRUE(f.accepts(f.get(defaults))) << f.name;
     PhysicsParams bad = defaults;
     std::visit([&](auto member) { bad.*member = -1; }, f.member);
-    EXPECT_EQ(test::error_message([&] { check(bad); }).rfind(std::string("PhysicsParams::") + f.name + ":", 0), 0u)
+    EXPECT_EQ(
+        test::error_message([&] { check(bad); }).rfind(std::string("PhysicsParams::") + f.name + ":", 0), 0u)
         << f.name;
     if (std::holds_alternative<double PhysicsParams::*>(f.member)) {
       PhysicsParams nan = defaults;

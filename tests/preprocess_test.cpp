@@ -4,8 +4,8 @@
 #include <cmath>
 #include <filesystem>
 
-#include "graspmap/preprocess.hpp"
 #include "graspmap/cloud_io.hpp"
+#include "graspmap/preprocess.hpp"
 #include "test_util.hpp"
 
 namespace graspmap {
@@ -44,9 +44,11 @@ Cloud cloud_of(std::vector<V3> pts) {
 // ------------------------------------------------------------------------------ downsample
 
 TEST(PreprocessDownsample, KeepsPointNearestEachCubeCentroid) {
-  Cloud c = cloud_of({{0.01, 0.01, 0.01}, {0.05, 0.05, 0.05}, {0.09, 0.09, 0.09},  // cube (0,0,0)
-                      {0.15, 0.01, 0.01},                                          // cube (1,0,0)
-                      {0.5, 0.5, 0.5}});                                           // cube (4,4,4)
+  Cloud c = cloud_of({{0.01, 0.01, 0.01},
+                      {0.05, 0.05, 0.05},
+                      {0.09, 0.09, 0.09},  // cube (0,0,0)
+                      {0.15, 0.01, 0.01},  // cube (1,0,0)
+                      {0.5, 0.5, 0.5}});   // cube (4,4,4)
   for (std::size_t i = 0; i < c.points.size(); ++i) c.normals.push_back(V3(0, 0, 1) * double(i + 1));
   c.viewpoint = V3(1, 2, 3);
   const Cloud d = downsample(c, 0.1);
@@ -104,10 +106,10 @@ TEST(PreprocessNormals, ThickBowlIsOutwardConsistent) {
   std::vector<V3> pts, expected;
   std::vector<bool> away_from_edge;
   const double edge = 0.004;
-  for (const auto& p : outer) pts.push_back(p), expected.push_back(p.normalized()),
-                              away_from_edge.push_back(p.z() < -edge);
-  for (const auto& p : inner) pts.push_back(p), expected.push_back(-p.normalized()),
-                              away_from_edge.push_back(p.z() < -edge);
+  for (const auto& p : outer)
+    pts.push_back(p), expected.push_back(p.normalized()), away_from_edge.push_back(p.z() < -edge);
+  for (const auto& p : inner)
+    pts.push_back(p), expected.push_back(-p.normalized()), away_from_edge.push_back(p.z() < -edge);
   for (const auto& p : rim) {
     const double rho = p.head<2>().norm();
     pts.push_back(p), expected.push_back(V3::UnitZ());

@@ -65,7 +65,8 @@ TEST(QualityReport, ExplicitParametersAreUsedAndReported) {
 }
 
 TEST(QualityReport, SingleContactAndCoincidentContacts) {
-  const json r = json::parse(quality_report_json(R"({"contacts":[{"position":[1,2,3],"normal":[0,0,1]}]})", "c"));
+  const json r =
+      json::parse(quality_report_json(R"({"contacts":[{"position":[1,2,3],"normal":[0,0,1]}]})", "c"));
   EXPECT_EQ(r["force_closure"], false);
   EXPECT_EQ(r["epsilon_l1"], 0.0);
   EXPECT_EQ(r["parameters"]["torque_scale"], 1.0);  // zero spread -> 1
@@ -73,29 +74,38 @@ TEST(QualityReport, SingleContactAndCoincidentContacts) {
 }
 
 TEST(QualityReport, ErrorsNameTheSourceAndTheField) {
-  EXPECT_EQ(error_of(R"({"contacts":[{"position":[0,0,0],"normal":[1,0,0]},{"position":[1,0,0],"normal":[0,0,1]},
+  EXPECT_EQ(
+      error_of(R"({"contacts":[{"position":[0,0,0],"normal":[1,0,0]},{"position":[1,0,0],"normal":[0,0,1]},
     {"position":[0,1,0],"normal":[0,0,0]}]})"),
-            "contacts.json: contacts[2].normal: must be a non-zero finite 3-vector");
+      "contacts.json: contacts[2].normal: must be a non-zero finite 3-vector");
   EXPECT_NE(error_of(R"({"contacts":[]})").find("contacts.json: contacts:"), std::string::npos);
   EXPECT_NE(error_of(R"({"friction":0.5})").find("contacts.json: contacts:"), std::string::npos);
   EXPECT_NE(error_of(R"({"contacts":{}})").find("contacts.json: contacts:"), std::string::npos);
-  EXPECT_NE(error_of(R"({"contacts":[{"position":[0,"a",0],"normal":[1,0,0]}]})").find("contacts[0].position"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of(R"({"contacts":[{"position":[0,"a",0],"normal":[1,0,0]}]})").find("contacts[0].position"),
+      std::string::npos);
   EXPECT_NE(error_of(R"({"contacts":[{"position":[0,0],"normal":[1,0,0]}]})").find("contacts[0].position"),
             std::string::npos);
   EXPECT_NE(error_of(R"({"contacts":[{"position":[0,0,0]}]})").find("contacts[0].normal"), std::string::npos);
-  EXPECT_NE(error_of(R"({"contacts":[{"position":[0,0,0],"normal":[1,0,0],"force":1}]})").find("contacts[0].force"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of(R"({"contacts":[{"position":[0,0,0],"normal":[1,0,0],"force":1}]})").find("contacts[0].force"),
+      std::string::npos);
   const std::string one = R"("contacts":[{"position":[0,0,0],"normal":[1,0,0]}])";
   EXPECT_NE(error_of("{" + one + R"(,"friction":-0.1})").find("contacts.json: friction:"), std::string::npos);
-  EXPECT_NE(error_of("{" + one + R"(,"friction":"high"})").find("contacts.json: friction:"), std::string::npos);
-  EXPECT_NE(error_of("{" + one + R"(,"cone_edges":2})").find("contacts.json: cone_edges:"), std::string::npos);
-  EXPECT_NE(error_of("{" + one + R"(,"cone_edges":4.5})").find("contacts.json: cone_edges:"), std::string::npos);
+  EXPECT_NE(error_of("{" + one + R"(,"friction":"high"})").find("contacts.json: friction:"),
+            std::string::npos);
+  EXPECT_NE(error_of("{" + one + R"(,"cone_edges":2})").find("contacts.json: cone_edges:"),
+            std::string::npos);
+  EXPECT_NE(error_of("{" + one + R"(,"cone_edges":4.5})").find("contacts.json: cone_edges:"),
+            std::string::npos);
   EXPECT_NE(error_of("{" + one + R"(,"center":[0,0]})").find("contacts.json: center:"), std::string::npos);
-  EXPECT_NE(error_of("{" + one + R"(,"torque_scale":0})").find("contacts.json: torque_scale:"), std::string::npos);
+  EXPECT_NE(error_of("{" + one + R"(,"torque_scale":0})").find("contacts.json: torque_scale:"),
+            std::string::npos);
   EXPECT_NE(error_of("{" + one + R"(,"frcition":0.3})").find("contacts.json: frcition:"), std::string::npos);
   EXPECT_NE(error_of("{" + one).find("contacts.json: invalid JSON"), std::string::npos);
   EXPECT_NE(error_of("[1,2]").find("contacts.json:"), std::string::npos);
   // An integral float is accepted as cone_edges.
-  EXPECT_EQ(json::parse(quality_report_json("{" + one + R"(,"cone_edges":5.0})", "c"))["parameters"]["cone_edges"], 5);
+  EXPECT_EQ(
+      json::parse(quality_report_json("{" + one + R"(,"cone_edges":5.0})", "c"))["parameters"]["cone_edges"],
+      5);
 }

@@ -40,7 +40,8 @@ GraspMap make_map(const std::vector<std::pair<std::int64_t, double>>& cells) {
   m.grid = small_grid();
   m.finger_count = 2;
   for (const auto& [id, grade] : cells) m.cells.push_back(cell(m.grid, id, grade));
-  std::sort(m.cells.begin(), m.cells.end(), [](const MapCell& a, const MapCell& b) { return a.cell_id < b.cell_id; });
+  std::sort(m.cells.begin(), m.cells.end(),
+            [](const MapCell& a, const MapCell& b) { return a.cell_id < b.cell_id; });
   m.counts.cells_graspable = std::int64_t(m.cells.size());
   return m;
 }
@@ -52,7 +53,12 @@ std::vector<std::int64_t> ids(const std::vector<const MapCell*>& cells) {
 }
 
 TEST(Queries, BestCellsOrderAndTies) {
-  const GraspMap m = make_map({{5, 0.5}, {1, 0.9}, {9, 0.9}, {3, 0.2}, {7, 0.9}, {2, 0.5},
+  const GraspMap m = make_map({{5, 0.5},
+                               {1, 0.9},
+                               {9, 0.9},
+                               {3, 0.2},
+                               {7, 0.9},
+                               {2, 0.5},
                                {4, std::numeric_limits<double>::quiet_NaN()}});
   EXPECT_EQ(ids(best_cells(m, 3)), (std::vector<std::int64_t>{1, 7, 9}));
   EXPECT_EQ(ids(best_cells(m, 5)), (std::vector<std::int64_t>{1, 7, 9, 2, 5}));
@@ -209,7 +215,8 @@ TEST(Queries, CellPoseInInput) {
   GraspMap m = make_map({{72 * 123 + 5, 0.9}});
   const MapCell& c = m.cells[0];
   Eigen::Isometry3d input_from_object = Eigen::Isometry3d::Identity();
-  input_from_object.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(0, 1, 1).normalized()).toRotationMatrix();
+  input_from_object.linear() =
+      Eigen::AngleAxisd(0.7, Eigen::Vector3d(0, 1, 1).normalized()).toRotationMatrix();
   input_from_object.translation() = Eigen::Vector3d(1, 2, 3);
   m.input_from_object = input_from_object.matrix();
 

@@ -9,11 +9,11 @@
 #include <sstream>
 
 #include "analytic_shapes.hpp"
+#include "cli_runner.hpp"
 #include "graspmap/map.hpp"
 #include "graspmap/map_builder.hpp"
-#include "graspmap/queries.hpp"
 #include "graspmap/map_io.hpp"
-#include "cli_runner.hpp"
+#include "graspmap/queries.hpp"
 #include "test_util.hpp"
 
 namespace graspmap {
@@ -159,11 +159,13 @@ TEST(ReferenceMapCli, ComputeOnAReferenceMap) {
   const std::string full = write_xyz(dir, "full.xyz", full_cloud);
   const std::string gripper = std::string(GRASPMAP_SOURCE_DIR) + "/grippers/robotiq-2f85.yaml";
   const std::string common = " --gripper " + gripper + " -q";
-  CliRun r = run_cli("compute " + full + common + " --frame pca --resolution 0.01 -o " + dir.file("ref.h5"), dir);
+  CliRun r =
+      run_cli("compute " + full + common + " --frame pca --resolution 0.01 -o " + dir.file("ref.h5"), dir);
   ASSERT_EQ(r.code, 0) << r.err;
 
   // The same cloud on its own map: the same map.
-  r = run_cli("compute " + full + common + " --reference " + dir.file("ref.h5") + " -o " + dir.file("again.h5"), dir);
+  r = run_cli(
+      "compute " + full + common + " --reference " + dir.file("ref.h5") + " -o " + dir.file("again.h5"), dir);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("object frame and grid from"), std::string::npos) << r.out;
   r = run_cli("compare " + dir.file("again.h5") + " " + dir.file("ref.h5") + " --json", dir);
@@ -183,8 +185,9 @@ TEST(ReferenceMapCli, ComputeOnAReferenceMap) {
       view.normals.push_back(full_cloud.normals[i]);
     }
   const std::string partial = write_xyz(dir, "view.xyz", view);
-  r = run_cli("compute " + partial + common + " --normal-cone 75 --viewpoint 0.9,-0.1,0.05 --reference " + dir.file("ref.h5") +
-                  " --json -o " + dir.file("view.h5"), dir);
+  r = run_cli("compute " + partial + common + " --normal-cone 75 --viewpoint 0.9,-0.1,0.05 --reference " +
+                  dir.file("ref.h5") + " --json -o " + dir.file("view.h5"),
+              dir);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["observation"], "single_view");
   r = run_cli("compare " + dir.file("view.h5") + " " + dir.file("ref.h5") + " --json", dir);
@@ -195,7 +198,9 @@ TEST(ReferenceMapCli, ComputeOnAReferenceMap) {
 
   // The grid and the frame come from the reference: the options that would set them are refused.
   for (const char* option : {" --resolution 0.01", " --orientations 576", " --frame pca"}) {
-    r = run_cli("compute " + full + common + " --reference " + dir.file("ref.h5") + option + " -o " + dir.file("x.h5"), dir);
+    r = run_cli("compute " + full + common + " --reference " + dir.file("ref.h5") + option + " -o " +
+                    dir.file("x.h5"),
+                dir);
     EXPECT_EQ(r.code, 2) << option << ": " << r.err;
     EXPECT_NE(r.err.find("--reference"), std::string::npos) << r.err;
   }

@@ -9,8 +9,8 @@
 #include <sstream>
 
 #include "graspmap/cloud.hpp"
-#include "graspmap/sensor.hpp"
 #include "graspmap/cloud_io.hpp"
+#include "graspmap/sensor.hpp"
 #include "test_util.hpp"
 
 namespace graspmap {
@@ -23,7 +23,8 @@ Mesh cube(double edge) {
   const double h = edge / 2;
   Mesh m;
   for (int i = 0; i < 8; ++i) m.vertices.emplace_back(i & 1 ? h : -h, i & 2 ? h : -h, i & 4 ? h : -h);
-  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
   for (const auto& q : quads) {
     m.faces.emplace_back(q[0], q[1], q[2]);
     m.faces.emplace_back(q[0], q[2], q[3]);
@@ -135,7 +136,8 @@ TEST(SensorScan, ViewsOnSphereAreDistinctAndAimed) {
     dirs.push_back(v.origin() - target);
   }
   for (std::size_t i = 0; i < dirs.size(); ++i)
-    for (std::size_t j = i + 1; j < dirs.size(); ++j) EXPECT_GT((dirs[i] - dirs[j]).norm(), 0.3) << i << " " << j;
+    for (std::size_t j = i + 1; j < dirs.size(); ++j)
+      EXPECT_GT((dirs[i] - dirs[j]).norm(), 0.3) << i << " " << j;
   // Deterministic.
   const auto again = views_on_sphere(20, 1.0, target);
   for (std::size_t i = 0; i < views.size(); ++i)
@@ -240,8 +242,9 @@ TEST(SensorNoiseModel, GrazingAngleDrop) {
   keep.max_incidence = std::numbers::pi / 2;
   EXPECT_GT(scan_mesh(plane, view, cam, keep).valid_count(), clean / 2);
   // A plane tilted 30° is kept.
-  EXPECT_GT(scan_mesh(tilted_square(0.4, 30.0 * std::numbers::pi / 180), view, cam, SensorNoise{}).valid_count(),
-            20000u);
+  EXPECT_GT(
+      scan_mesh(tilted_square(0.4, 30.0 * std::numbers::pi / 180), view, cam, SensorNoise{}).valid_count(),
+      20000u);
 }
 
 TEST(SensorScan, DepthRangeAndErrors) {
@@ -276,7 +279,8 @@ TEST(SensorScan, DepthRangeAndErrors) {
   EXPECT_GRASPMAP_ERROR(scan_mesh(cube(kEdge), view, CameraIntrinsics{}, noise), "SensorNoise::baseline:");
   noise = {};
   noise.max_incidence = 2.0;
-  EXPECT_GRASPMAP_ERROR(scan_mesh(cube(kEdge), view, CameraIntrinsics{}, noise), "SensorNoise::max_incidence:");
+  EXPECT_GRASPMAP_ERROR(scan_mesh(cube(kEdge), view, CameraIntrinsics{}, noise),
+                        "SensorNoise::max_incidence:");
 }
 
 TEST(SensorPcd, OrganisedRoundTripBinaryAndAscii) {
@@ -345,7 +349,8 @@ void check_can_side_view(const std::string& mesh_path) {
   std::size_t far_side = 0;
   for (std::size_t i = 0; i < cloud.points.size(); ++i) {
     const Eigen::Vector3d& p = cloud.points[i];
-    EXPECT_TRUE((p.array() >= lo.array() - 0.002).all() && (p.array() <= hi.array() + 0.002).all()) << p.transpose();
+    EXPECT_TRUE((p.array() >= lo.array() - 0.002).all() && (p.array() <= hi.array() + 0.002).all())
+        << p.transpose();
     EXPECT_GT(cloud.normals[i].dot(view.origin() - p), 0) << i;  // faces the camera
     far_side += p.x() - centre.x() < -0.002 ? 1 : 0;
   }

@@ -119,7 +119,8 @@ TEST_F(SimulationBox, CollisionMarginKeepsTheOpenPadsClearOrToleratesTouching) {
   ASSERT_EQ(result.status, GraspStatus::Grasp);
   EXPECT_NEAR(result.fingers[0].travel, 0.0, 1e-9);
   // 1 mm narrower on each side: a 1 mm gap, still inside the 2 mm margin; 3 mm: clear.
-  for (auto [half_gap, expected] : {std::pair{0.001, GraspStatus::Collision}, std::pair{0.003, GraspStatus::Grasp}}) {
+  for (auto [half_gap, expected] :
+       {std::pair{0.001, GraspStatus::Collision}, std::pair{0.003, GraspStatus::Grasp}}) {
     ObjectModel narrower{box_cloud({0.085 - 2 * half_gap, 0.06, 0.08}, 0.0025)};
     GraspSimulator sim(narrower, gripper);
     sim.simulate(top_down_pose({0, 0, 0.06}), ws, result);

@@ -26,7 +26,6 @@ double min_pairwise_angle(const std::vector<Eigen::Quaterniond>& g) {
   return best;
 }
 
-
 TEST(So3Grid, ValidCounts) {
   for (int n : {72, 576, 4608, 36864, 294912}) EXPECT_TRUE(is_valid_orientation_count(n)) << n;
   for (int n : {0, 1, -72, 71, 73, 96, 100, 144, 288, 1152, 2304, 9216})
@@ -98,7 +97,7 @@ TEST(So3Grid, AlignedGridAddsTheMissingAxisRotations) {
     EXPECT_EQ(orientation_grid(hopf).size(), std::size_t(hopf));
   }
   EXPECT_THROW(orientation_grid(96), Error);  // 72 + 24 double-counts the 8 shared rotations
-  EXPECT_THROW(hopf_grid(88), Error);  // hopf_grid itself stays the pure Hopf grid
+  EXPECT_THROW(hopf_grid(88), Error);         // hopf_grid itself stays the pure Hopf grid
 }
 
 TEST(So3Grid, Sizes) {
@@ -269,8 +268,10 @@ TEST(GridMake, PartialVoxelRoundsUpAndPointBoxHasOneVoxel) {
 
 TEST(GridMake, BadResolutionNamesTheOption) {
   const Eigen::AlignedBox3d box(Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones());
-  EXPECT_EQ(test::error_message([&] { make_grid(box, 0.1, -1, 72); }), "MapParams::resolution: must be > 0, got -1");
-  EXPECT_EQ(test::error_message([&] { make_grid(box, 0.1, 0, 72); }), "MapParams::resolution: must be > 0, got 0");
+  EXPECT_EQ(test::error_message([&] { make_grid(box, 0.1, -1, 72); }),
+            "MapParams::resolution: must be > 0, got -1");
+  EXPECT_EQ(test::error_message([&] { make_grid(box, 0.1, 0, 72); }),
+            "MapParams::resolution: must be > 0, got 0");
   EXPECT_EQ(test::error_message([&] { make_grid(box, 0.1, std::nan(""), 72); }),
             "MapParams::resolution: must be > 0, got nan");
   EXPECT_EQ(test::error_message([&] { make_grid(box, 0.1, INFINITY, 72); }),

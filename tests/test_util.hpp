@@ -87,11 +87,10 @@ std::string error_message(F&& f) {
 }  // namespace graspmap::test
 
 /// Expects `stmt` to throw graspmap::Error with a one-line message containing each string.
-#define EXPECT_GRASPMAP_ERROR(stmt, ...)                                                \
-  do {                                                                                 \
-    const std::string msg_ = ::graspmap::test::error_message([&] { (void)(stmt); });   \
-    for (const char* part_ : {__VA_ARGS__})                                            \
-      EXPECT_NE(msg_.find(part_), std::string::npos) << "message: " << msg_            \
-                                                     << "\nlacks: " << part_;          \
-    EXPECT_EQ(msg_.find('\n'), std::string::npos) << "message is not one line: " << msg_; \
+#define EXPECT_GRASPMAP_ERROR(stmt, ...)                                                             \
+  do {                                                                                               \
+    const std::string msg_ = ::graspmap::test::error_message([&] { (void)(stmt); });                 \
+    for (const char* part_ : {__VA_ARGS__})                                                          \
+      EXPECT_NE(msg_.find(part_), std::string::npos) << "message: " << msg_ << "\nlacks: " << part_; \
+    EXPECT_EQ(msg_.find('\n'), std::string::npos) << "message is not one line: " << msg_;            \
   } while (0)

@@ -39,9 +39,10 @@ BoxFiles write_box_files(const test::TempDir& dir) {
   f.cloud = write_xyz(dir, "box.xyz", test::box_cloud({0.04, 0.05, 0.06}, 0.0025));
   std::filesystem::create_directory(dir.file("hulls"));
   std::string obj;
-  for (int i = 0; i < 8; ++i)
-    obj += fmt_vertex(i);
-  obj += "f 1 3 4\nf 1 4 2\nf 5 6 8\nf 5 8 7\nf 1 2 6\nf 1 6 5\nf 3 7 8\nf 3 8 4\nf 1 5 7\nf 1 7 3\nf 2 4 8\nf 2 8 6\n";
+  for (int i = 0; i < 8; ++i) obj += fmt_vertex(i);
+  obj +=
+      "f 1 3 4\nf 1 4 2\nf 5 6 8\nf 5 8 7\nf 1 2 6\nf 1 6 5\nf 3 7 8\nf 3 8 4\nf 1 5 7\nf 1 7 3\nf 2 4 8\nf "
+      "2 8 6\n";
   dir.write("hulls/box.obj", obj);
   f.hulls = dir.file("hulls");
   f.map = dir.file("box.h5");
@@ -52,7 +53,8 @@ TEST(ValidationCli, HelpAndUsageErrors) {
   test::TempDir dir;
   CliRun r = run_cli("validate --help", dir);
   EXPECT_EQ(r.code, 0);
-  for (const char* opt : {"--object", "--collision", "--trials", "--top-k", "--seed", "--record", "--shake-rotation"})
+  for (const char* opt :
+       {"--object", "--collision", "--trials", "--top-k", "--seed", "--record", "--shake-rotation"})
     EXPECT_NE(r.out.find(opt), std::string::npos) << opt;
   EXPECT_EQ(run_cli("validate", dir).code, 2);  // MAP is required
   r = run_cli("validate m.h5 --trials -3", dir);
@@ -74,14 +76,18 @@ TEST(ValidationCli, BadInputsAreOneLineAndExitOne) {
   EXPECT_EQ(lines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find("not-a-map.h5"), std::string::npos) << r.err;
 
-  ASSERT_EQ(run_cli("compute " + box.cloud + " --gripper " + kRobotiq + " --resolution 0.01 -q -o " + box.map, dir).code, 0);
-  r = run_cli("validate " + box.map + " --object " + dir.file("nothing.xyz") + " -q -o " + dir.file("out"), dir);
+  ASSERT_EQ(
+      run_cli("compute " + box.cloud + " --gripper " + kRobotiq + " --resolution 0.01 -q -o " + box.map, dir)
+          .code,
+      0);
+  r = run_cli("validate " + box.map + " --object " + dir.file("nothing.xyz") + " -q -o " + dir.file("out"),
+              dir);
   EXPECT_EQ(r.code, 1);
   EXPECT_EQ(lines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find("nothing.xyz"), std::string::npos) << r.err;
 
-  r = run_cli("validate " + box.map + " --object " + box.cloud + " --collision " + dir.file("nohulls") + " -q -o " +
-                  dir.file("out"),
+  r = run_cli("validate " + box.map + " --object " + box.cloud + " --collision " + dir.file("nohulls") +
+                  " -q -o " + dir.file("out"),
               dir);
   EXPECT_EQ(r.code, 1);
   EXPECT_EQ(lines(r.err), 1) << r.err;
@@ -99,7 +105,8 @@ TEST(ValidationCli, BadInputsAreOneLineAndExitOne) {
   empty.cells.clear();
   empty.counts.cells_graspable = 0;
   write_map(empty, dir.file("empty.h5"));
-  r = run_cli("validate " + dir.file("empty.h5") + " --object " + box.cloud + " -q -o " + dir.file("out"), dir);
+  r = run_cli("validate " + dir.file("empty.h5") + " --object " + box.cloud + " -q -o " + dir.file("out"),
+              dir);
   EXPECT_EQ(r.code, 1);
   EXPECT_EQ(lines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find("no graspable cells"), std::string::npos) << r.err;
@@ -109,15 +116,19 @@ TEST(ValidationCli, BadInputsAreOneLineAndExitOne) {
 TEST(ValidationCli, EndToEndOnABoxAnyThreadCount) {
   test::TempDir dir;
   const BoxFiles box = write_box_files(dir);
-  ASSERT_EQ(run_cli("compute " + box.cloud + " --gripper " + kRobotiq + " --resolution 0.01 -q -o " + box.map, dir).code, 0);
+  ASSERT_EQ(
+      run_cli("compute " + box.cloud + " --gripper " + kRobotiq + " --resolution 0.01 -q -o " + box.map, dir)
+          .code,
+      0);
   const std::string common = "validate " + box.map + " --object " + box.cloud + " --collision " + box.hulls +
                              " --trials 6 --top-k 2 --top10-sample 3 --seed 3 -q";
   CliRun r = run_cli(common + " --threads 1 --record-trial 1 -o " + dir.file("out1"), dir);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err, "");  // no warnings: same object file and the map's gripper
   EXPECT_NE(r.out.find("success rate"), std::string::npos) << r.out;
-  EXPECT_EQ(test::TempDir::entries_of(dir.file("out1")),
-            (std::vector<std::string>{"records", "report.html", "summary.json", "trials.csv", "trials.json"}));
+  EXPECT_EQ(
+      test::TempDir::entries_of(dir.file("out1")),
+      (std::vector<std::string>{"records", "report.html", "summary.json", "trials.csv", "trials.json"}));
   EXPECT_EQ(test::TempDir::entries_of(dir.file("out1/records")), std::vector<std::string>{"trial_1.json"});
   const auto summary = nlohmann::json::parse(slurp(dir.file("out1/summary.json")));
   EXPECT_EQ(summary["trials"], 11);
@@ -158,8 +169,8 @@ TEST(ValidationCli, EndToEndOnABoxAnyThreadCount) {
   edited += "0 0 0.03 0 0 1\n";
   const std::string copy = dir.write("box-edited.xyz", edited);
   r = run_cli("validate " + box.map + " --object " + copy + " --collision " + box.hulls +
-                  " --trials 6 --top-k 2 --top10-sample 3 --seed 3 -q --json --threads 2 --gripper " + kRobotiq + " -o " +
-                  dir.file("out2"),
+                  " --trials 6 --top-k 2 --top10-sample 3 --seed 3 -q --json --threads 2 --gripper " +
+                  kRobotiq + " -o " + dir.file("out2"),
               dir);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(lines(r.err), 1) << r.err;
@@ -182,9 +193,15 @@ TEST(ValidationCli, EndToEndOnABoxAnyThreadCount) {
 TEST(ValidationCli, SpheresWithoutCollisionHulls) {
   test::TempDir dir;
   const BoxFiles box = write_box_files(dir);
-  ASSERT_EQ(run_cli("compute " + box.cloud + " --gripper " + kRobotiq + " --resolution 0.01 -q -o " + box.map, dir).code, 0);
+  ASSERT_EQ(
+      run_cli("compute " + box.cloud + " --gripper " + kRobotiq + " --resolution 0.01 -q -o " + box.map, dir)
+          .code,
+      0);
   // --object defaults to the map's input file (it still exists)
-  CliRun r = run_cli("validate " + box.map + " --trials 2 --top-k 1 --top10-sample 0 -q --sphere-radius 0.005 -o " + dir.file("out"), dir);
+  CliRun r =
+      run_cli("validate " + box.map + " --trials 2 --top-k 1 --top10-sample 0 -q --sphere-radius 0.005 -o " +
+                  dir.file("out"),
+              dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto summary = nlohmann::json::parse(slurp(dir.file("out/summary.json")));
   EXPECT_EQ(summary["trials"], 3);
@@ -197,7 +214,9 @@ TEST(ValidationCli, ConvexHullOfTheObjectMeshEqualsTheSameHullGivenAsAFolder) {
   test::TempDir dir;
   const BoxFiles box = write_box_files(dir);
   const std::string mesh = box.hulls + "/box.obj";
-  ASSERT_EQ(run_cli("compute " + mesh + " --gripper " + kRobotiq + " --resolution 0.01 -q -o " + box.map, dir).code, 0);
+  ASSERT_EQ(
+      run_cli("compute " + mesh + " --gripper " + kRobotiq + " --resolution 0.01 -q -o " + box.map, dir).code,
+      0);
   const std::string common = "validate " + box.map + " --object " + mesh + " --trials 6 --top-k 2 -q";
   CliRun r = run_cli(common + " --collision-hull-of-object -o " + dir.file("hull"), dir);
   ASSERT_EQ(r.code, 0) << r.err;
@@ -205,7 +224,8 @@ TEST(ValidationCli, ConvexHullOfTheObjectMeshEqualsTheSameHullGivenAsAFolder) {
   const auto summary = nlohmann::json::parse(slurp(dir.file("hull/summary.json")));
   EXPECT_NE(summary["geometry"].get<std::string>().find("convex hull of the mesh"), std::string::npos)
       << summary["geometry"];
-  EXPECT_NE(summary["geometry"].get<std::string>().find("8 vertices"), std::string::npos) << summary["geometry"];
+  EXPECT_NE(summary["geometry"].get<std::string>().find("8 vertices"), std::string::npos)
+      << summary["geometry"];
   EXPECT_EQ(slurp(dir.file("hull/trials.csv")), slurp(dir.file("folder/trials.csv")));
   // A cloud has no vertices to take the hull of: one line naming the file; both options: usage.
   r = run_cli("validate " + box.map + " --object " + box.cloud + " --collision-hull-of-object -q -o " +

@@ -7,18 +7,18 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
-#include <nlohmann/json.hpp>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 
 #include "analytic_shapes.hpp"
+#include "cli_runner.hpp"
 #include "graspmap/map.hpp"
 #include "graspmap/queries.hpp"
 #include "graspmap/validation.hpp"
-#include "validation_report.hpp"
-#include "cli_runner.hpp"
 #include "test_util.hpp"
+#include "validation_report.hpp"
 
 namespace graspmap {
 namespace {
@@ -36,7 +36,8 @@ GraspMap make_map(const std::vector<double>& grades) {
     MapCell c;
     c.cell_id = std::int64_t(7 * i + 3);
     c.position = Eigen::Vector3d(0.001 * double(i), -0.002 * double(i % 5), 0.05);
-    c.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(0.01 * double(i), Eigen::Vector3d(1, 2, 3).normalized()));
+    c.rotation =
+        Eigen::Quaterniond(Eigen::AngleAxisd(0.01 * double(i), Eigen::Vector3d(1, 2, 3).normalized()));
     c.measures.fill(kNaN);
     c.measures[kGrade] = grades[i];
     c.measures[kAlignmentMin] = grades[i];
@@ -143,7 +144,8 @@ TEST(ValidationSelection, StratifiedSharesAndTopK) {
   p.stratified = 1000;
   const std::vector<SelectedCell> all = select_trial_cells(map, p);
   EXPECT_EQ(all.size(), map.cells.size());
-  EXPECT_EQ(count_deciles(all, TrialSource::Stratified), (std::array<int, 10>{40, 2, 0, 30, 30, 30, 30, 30, 30, 15}));
+  EXPECT_EQ(count_deciles(all, TrialSource::Stratified),
+            (std::array<int, 10>{40, 2, 0, 30, 30, 30, 30, 30, 30, 15}));
 }
 
 TEST(ValidationSelection, TopTenPercentSampleIsUniformOverTheRestOfTheTopTenPercent) {
@@ -323,13 +325,13 @@ TEST(ValidationSummary, RatesDecilesTopTenPercentAndAuc) {
   const GraspMap map = rising_grades_map(20);
   using O = TrialOutcome;
   std::vector<ValidationTrial> trials = {
-      fake_trial(map, 0, O::Infeasible, TrialSource::Stratified),   // decile 0
-      fake_trial(map, 1, O::NoGrasp, TrialSource::Stratified),      // decile 0
-      fake_trial(map, 4, O::DroppedShake, TrialSource::Stratified), // decile 2
-      fake_trial(map, 10, O::Success, TrialSource::Stratified),     // decile 5
-      fake_trial(map, 11, O::Slipped, TrialSource::Stratified),     // decile 5
-      fake_trial(map, 18, O::Success, TrialSource::TopK),           // decile 9, top 10 %
-      fake_trial(map, 19, O::Success, TrialSource::TopK),           // decile 9, top 10 %
+      fake_trial(map, 0, O::Infeasible, TrialSource::Stratified),    // decile 0
+      fake_trial(map, 1, O::NoGrasp, TrialSource::Stratified),       // decile 0
+      fake_trial(map, 4, O::DroppedShake, TrialSource::Stratified),  // decile 2
+      fake_trial(map, 10, O::Success, TrialSource::Stratified),      // decile 5
+      fake_trial(map, 11, O::Slipped, TrialSource::Stratified),      // decile 5
+      fake_trial(map, 18, O::Success, TrialSource::TopK),            // decile 9, top 10 %
+      fake_trial(map, 19, O::Success, TrialSource::TopK),            // decile 9, top 10 %
   };
   for (std::size_t i = 0; i < trials.size(); ++i) trials[i].index = i;
   const ValidationSummary s = summarize_validation(map, trials);
@@ -373,8 +375,8 @@ TEST(ValidationSummary, TopTenPercentEstimateWeighsTheSampleByTheCellsItStandsFo
   const GraspMap map = rising_grades_map(100);
   using O = TrialOutcome;
   std::vector<ValidationTrial> trials = {
-      fake_trial(map, 5, O::Success, TrialSource::Stratified),     // not in the top 10 %: ignored
-      fake_trial(map, 91, O::Success, TrialSource::Stratified),    // stratified: not in the estimate
+      fake_trial(map, 5, O::Success, TrialSource::Stratified),   // not in the top 10 %: ignored
+      fake_trial(map, 91, O::Success, TrialSource::Stratified),  // stratified: not in the estimate
       fake_trial(map, 92, O::Success, TrialSource::Top10Sample),
       fake_trial(map, 93, O::Infeasible, TrialSource::Top10Sample),
       fake_trial(map, 95, O::Success, TrialSource::Top10Sample),
@@ -409,7 +411,8 @@ TrialFunctionFactory fake_factory(std::atomic<int>* workers = nullptr) {
       for (double& v : *scratch) acc = std::sin(acc + v * 1000.0);
       TrialResult r;
       const double g = Eigen::Quaterniond(pose.linear()).w() + pose.translation().x() * 10;
-      r.outcome = acc > 0.3 ? TrialOutcome::Success : (acc > -0.5 ? TrialOutcome::DroppedHold : TrialOutcome::Infeasible);
+      r.outcome = acc > 0.3 ? TrialOutcome::Success
+                            : (acc > -0.5 ? TrialOutcome::DroppedHold : TrialOutcome::Infeasible);
       r.slip = std::abs(acc) * 0.01 + g * 1e-9;
       r.pads_in_contact = acc > 0 ? 2 : 1;
       r.sim_time = 3.5;
@@ -462,7 +465,8 @@ TEST(ValidationRunner, ResultsByIndexForAnyThreadCount) {
     };
     const std::vector<TrialResult> r = run_trials(poses, fake_factory(&workers), rp);
     ASSERT_EQ(r.size(), reference.size());
-    for (std::size_t i = 0; i < r.size(); ++i) EXPECT_TRUE(same(r[i], reference[i])) << "trial " << i << ", " << threads << " threads";
+    for (std::size_t i = 0; i < r.size(); ++i)
+      EXPECT_TRUE(same(r[i], reference[i])) << "trial " << i << ", " << threads << " threads";
     EXPECT_EQ(calls, 150);
     EXPECT_GE(workers.load(), 1);
     EXPECT_LE(workers.load(), threads);
@@ -517,7 +521,8 @@ TEST(ValidationRunner, OutputsIdenticalForAnyThreadCount) {
   for (int k = 0; k < 2; ++k) {
     params.threads = k == 0 ? 1 : 3;
     const std::string out = dir.file("out" + std::to_string(k));
-    const ValidationRun run = run_validation(map, fake_factory(), params, cli::trial_record_writer(out + "/records"));
+    const ValidationRun run =
+        run_validation(map, fake_factory(), params, cli::trial_record_writer(out + "/records"));
     ASSERT_EQ(run.trials.size(), 55u);
     for (std::size_t i = 0; i < run.trials.size(); ++i) {
       EXPECT_EQ(run.trials[i].index, i);
@@ -526,8 +531,9 @@ TEST(ValidationRunner, OutputsIdenticalForAnyThreadCount) {
       }
     }
     cli::write_validation_outputs(map, run, params, info, out);
-    EXPECT_EQ(test::TempDir::entries_of(out),
-              (std::vector<std::string>{"records", "report.html", "summary.json", "trials.csv", "trials.json"}));
+    EXPECT_EQ(
+        test::TempDir::entries_of(out),
+        (std::vector<std::string>{"records", "report.html", "summary.json", "trials.csv", "trials.json"}));
     EXPECT_EQ(test::TempDir::entries_of(out + "/records"), std::vector<std::string>{"trial_3.json"});
     csv[k] = slurp(out + "/trials.csv");
     trials_json[k] = slurp(out + "/trials.json");
@@ -536,8 +542,9 @@ TEST(ValidationRunner, OutputsIdenticalForAnyThreadCount) {
     EXPECT_EQ(summary["trials"], 55);
     EXPECT_EQ(summary["top10_sample"]["trials"], 10);
     EXPECT_EQ(summary["successes"].get<int>(), run.summary.all.successes);
-    for (const char* key : {"feasible", "success_rate", "success_rate_feasible", "auc", "deciles", "top10_percent",
-                            "top_k", "wall_time_s", "trials_per_second", "parameters", "outcomes"})
+    for (const char* key :
+         {"feasible", "success_rate", "success_rate_feasible", "auc", "deciles", "top10_percent", "top_k",
+          "wall_time_s", "trials_per_second", "parameters", "outcomes"})
       EXPECT_TRUE(summary.contains(key)) << key;
     EXPECT_EQ(summary["auc"]["centroid_distance"]["direction"], "lower_is_better");
     EXPECT_EQ(summary["auc"]["grade"]["direction"], "higher_is_better");
@@ -566,7 +573,9 @@ TEST(ValidationRunner, OutputsIdenticalForAnyThreadCount) {
   std::istringstream lines(csv[0]);
   std::string header, first;
   std::getline(lines, header);
-  EXPECT_EQ(header.rfind("trial,cell_id,source,decile,pos_x,pos_y,pos_z,quat_w,quat_x,quat_y,quat_z,grade,", 0), 0u);
+  EXPECT_EQ(
+      header.rfind("trial,cell_id,source,decile,pos_x,pos_y,pos_z,quat_w,quat_x,quat_y,quat_z,grade,", 0),
+      0u);
   EXPECT_NE(header.find(",outcome,detail,slip,pads_in_contact,sim_time"), std::string::npos);
   EXPECT_EQ(std::count(csv[0].begin(), csv[0].end(), '\n'), 56);
   EXPECT_NE(csv[0].find(",top10_sample,"), std::string::npos);

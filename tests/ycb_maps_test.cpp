@@ -8,10 +8,10 @@
 #include <filesystem>
 
 #include "graspmap/gripper.hpp"
+#include "graspmap/gripper_io.hpp"
 #include "graspmap/map_builder.hpp"
 #include "graspmap/object_input.hpp"
 #include "graspmap/queries.hpp"
-#include "graspmap/gripper_io.hpp"
 #include "test_util.hpp"
 
 namespace graspmap {
@@ -29,8 +29,10 @@ std::vector<fs::path> ycb_meshes() {
     fs::path pick;
     for (const auto& f : fs::directory_iterator(dir.path())) {
       const std::string name = f.path().filename().string();
-      if (name.ends_with("_visual.obj")) pick = f.path();
-      else if (pick.empty() && name.ends_with("_converted.ply")) pick = f.path();
+      if (name.ends_with("_visual.obj"))
+        pick = f.path();
+      else if (pick.empty() && name.ends_with("_converted.ply"))
+        pick = f.path();
     }
     if (!pick.empty()) meshes.push_back(pick);
   }

@@ -25,8 +25,8 @@ Cloud read_object_file(const std::string& path, const SamplingParams& params);
 
 /// How write_pcd writes.
 struct PcdWriteOptions {
-  bool binary = true;    ///< DATA binary (else ascii); either way FIELDS are float32
-  bool normals = true;   ///< write normal_x normal_y normal_z when the cloud has normals
+  bool binary = true;   ///< DATA binary (else ascii); either way FIELDS are float32
+  bool normals = true;  ///< write normal_x normal_y normal_z when the cloud has normals
 };
 
 /// Writes a PCD file (VERSION 0.7, FIELDS x y z [normal_x normal_y normal_z], SIZE 4, TYPE F),

@@ -16,7 +16,8 @@ struct SimulationParams {
   /// The open gripper's palm and finger boxes, grown by this on every side, must hold no cloud
   /// point (m). A negative margin tolerates points up to that deep inside them (noisy clouds).
   double collision_margin = 0.002;
-  double compliance = 0.002;  ///< pad compliance depth: the patch is the points within this of first contact (m)
+  double compliance =
+      0.002;  ///< pad compliance depth: the patch is the points within this of first contact (m)
   /// The patch band is compliance + noise_band x the object's surface noise (ObjectModel::noise):
   /// on a noisy scan the first point a pad meets lies in front of the surface by up to about
   /// twice the noise, and the band must still reach the surface's points behind it.
@@ -26,8 +27,8 @@ struct SimulationParams {
 /// One finger's outcome.
 struct FingerContact {
   bool touching = false;
-  double travel = 0;              ///< travel used until first contact (m); full travel if none
-  std::vector<int> patch;         ///< indices of the object's points in the contact patch
+  double travel = 0;       ///< travel used until first contact (m); full travel if none
+  std::vector<int> patch;  ///< indices of the object's points in the contact patch
 };
 
 enum class GraspStatus { Collision, TooFewContacts, Grasp };
@@ -52,8 +53,7 @@ class PointGrid;         // the object's points binned for box queries (src/geom
 /// The object and gripper must outlive the simulator.
 class GraspSimulator {
  public:
-  GraspSimulator(const ObjectModel& object, const GripperModel& gripper,
-                 const SimulationParams& params = {});
+  GraspSimulator(const ObjectModel& object, const GripperModel& gripper, const SimulationParams& params = {});
   ~GraspSimulator();
 
   /// Simulates the grasp with the wrist at `object_from_wrist` (object frame). Deterministic;

@@ -31,7 +31,7 @@ struct GridSpec {
 
 /// The grid for an object's bounds grown by `margin` (the gripper's reach). Throws
 /// graspmap::Error for a non-positive resolution or a grid of absurd size (> max_cells cells).
-GridSpec make_grid(const Eigen::AlignedBox3d& bounds, double margin, double resolution,
-                   int orientation_count, std::int64_t max_cells = std::int64_t(1) << 40);
+GridSpec make_grid(const Eigen::AlignedBox3d& bounds, double margin, double resolution, int orientation_count,
+                   std::int64_t max_cells = std::int64_t(1) << 40);
 
 }  // namespace graspmap

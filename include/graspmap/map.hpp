@@ -30,12 +30,12 @@ enum class Observation {
 
 /// One graspable cell.
 struct MapCell {
-  std::int64_t cell_id = 0;          ///< voxel_index * orientation_count + orientation
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();            ///< wrist origin, object frame
+  std::int64_t cell_id = 0;                            ///< voxel_index * orientation_count + orientation
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< wrist origin, object frame
   Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();  ///< wrist orientation, object frame
   MeasureValues measures{};
-  std::vector<int> finger_support;     ///< points in each finger's patch (0: no contact)
-  std::vector<float> finger_travel;    ///< travel used by each finger (m)
+  std::vector<int> finger_support;   ///< points in each finger's patch (0: no contact)
+  std::vector<float> finger_travel;  ///< travel used by each finger (m)
   /// Bit i set: finger i's closing path runs through space the sensor did not observe (behind
   /// the visible surface or outside the field of view; fingers from the 8th on share bit 7).
   /// 0 = every path observed, or flags not computed (GraspMap::observation != SingleView).
@@ -51,24 +51,23 @@ struct MapCounts {
 
 struct GraspMap {
   GridSpec grid;
-  std::vector<MapCell> cells;          ///< sorted by cell_id
+  std::vector<MapCell> cells;  ///< sorted by cell_id
   MapCounts counts;
   ScanMethod method = ScanMethod::Surface;
-  std::string version;                 ///< graspmap version that wrote it
+  std::string version;  ///< graspmap version that wrote it
   std::string gripper_name;
   std::string gripper_yaml;
   std::string input_file;
-  std::string input_hash;              ///< FNV-1a 64-bit of the input file's bytes, hex
+  std::string input_hash;  ///< FNV-1a 64-bit of the input file's bytes, hex
   Eigen::Matrix4d input_from_object = Eigen::Matrix4d::Identity();
   std::size_t object_points = 0;
   double object_radius = 0;
   GradeWeights weights;
-  std::map<std::string, double> timings;  ///< seconds, by stage
+  std::map<std::string, double> timings;     ///< seconds, by stage
   std::map<std::string, double> parameters;  ///< numeric run parameters (friction, threads...)
   int finger_count = 0;
   Observation observation = Observation::Unknown;
   std::optional<Eigen::Vector3d> viewpoint;  ///< sensor position, object frame (SingleView)
 };
-
 
 }  // namespace graspmap

@@ -53,11 +53,11 @@ bool accepted(const MeasureValues& measures, const AcceptanceParams& acceptance)
 
 struct MapParams {
   ScanMethod method = ScanMethod::Surface;
-  double resolution = 0.005;       ///< voxel side (m)
+  double resolution = 0.005;  ///< voxel side (m)
   /// Orientations per voxel: a Hopf grid (72 * 8^l) or an aligned grid, the Hopf grid plus the
   /// rotations that align the wrist with the object frame's axes (88, 600, ...; so3_grid.hpp).
   int orientations = 88;
-  int threads = 0;                 ///< 0 = all hardware threads
+  int threads = 0;  ///< 0 = all hardware threads
   SimulationParams simulation;
   MeasureParams measures;
   GradeWeights weights = GradeWeights::defaults();
@@ -80,9 +80,9 @@ using ProgressFn = std::function<bool(std::int64_t done, std::int64_t total)>;
 /// across calls, so evaluating does not allocate once it has warmed up. One per thread.
 struct EvaluationWorkspace {
   SimulationWorkspace simulation;
-  GraspResult grasp;                  ///< the last evaluated pose's simulated grasp
+  GraspResult grasp;  ///< the last evaluated pose's simulated grasp
   std::vector<FingerPatch> patches;
-  std::vector<double> path_lengths;   ///< each finger's closing path (unobserved flags)
+  std::vector<double> path_lengths;  ///< each finger's closing path (unobserved flags)
   WrenchWorkspace wrench;
 };
 
@@ -108,8 +108,8 @@ class CellEvaluator {
                 bool& collision_free) const;
 
   /// Evaluates the wrist at any pose (object frame), e.g. a planner's candidate between grid
-  /// cells: wrist origin `position`, orientation `rotation` (normalised here unless unit to 1e-12). On Rejected and
-  /// Graspable, `cell` holds the measures, supports and travels (and unobserved flags on
+  /// cells: wrist origin `position`, orientation `rotation` (normalised here unless unit to 1e-12). On
+  /// Rejected and Graspable, `cell` holds the measures, supports and travels (and unobserved flags on
   /// Graspable), with cell_id = -1 and the pose; otherwise `cell` is left as it was. At a map
   /// cell's position and rotation it gives that cell's values bit for bit.
   PoseOutcome evaluate_pose(const Eigen::Vector3d& position, const Eigen::Quaterniond& rotation,
@@ -147,8 +147,8 @@ class CellEvaluator {
 GridSpec map_grid(const ObjectModel& object, const GripperModel& gripper, const MapParams& params);
 
 /// Cell ids the surface scan evaluates, ascending.
-std::vector<std::int64_t> surface_scan_cells(const CellEvaluator& evaluator,
-                                             const SurfaceScanParams& params, int threads);
+std::vector<std::int64_t> surface_scan_cells(const CellEvaluator& evaluator, const SurfaceScanParams& params,
+                                             int threads);
 
 /// Builds the whole map with params.method. Deterministic: the same bits for any thread count.
 /// Throws graspmap::Cancelled when `progress` returns false.

@@ -14,20 +14,20 @@ namespace graspmap {
 
 /// Index of each measure in a MeasureValues array; the names are those printed and stored.
 enum Measure : int {
-  kGrade = 0,          ///< "grade": weighted combination in [0,1]
-  kAlignmentMean,      ///< "alignment_mean": mean over fingers of the patch's normal alignment
-  kAlignmentMin,       ///< "alignment_min": worst finger
-  kFrictionCone,       ///< "friction_cone": 1 if every finger's force lies in its friction cone
-  kCentroidDistance,   ///< "centroid_distance": |contact centroid - object centroid| / rho
-  kPolygonArea,        ///< "polygon_area": Q_AGP (or the two-finger analogue), normalised
-  kPolygonShape,       ///< "polygon_shape": Q_SGP regularity in [0,1] (two fingers: analogue)
-  kSupport,            ///< "support": worst finger's points / expected points on the pad
-  kForceClosure,       ///< "force_closure": 0/1
-  kEpsilonL1,          ///< "epsilon_l1"
-  kEpsilonLinf,        ///< "epsilon_linf"
-  kGwsVolumeL1,        ///< "gws_volume_l1"
-  kMinSingularValue,   ///< "min_singular_value"
-  kIsotropy,           ///< "isotropy"
+  kGrade = 0,         ///< "grade": weighted combination in [0,1]
+  kAlignmentMean,     ///< "alignment_mean": mean over fingers of the patch's normal alignment
+  kAlignmentMin,      ///< "alignment_min": worst finger
+  kFrictionCone,      ///< "friction_cone": 1 if every finger's force lies in its friction cone
+  kCentroidDistance,  ///< "centroid_distance": |contact centroid - object centroid| / rho
+  kPolygonArea,       ///< "polygon_area": Q_AGP (or the two-finger analogue), normalised
+  kPolygonShape,      ///< "polygon_shape": Q_SGP regularity in [0,1] (two fingers: analogue)
+  kSupport,           ///< "support": worst finger's points / expected points on the pad
+  kForceClosure,      ///< "force_closure": 0/1
+  kEpsilonL1,         ///< "epsilon_l1"
+  kEpsilonLinf,       ///< "epsilon_linf"
+  kGwsVolumeL1,       ///< "gws_volume_l1"
+  kMinSingularValue,  ///< "min_singular_value"
+  kIsotropy,          ///< "isotropy"
   kMeasureCount
 };
 using MeasureValues = std::array<double, kMeasureCount>;
@@ -40,9 +40,9 @@ const std::array<std::string_view, kMeasureCount>& measure_names();
 /// pad's contact area.
 struct FingerPatch {
   std::vector<Eigen::Vector3d> points;
-  std::vector<Eigen::Vector3d> normals;   ///< inward unit normals
+  std::vector<Eigen::Vector3d> normals;  ///< inward unit normals
   Eigen::Vector3d force_direction = Eigen::Vector3d::UnitX();
-  double pad_area = 0;                    ///< pad width x height (m^2)
+  double pad_area = 0;  ///< pad width x height (m^2)
 };
 
 /// What the measures need to know about the object.
@@ -53,9 +53,9 @@ struct ObjectContext {
 };
 
 struct MeasureParams {
-  double friction = 0.5;          ///< mu for the friction-cone test and the wrench measures
-  int cone_edges = 8;             ///< m
-  int max_contacts_per_patch = 4; ///< patch reduction bound (docs/measures.md)
+  double friction = 0.5;           ///< mu for the friction-cone test and the wrench measures
+  int cone_edges = 8;              ///< m
+  int max_contacts_per_patch = 4;  ///< patch reduction bound (docs/measures.md)
   /// Compute the classical wrench measures. Off by default in maps: one epsilon costs
   /// milliseconds (a 6-D hull), the geometric measures microseconds. When off they are NaN
   /// ("not computed"), and the grade must not weight them.
@@ -67,11 +67,10 @@ struct MeasureParams {
 
 /// Grade weights: grade = sum_k w_k * normalised(measure_k) / sum_k w_k (docs/measures.md).
 struct GradeWeights {
-  MeasureValues weights{};   ///< weight per measure (kGrade's entry is ignored)
+  MeasureValues weights{};  ///< weight per measure (kGrade's entry is ignored)
   /// The documented defaults.
   static GradeWeights defaults();
 };
-
 
 /// Bounded contact set of a patch for the wrench measures (docs/measures.md: "patch reduction").
 std::vector<Contact> reduce_patch(const FingerPatch& patch, int max_contacts);

@@ -8,7 +8,8 @@
 
 namespace graspmap {
 
-/// Reads (read_object_file with params.sampling) and prepares (prepare_object) an object. Throws graspmap::Error naming the file and the problem.
+/// Reads (read_object_file with params.sampling) and prepares (prepare_object) an object. Throws
+/// graspmap::Error naming the file and the problem.
 ObjectModel load_object(const std::string& path, const ObjectInputParams& params);
 
 }  // namespace graspmap

@@ -14,10 +14,10 @@
 namespace graspmap {
 
 struct ObservationParams {
-  bool enabled = true;       ///< compute the flags when the object has a viewpoint
+  bool enabled = true;  ///< compute the flags when the object has a viewpoint
   /// Bin side = bin_factor x the points' angular spacing (point spacing / median range).
   double bin_factor = 1.5;
-  int dilation = 1;          ///< empty bins take the nearest range of the bins within this many
+  int dilation = 1;  ///< empty bins take the nearest range of the bins within this many
   /// A point farther than the observed surface by more than this is behind it (m); 0 = 3 x the
   /// point spacing, so that a pad resting on the seen surface is not flagged.
   double tolerance = 0;
@@ -25,8 +25,8 @@ struct ObservationParams {
   /// median range (m). Beyond it nothing was seen (outside the field of view). 0 = the gripper's
   /// reach (build_map), i.e. the sensor is assumed to have seen around the object's silhouette.
   double fov_margin = 0;
-  int face_points = 3;       ///< samples per side of a pad's contact face (>= 2; corners included)
-  double path_step = 0;      ///< sample step along a closing path (m); 0 = the point spacing
+  int face_points = 3;   ///< samples per side of a pad's contact face (>= 2; corners included)
+  double path_step = 0;  ///< sample step along a closing path (m); 0 = the point spacing
 };
 
 /// What the sensor saw at a point.
@@ -64,12 +64,12 @@ class ObservationModel {
                             const std::vector<double>& travels) const;
 
   const Eigen::Vector3d& viewpoint() const { return viewpoint_; }
-  const Eigen::Vector3d& axis() const { return axis_; }   ///< unit, viewpoint -> centroid
+  const Eigen::Vector3d& axis() const { return axis_; }  ///< unit, viewpoint -> centroid
   double tolerance() const { return tolerance_; }        ///< m
   double bin_size() const { return bin_; }               ///< gnomonic units (about radians)
   double path_step() const { return path_step_; }        ///< m
   int face_points() const { return face_points_; }
-  double fov_margin() const { return fov_margin_; }      ///< m
+  double fov_margin() const { return fov_margin_; }  ///< m
   int bins_u() const { return nu_; }
   int bins_v() const { return nv_; }
   std::size_t filled_bins() const;  ///< bins with an observed range (after dilation)
@@ -84,10 +84,10 @@ class ObservationModel {
 
   Eigen::Vector3d viewpoint_, axis_, b1_, b2_;
   double bin_ = 0, inv_bin_ = 0;
-  double u0_ = 0, v0_ = 0;                     ///< gnomonic coordinates of the lower corner of bin (0, 0)
+  double u0_ = 0, v0_ = 0;  ///< gnomonic coordinates of the lower corner of bin (0, 0)
   int nu_ = 0, nv_ = 0;
-  Eigen::Vector2d extent_lo_, extent_hi_;      ///< observed angular extent (gnomonic)
-  std::vector<double> near2_, far2_;           ///< per bin: (nearest - tol)^2, (farthest + tol)^2; far2 < 0: empty
+  Eigen::Vector2d extent_lo_, extent_hi_;  ///< observed angular extent (gnomonic)
+  std::vector<double> near2_, far2_;  ///< per bin: (nearest - tol)^2, (farthest + tol)^2; far2 < 0: empty
   double tolerance_ = 0, path_step_ = 0, fov_margin_ = 0;
   int face_points_ = 3;
 };

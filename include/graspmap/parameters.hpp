@@ -17,11 +17,11 @@ enum class ParamRange {
 
 template <class Params>
 struct ParamField {
-  const char* name;                                        ///< the member's name, "object_mass"
+  const char* name;  ///< the member's name, "object_mass"
   std::variant<double Params::*, int Params::*> member;
   ParamRange range;
-  const char* unit;                                        ///< SI unit, "" for pure numbers
-  const char* help;                                        ///< one line
+  const char* unit;  ///< SI unit, "" for pure numbers
+  const char* help;  ///< one line
 
   double get(const Params& p) const {
     return std::visit([&](auto m) { return double(p.*m); }, member);

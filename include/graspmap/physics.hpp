@@ -18,35 +18,35 @@ namespace graspmap {
 /// protocol (docs/validation.md, "Trial protocol and physics model"). Each field is described
 /// once more in physics_param_fields(), which drives check(), the stored parameters and the CLI.
 struct PhysicsParams {
-  double friction = 0.5;           ///< Coulomb mu (tangential), the same as the measures use
-  double torsional_friction = 0.002;  ///< torsional coefficient (m): spin torque <= this x normal force
-  double finger_force = 20.0;      ///< squeeze force limit per finger (N)
-  double close_speed = 0.1;        ///< free closing speed of each pad (m/s; sets the finger damping)
-  double finger_mass = 0.05;       ///< kg, each finger (pad + link)
-  double finger_inertia = 1.0;     ///< kg, reflected drive inertia along the closing direction
-                                   ///< (MuJoCo joint armature; raised to 2 x timestep x damping)
-  double object_mass = 0.2;        ///< kg; inertia from the collision geometry, uniform density
-  double hull_tolerance = 0.0005;  ///< m; collision hulls simplified to within this (0: exact)
-  double timestep = 0.002;         ///< s
-  double gravity = 9.81;           ///< m/s^2, along -z of the object frame
-  double close_time_max = 1.0;     ///< s; the fingers must stall before this
-  double stall_speed = 0.002;      ///< m/s; fingers stalled when every finger is slower than this
-  double stall_time = 0.02;        ///< s; ... for this long without interruption
-  double lift_height = 0.10;       ///< m, along +z
-  double lift_time = 1.0;          ///< s (minimum-jerk profile)
-  double hold_time = 1.0;          ///< s
-  double shake_translation = 0.02; ///< amplitude of the shake translations (m)
-  double shake_rotation = 0.35;    ///< amplitude of the shake rotations (rad, ~20 degrees)
-  double shake_frequency = 2.0;    ///< Hz
-  int shake_cycles = 1;            ///< cycles per axis (x, y, z translations, then rotations)
-  double max_slip = 0.02;          ///< success: object moved less than this relative to the wrist (m)
-  int min_pads = 2;                ///< success: at least this many pads still touch the object
+  double friction = 0.5;                 ///< Coulomb mu (tangential), the same as the measures use
+  double torsional_friction = 0.002;     ///< torsional coefficient (m): spin torque <= this x normal force
+  double finger_force = 20.0;            ///< squeeze force limit per finger (N)
+  double close_speed = 0.1;              ///< free closing speed of each pad (m/s; sets the finger damping)
+  double finger_mass = 0.05;             ///< kg, each finger (pad + link)
+  double finger_inertia = 1.0;           ///< kg, reflected drive inertia along the closing direction
+                                         ///< (MuJoCo joint armature; raised to 2 x timestep x damping)
+  double object_mass = 0.2;              ///< kg; inertia from the collision geometry, uniform density
+  double hull_tolerance = 0.0005;        ///< m; collision hulls simplified to within this (0: exact)
+  double timestep = 0.002;               ///< s
+  double gravity = 9.81;                 ///< m/s^2, along -z of the object frame
+  double close_time_max = 1.0;           ///< s; the fingers must stall before this
+  double stall_speed = 0.002;            ///< m/s; fingers stalled when every finger is slower than this
+  double stall_time = 0.02;              ///< s; ... for this long without interruption
+  double lift_height = 0.10;             ///< m, along +z
+  double lift_time = 1.0;                ///< s (minimum-jerk profile)
+  double hold_time = 1.0;                ///< s
+  double shake_translation = 0.02;       ///< amplitude of the shake translations (m)
+  double shake_rotation = 0.35;          ///< amplitude of the shake rotations (rad, ~20 degrees)
+  double shake_frequency = 2.0;          ///< Hz
+  int shake_cycles = 1;                  ///< cycles per axis (x, y, z translations, then rotations)
+  double max_slip = 0.02;                ///< success: object moved less than this relative to the wrist (m)
+  int min_pads = 2;                      ///< success: at least this many pads still touch the object
   double penetration_tolerance = 0.001;  ///< open gripper deeper than this in the object: infeasible (m)
-  double touch_distance = 0.001;   ///< a pad "touches" the object when nearer than this (m)
-  double drop_distance = 0.05;     ///< object this far from its grasped pose (wrist frame) with no
-                                   ///< gripper contact: dropped, the trial stops early (m)
-  double sphere_radius = 0;        ///< cloud approximation: sphere radius; 0 = the point spacing
-                                   ///< (read by the caller that builds the spheres, not by PhysicsTrial)
+  double touch_distance = 0.001;         ///< a pad "touches" the object when nearer than this (m)
+  double drop_distance = 0.05;           ///< object this far from its grasped pose (wrist frame) with no
+                                         ///< gripper contact: dropped, the trial stops early (m)
+  double sphere_radius = 0;              ///< cloud approximation: sphere radius; 0 = the point spacing
+                             ///< (read by the caller that builds the spheres, not by PhysicsTrial)
 };
 
 /// The field table of PhysicsParams (parameters.hpp), in declaration order.
@@ -88,12 +88,12 @@ ObjectGeometry spheres_from_points(const std::vector<Eigen::Vector3d>& points,
 
 enum class TrialOutcome {
   Success,
-  Infeasible,     ///< the open gripper already penetrates the object
-  NoGrasp,        ///< fewer than min_pads pads touch after closing
-  DroppedLift,    ///< lost during the lift
-  DroppedHold,    ///< lost during the hold
-  DroppedShake,   ///< lost during the shake
-  Slipped,        ///< still held, but moved more than max_slip relative to the wrist
+  Infeasible,    ///< the open gripper already penetrates the object
+  NoGrasp,       ///< fewer than min_pads pads touch after closing
+  DroppedLift,   ///< lost during the lift
+  DroppedHold,   ///< lost during the hold
+  DroppedShake,  ///< lost during the shake
+  Slipped,       ///< still held, but moved more than max_slip relative to the wrist
 };
 /// "success", "infeasible", "no_grasp", "dropped_lift", "dropped_hold", "dropped_shake", "slipped"
 const char* to_string(TrialOutcome outcome);
@@ -101,20 +101,20 @@ const char* to_string(TrialOutcome outcome);
 struct TrialResult {
   TrialOutcome outcome = TrialOutcome::Infeasible;
   bool success() const { return outcome == TrialOutcome::Success; }
-  double slip = 0;            ///< object displacement relative to the wrist at the end (m)
-  int pads_in_contact = 0;    ///< pads touching the object at the end
-  double sim_time = 0;        ///< simulated seconds
-  std::string detail;         ///< one line for the failure reason (empty on success)
+  double slip = 0;          ///< object displacement relative to the wrist at the end (m)
+  int pads_in_contact = 0;  ///< pads touching the object at the end
+  double sim_time = 0;      ///< simulated seconds
+  std::string detail;       ///< one line for the failure reason (empty on success)
 };
 
 /// Optional trajectory of a trial, sampled every `stride` steps (object frame).
 struct TrialRecord {
   int stride = 10;
   std::vector<double> time;
-  std::vector<std::string> phase;                 ///< "close", "lift", "hold", "shake"
-  std::vector<Eigen::Isometry3d> object;          ///< object body pose
-  std::vector<Eigen::Isometry3d> wrist;           ///< wrist pose
-  std::vector<std::vector<Eigen::Vector3d>> pads; ///< each pad's contact-face centre
+  std::vector<std::string> phase;                  ///< "close", "lift", "hold", "shake"
+  std::vector<Eigen::Isometry3d> object;           ///< object body pose
+  std::vector<Eigen::Isometry3d> wrist;            ///< wrist pose
+  std::vector<std::vector<Eigen::Vector3d>> pads;  ///< each pad's contact-face centre
 };
 
 /// Per-thread scratch (owns one mjData, made on first use by PhysicsTrial::run).

@@ -14,8 +14,8 @@ namespace graspmap {
 Cloud downsample(const Cloud& cloud, double spacing);
 
 struct NormalParams {
-  int k = 16;                                  ///< neighbours used in the PCA fit (default 16)
-  std::optional<Eigen::Vector3d> viewpoint;    ///< orient toward this point (single views)
+  int k = 16;                                ///< neighbours used in the PCA fit (default 16)
+  std::optional<Eigen::Vector3d> viewpoint;  ///< orient toward this point (single views)
 };
 
 /// Estimates unit normals by k-nearest-neighbour PCA (smallest eigenvector of the neighbourhood
@@ -26,10 +26,10 @@ struct NormalParams {
 void estimate_normals(Cloud& cloud, const NormalParams& params);
 
 struct SegmentParams {
-  double plane_distance = 0.005;   ///< RANSAC inlier distance of the dominant plane (m)
-  int plane_iterations = 500;      ///< RANSAC iterations (seeded, deterministic)
-  double cluster_distance = 0.01;  ///< Euclidean clustering neighbour distance (m)
-  int min_cluster_points = 30;     ///< smaller clusters are ignored
+  double plane_distance = 0.005;        ///< RANSAC inlier distance of the dominant plane (m)
+  int plane_iterations = 500;           ///< RANSAC iterations (seeded, deterministic)
+  double cluster_distance = 0.01;       ///< Euclidean clustering neighbour distance (m)
+  int min_cluster_points = 30;          ///< smaller clusters are ignored
   std::optional<Eigen::Vector3d> pick;  ///< keep the cluster nearest this point; else the largest
   unsigned seed = 1;
 };
@@ -40,12 +40,12 @@ struct SegmentParams {
 Cloud segment_object(const Cloud& scene, const SegmentParams& params);
 
 struct ObjectInputParams {
-  SamplingParams sampling;                    ///< for meshes
-  double downsample = 0;                      ///< voxel spacing (m); 0 = keep every point
-  bool segment = false;                       ///< remove the dominant plane, keep one cluster
+  SamplingParams sampling;  ///< for meshes
+  double downsample = 0;    ///< voxel spacing (m); 0 = keep every point
+  bool segment = false;     ///< remove the dominant plane, keep one cluster
   SegmentParams segmentation;
-  std::optional<Eigen::Vector3d> viewpoint;   ///< overrides the file's VIEWPOINT
-  bool recompute_normals = false;             ///< ignore the file's normals
+  std::optional<Eigen::Vector3d> viewpoint;  ///< overrides the file's VIEWPOINT
+  bool recompute_normals = false;            ///< ignore the file's normals
   NormalParams normals;
   ObjectParams object;
 };

@@ -39,8 +39,8 @@ struct MapSummary {
   /// Grades outside [0,1] fall in the nearest end bin; NaN grades are not counted.
   std::array<std::int64_t, 10> grade_histogram{};
   double grade_min = 0, grade_max = 0, grade_mean = 0;  ///< over non-NaN grades; 0 when none
-  std::vector<MapCell> top_cells;          ///< best_cells(map, top_k), copied
-  std::map<std::string, double> timings;   ///< seconds, by stage (copied from the map)
+  std::vector<MapCell> top_cells;                       ///< best_cells(map, top_k), copied
+  std::map<std::string, double> timings;                ///< seconds, by stage (copied from the map)
 };
 
 MapSummary summarize(const GraspMap& map, int top_k);

@@ -21,14 +21,14 @@ namespace graspmap {
 /// Pinhole intrinsics and working range. Defaults: a 640×480 RGB-D camera of the RealSense D415 /
 /// Kinect v1 class (fx = fy = 615 px, principal point at the image centre).
 struct CameraIntrinsics {
-  int width = 640;          ///< pixels (> 0)
-  int height = 480;         ///< pixels (> 0); width * height ≤ 1e8
-  double fx = 615.0;        ///< focal length in pixels (> 0)
-  double fy = 615.0;        ///< focal length in pixels (> 0)
-  double cx = 319.5;        ///< principal point, pixels
-  double cy = 239.5;        ///< principal point, pixels
-  double min_depth = 0.2;   ///< returns nearer than this (true depth) are missing (≥ 0)
-  double max_depth = 3.0;   ///< returns farther than this are missing (> min_depth)
+  int width = 640;         ///< pixels (> 0)
+  int height = 480;        ///< pixels (> 0); width * height ≤ 1e8
+  double fx = 615.0;       ///< focal length in pixels (> 0)
+  double fy = 615.0;       ///< focal length in pixels (> 0)
+  double cx = 319.5;       ///< principal point, pixels
+  double cy = 239.5;       ///< principal point, pixels
+  double min_depth = 0.2;  ///< returns nearer than this (true depth) are missing (≥ 0)
+  double max_depth = 3.0;  ///< returns farther than this are missing (> min_depth)
 
   /// Throws graspmap::Error "camera: '<field>' must be ..., got ..." for a bad value.
   void validate() const;
@@ -50,16 +50,16 @@ struct CameraIntrinsics {
 /// K. Khoshelham, S. O. Elberink, Sensors 12(2), 2012 (disparity quantisation, 1/8 px, b = 7.5 cm).
 struct SensorNoise {
   bool enabled = true;
-  double axial_a = 0.0012;            ///< m
-  double axial_b = 0.0019;            ///< m / m²
-  double axial_z0 = 0.4;              ///< m
-  double axial_angle = 0.0001;        ///< m·√m, the incidence term of σ_z (0 disables it)
-  double lateral_px = 0.8;            ///< px
-  double lateral_angle_px = 0.035;    ///< px, the incidence term of σ_L (0 disables it)
-  double baseline = 0.075;            ///< projector–camera baseline, m (> 0)
-  double disparity_step_px = 0.125;   ///< disparity resolution, px (1/8 px); 0 disables quantisation
+  double axial_a = 0.0012;           ///< m
+  double axial_b = 0.0019;           ///< m / m²
+  double axial_z0 = 0.4;             ///< m
+  double axial_angle = 0.0001;       ///< m·√m, the incidence term of σ_z (0 disables it)
+  double lateral_px = 0.8;           ///< px
+  double lateral_angle_px = 0.035;   ///< px, the incidence term of σ_L (0 disables it)
+  double baseline = 0.075;           ///< projector–camera baseline, m (> 0)
+  double disparity_step_px = 0.125;  ///< disparity resolution, px (1/8 px); 0 disables quantisation
   double max_incidence = 75.0 * 3.14159265358979323846 / 180.0;  ///< rad, in (0, π/2]; π/2 keeps all
-  std::uint64_t seed = 1;             ///< the noise is deterministic for a seed
+  std::uint64_t seed = 1;                                        ///< the noise is deterministic for a seed
 
   /// Throws graspmap::Error "sensor noise: '<field>' must be ..., got ..." for a bad value.
   void validate() const;
@@ -88,8 +88,7 @@ View look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
 
 /// look_at(target + distance * direction / |direction|, target): the camera looks back along
 /// `direction` at the target. Throws graspmap::Error for a zero direction or distance ≤ 0.
-View view_from_direction(const Eigen::Vector3d& direction, double distance,
-                         const Eigen::Vector3d& target);
+View view_from_direction(const Eigen::Vector3d& direction, double distance, const Eigen::Vector3d& target);
 
 /// n ≥ 1 views spread evenly on the sphere of radius `distance` around `target` (Fibonacci
 /// sphere: view i sits at direction (r cos φ_i, r sin φ_i, z_i), z_i = 1 − (2i + 1)/n,

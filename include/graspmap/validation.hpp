@@ -22,8 +22,8 @@ namespace graspmap {
 // Trial selection
 
 struct TrialSelectionParams {
-  int stratified = 200;    ///< cells drawn across the grade range (stratified by grade decile)
-  int top_k = 20;          ///< plus the map's top-k cells (best_cells order)
+  int stratified = 200;  ///< cells drawn across the grade range (stratified by grade decile)
+  int top_k = 20;        ///< plus the map's top-k cells (best_cells order)
   /// plus this many cells drawn uniformly from the map's top ceil(10 %) cells that are not top-k
   /// (with the top-k: an unbiased estimate of the top 10 %'s success rate)
   int top10_sample = 50;
@@ -36,7 +36,7 @@ const char* to_string(TrialSource source);  ///< "stratified", "top_k", "top10_s
 struct SelectedCell {
   const MapCell* cell = nullptr;  ///< points into the map's cells
   TrialSource source = TrialSource::Stratified;
-  int decile = 0;                 ///< grade_decile(cell->measures[kGrade])
+  int decile = 0;  ///< grade_decile(cell->measures[kGrade])
 };
 
 /// Grade decile bin in 0..9: [i/10, (i+1)/10), 1.0 in bin 9, grades outside [0,1] in the nearest
@@ -65,7 +65,8 @@ std::uint64_t uniform_index(std::mt19937_64& rng, std::uint64_t n);
 // Running trials
 
 /// One worker's trial: the wrist pose (object frame) and an optional trajectory to fill.
-using TrialFunction = std::function<TrialResult(const Eigen::Isometry3d& object_from_wrist, TrialRecord* record)>;
+using TrialFunction =
+    std::function<TrialResult(const Eigen::Isometry3d& object_from_wrist, TrialRecord* record)>;
 /// Makes one worker's trial function (called once per worker thread, so each owns its scratch).
 using TrialFunctionFactory = std::function<TrialFunction()>;
 
@@ -73,8 +74,8 @@ using TrialFunctionFactory = std::function<TrialFunction()>;
 TrialFunctionFactory physics_trial_factory(const PhysicsTrial& trial);
 
 struct TrialRunParams {
-  int threads = 0;           ///< worker threads, 0 = all cores; results do not depend on it
-  int record_stride = 10;    ///< TrialRecord::stride of recorded trials
+  int threads = 0;         ///< worker threads, 0 = all cores; results do not depend on it
+  int record_stride = 10;  ///< TrialRecord::stride of recorded trials
   /// Which trials to record (by index); empty = none.
   std::function<bool(std::size_t index)> record;
   /// Receives each recorded trajectory with its result, from the worker thread that ran it
@@ -129,15 +130,15 @@ struct RateStats {
 struct MeasureAuc {
   Measure measure = kGrade;
   bool higher_is_better = true;
-  std::optional<double> auc;          ///< roc_auc of the raw values (not flipped)
+  std::optional<double> auc;                  ///< roc_auc of the raw values (not flipped)
   std::int64_t positives = 0, negatives = 0;  ///< feasible trials with a finite value
 };
 
 struct ValidationSummary {
   RateStats all;
-  std::map<std::string, std::int64_t> outcomes;   ///< count per to_string(TrialOutcome)
-  std::vector<MeasureAuc> auc;                     ///< in Measure order (grade first)
-  std::array<RateStats, 10> deciles{};             ///< every trial, by grade decile of its cell
+  std::map<std::string, std::int64_t> outcomes;  ///< count per to_string(TrialOutcome)
+  std::vector<MeasureAuc> auc;                   ///< in Measure order (grade first)
+  std::array<RateStats, 10> deciles{};           ///< every trial, by grade decile of its cell
   std::array<std::int64_t, 10> map_cells_per_decile{};
   /// Trials of the top-k and top10_sample sources whose cell is one of the map's
   /// top10_percent_cells (stratified trials are left out: they are not a uniform sample of them).
@@ -148,9 +149,9 @@ struct ValidationSummary {
   /// rate = (top-k successes + (cells - top-k cells) * sample rate) / cells. nullopt when some
   /// top 10 % cells are neither top-k nor represented by a sample trial.
   std::optional<double> top10_success_estimate, top10_feasible_estimate;
-  RateStats top10_sample;                ///< trials of source top10_sample
-  RateStats top_k;                       ///< trials of source top_k
-  RateStats stratified;                  ///< trials of source stratified
+  RateStats top10_sample;  ///< trials of source top10_sample
+  RateStats top_k;         ///< trials of source top_k
+  RateStats stratified;    ///< trials of source stratified
 };
 
 /// The statistics of executed trials (over the map they came from). AUCs use the feasible
@@ -161,10 +162,10 @@ ValidationSummary summarize_validation(const GraspMap& map, const std::vector<Va
 // The whole run and its outputs
 
 struct ValidationParams {
-  PhysicsParams physics;            ///< the trial protocol (friction: the map's by default)
+  PhysicsParams physics;  ///< the trial protocol (friction: the map's by default)
   TrialSelectionParams selection;
-  int threads = 0;                  ///< 0 = all cores
-  bool record_all = false;          ///< record every trial's trajectory (run_validation's on_record)
+  int threads = 0;                          ///< 0 = all cores
+  bool record_all = false;                  ///< record every trial's trajectory (run_validation's on_record)
   std::optional<std::size_t> record_trial;  ///< or this trial index's only
   int record_stride = 10;
 };
@@ -173,8 +174,8 @@ struct ValidationParams {
 struct ValidationInfo {
   std::string map_file;
   std::string object_file;
-  std::string object_hash;          ///< FNV-1a of the object file ("" when not read)
-  std::string geometry;             ///< "collision hulls: DIR (n pieces)" or "spheres: ..."
+  std::string object_hash;  ///< FNV-1a of the object file ("" when not read)
+  std::string geometry;     ///< "collision hulls: DIR (n pieces)" or "spheres: ..."
   std::string gripper_name;
   std::vector<std::string> warnings;
 };
@@ -182,7 +183,7 @@ struct ValidationInfo {
 struct ValidationRun {
   std::vector<ValidationTrial> trials;  ///< by index = sorted by cell_id
   ValidationSummary summary;
-  double wall_time = 0;                 ///< seconds spent running the trials
+  double wall_time = 0;  ///< seconds spent running the trials
   double trials_per_second = 0;
 };
 
@@ -196,6 +197,5 @@ using TrialRecordFn = std::function<void(const ValidationTrial& trial, const Tri
 ValidationRun run_validation(const GraspMap& map, const TrialFunctionFactory& factory,
                              const ValidationParams& params, const TrialRecordFn& on_record = {},
                              const std::function<void(std::int64_t, std::int64_t)>& progress = {});
-
 
 }  // namespace graspmap

@@ -20,11 +20,11 @@ struct Contact {
 };
 
 struct WrenchParams {
-  double friction = 0.5;                              ///< Coulomb coefficient mu (default 0.5)
-  int cone_edges = 8;                                 ///< m, edges of the linearised cone (default 8)
-  Eigen::Vector3d center = Eigen::Vector3d::Zero();   ///< c, torque reference (object centroid)
-  double torque_scale = 1.0;                          ///< rho, torque scale (object radius)
-  bool compute_linf = true;                           ///< Linf hull (costs (m+1)^contacts points)
+  double friction = 0.5;                             ///< Coulomb coefficient mu (default 0.5)
+  int cone_edges = 8;                                ///< m, edges of the linearised cone (default 8)
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< c, torque reference (object centroid)
+  double torque_scale = 1.0;                         ///< rho, torque scale (object radius)
+  bool compute_linf = true;                          ///< Linf hull (costs (m+1)^contacts points)
   /// Work bound of the Linf hull: when a partial Minkowski sum would hold more points than this,
   /// epsilon_linf is not computed and is NaN (docs/measures.md).
   std::size_t linf_max_points = 20000;

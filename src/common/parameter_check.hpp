@@ -14,8 +14,7 @@ inline std::string format_parameter(double v) {
   return s.str();
 }
 
-inline void require_parameter(bool ok, const char* group, const char* field, const char* what,
-                              double got) {
+inline void require_parameter(bool ok, const char* group, const char* field, const char* what, double got) {
   if (!ok)
     throw Error(std::string(group) + "::" + field + ": must be " + what + ", got " + format_parameter(got));
 }
@@ -23,7 +22,8 @@ inline void require_parameter(bool ok, const char* group, const char* field, con
 /// Checks every field of `params` against its table (parameters.hpp).
 template <class Params, class Table>
 void require_fields(const Params& params, const Table& table, const char* group) {
-  for (const auto& f : table) require_parameter(f.accepts(f.get(params)), group, f.name, f.range_text(), f.get(params));
+  for (const auto& f : table)
+    require_parameter(f.accepts(f.get(params)), group, f.name, f.range_text(), f.get(params));
 }
 
 }  // namespace graspmap

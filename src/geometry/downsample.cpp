@@ -3,8 +3,8 @@
 #include <array>
 #include <cmath>
 
-#include "graspmap/preprocess.hpp"
 #include "common/messages.hpp"
+#include "graspmap/preprocess.hpp"
 
 namespace graspmap {
 
@@ -30,9 +30,8 @@ Cloud downsample(const Cloud& cloud, double spacing) {
   for (std::size_t i : order)
     for (int a = 0; a < 3; ++a)
       cell[i][std::size_t(a)] = (long long)std::floor((cloud.points[i][a] - lo[a]) / spacing);
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return cell[a] != cell[b] ? cell[a] < cell[b] : a < b;
-  });
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return cell[a] != cell[b] ? cell[a] < cell[b] : a < b; });
 
   std::vector<std::size_t> keep;
   const std::size_t m = order.size();

@@ -7,9 +7,9 @@
 
 #include <Eigen/Geometry>
 
-#include "graspmap/cloud.hpp"
 #include "common/messages.hpp"
 #include "geometry/point_index.hpp"
+#include "graspmap/cloud.hpp"
 
 namespace graspmap {
 namespace {
@@ -78,14 +78,13 @@ Cloud sample_mesh(const Mesh& mesh, const SamplingParams& params, const std::str
   if (!(params.spacing >= 0) || !std::isfinite(params.spacing))
     detail::fail(source, "sampling spacing must be a non-negative number");
   if (params.spacing == 0 && params.point_count <= 0)
-    detail::fail(source, "sampling point count must be positive, got " +
-                         std::to_string(params.point_count));
+    detail::fail(source, "sampling point count must be positive, got " + std::to_string(params.point_count));
   const auto& V = mesh.vertices;
   for (const Eigen::Vector3i& f : mesh.faces)
     for (int k = 0; k < 3; ++k)
       if (f[k] < 0 || f[k] >= int(V.size()))
         detail::fail(source, "face vertex index " + std::to_string(f[k]) + " out of range (" +
-                             std::to_string(V.size()) + " vertices)");
+                                 std::to_string(V.size()) + " vertices)");
 
   // Orientation: a closed mesh with outward faces has positive signed volume.
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
@@ -117,8 +116,8 @@ Cloud sample_mesh(const Mesh& mesh, const SamplingParams& params, const std::str
   }
   if (wanted > kMaxPoints)
     detail::fail(source, "sampling would need " + std::to_string((long long)std::min(wanted, 1e18)) +
-                         " points (at most " + std::to_string((long long)kMaxPoints) +
-                         "): spacing too small for the surface area");
+                             " points (at most " + std::to_string((long long)kMaxPoints) +
+                             "): spacing too small for the surface area");
   const std::size_t n_out = std::size_t(std::max(wanted, 1.0));
   const std::size_t n_cand = n_out * kCandidatesPerPoint;
 
@@ -133,8 +132,8 @@ Cloud sample_mesh(const Mesh& mesh, const SamplingParams& params, const std::str
         cumulative.size() - 1);
     const double s = std::sqrt(uniform01(rng)), t = uniform01(rng);
     const auto& F = mesh.faces[f];
-    cand[i] = (1 - s) * V[std::size_t(F[0])] + s * (1 - t) * V[std::size_t(F[1])] +
-              s * t * V[std::size_t(F[2])];
+    cand[i] =
+        (1 - s) * V[std::size_t(F[0])] + s * (1 - t) * V[std::size_t(F[1])] + s * t * V[std::size_t(F[2])];
     cand_face[i] = f;
   }
 

@@ -9,10 +9,10 @@
 #include <queue>
 #include <tuple>
 
-#include "graspmap/preprocess.hpp"
 #include "common/messages.hpp"
 #include "geometry/point_index.hpp"
 #include "geometry/point_stats.hpp"
+#include "graspmap/preprocess.hpp"
 
 namespace graspmap {
 namespace {
@@ -110,8 +110,7 @@ void orient_component(const std::vector<Eigen::Vector3d>& pts, std::vector<Eigen
     if (parent >= 0 && nrm[u].dot(nrm[std::size_t(parent)]) < 0) nrm[u] = -nrm[u];
     for (std::size_t e = g.start[u]; e < g.start[u + 1]; ++e) {
       const int j = g.adj[e];
-      if (!done[std::size_t(j)])
-        queue.emplace(1.0 - std::fabs(nrm[u].dot(nrm[std::size_t(j)])), j, i);
+      if (!done[std::size_t(j)]) queue.emplace(1.0 - std::fabs(nrm[u].dot(nrm[std::size_t(j)])), j, i);
     }
   }
 
@@ -129,8 +128,7 @@ void estimate_normals(Cloud& cloud, const NormalParams& params) {
   if (n < 3)
     detail::fail(cloud.source, "estimating normals needs at least 3 points, got " + std::to_string(n));
   if (params.k < 3)
-    detail::fail(cloud.source, "normal estimation needs k >= 3 neighbours, got " +
-                               std::to_string(params.k));
+    detail::fail(cloud.source, "normal estimation needs k >= 3 neighbours, got " + std::to_string(params.k));
   for (std::size_t i = 0; i < n; ++i)
     if (!pts[i].allFinite()) detail::fail(cloud.source, "point " + std::to_string(i) + " is not finite");
   const std::size_t k = std::min<std::size_t>(std::size_t(params.k), n);
@@ -148,8 +146,7 @@ void estimate_normals(Cloud& cloud, const NormalParams& params) {
     }
   });
 
-  const std::optional<Eigen::Vector3d> viewpoint =
-      params.viewpoint ? params.viewpoint : cloud.viewpoint;
+  const std::optional<Eigen::Vector3d> viewpoint = params.viewpoint ? params.viewpoint : cloud.viewpoint;
   if (viewpoint) {
     for (std::size_t i = 0; i < n; ++i)
       if (nrm[i].dot(*viewpoint - pts[i]) < 0) nrm[i] = -nrm[i];

@@ -4,11 +4,11 @@
 #include <algorithm>
 #include <cmath>
 
-#include "graspmap/error.hpp"
-#include "graspmap/object_model.hpp"
 #include "common/messages.hpp"
 #include "geometry/point_index.hpp"
 #include "geometry/point_stats.hpp"
+#include "graspmap/error.hpp"
+#include "graspmap/object_model.hpp"
 
 namespace graspmap {
 namespace {
@@ -83,12 +83,12 @@ ObjectModel::ObjectModel(const Cloud& cloud, const ObjectParams& params) {
   const std::size_t need = std::size_t(std::max(params.min_points, 1));
   if (n < need)
     detail::fail(cloud.source, "too few points for an object model: found " + std::to_string(n) +
-                               ", need at least " + std::to_string(need));
+                                   ", need at least " + std::to_string(need));
   if (cloud.normals.size() != n)
     detail::fail(cloud.source, cloud.normals.empty()
-                               ? std::string("the cloud has no normals (estimate them first)")
-                               : "the cloud has " + std::to_string(cloud.normals.size()) +
-                                     " normals for " + std::to_string(n) + " points");
+                                   ? std::string("the cloud has no normals (estimate them first)")
+                                   : "the cloud has " + std::to_string(cloud.normals.size()) +
+                                         " normals for " + std::to_string(n) + " points");
   for (std::size_t i = 0; i < n; ++i) {
     if (!cloud.points[i].allFinite())
       detail::fail(cloud.source, "point " + std::to_string(i) + " is not finite");
@@ -105,9 +105,9 @@ ObjectModel::ObjectModel(const Cloud& cloud, const ObjectParams& params) {
     const Eigen::Matrix4d& T = *params.input_from_object;
     R = T.topLeftCorner<3, 3>();
     origin = T.topRightCorner<3, 1>();
-    const bool rigid = T.allFinite() && (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-6 &&
-                       R.determinant() > 0 &&
-                       (T.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() < 1e-6;
+    const bool rigid =
+        T.allFinite() && (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-6 &&
+        R.determinant() > 0 && (T.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() < 1e-6;
     if (!rigid)
       detail::fail(cloud.source, "the given object frame (input_from_object) is not a rigid transform");
   } else {
@@ -137,7 +137,8 @@ ObjectModel::~ObjectModel() = default;
 ObjectModel::ObjectModel(ObjectModel&&) noexcept = default;
 ObjectModel& ObjectModel::operator=(ObjectModel&&) noexcept = default;
 
-void ObjectModel::nearest(const Eigen::Vector3d& q, int k, std::vector<int>& ids, std::vector<double>& d2) const {
+void ObjectModel::nearest(const Eigen::Vector3d& q, int k, std::vector<int>& ids,
+                          std::vector<double>& d2) const {
   index_->knn(q, k, ids, d2);
 }
 

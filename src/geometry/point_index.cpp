@@ -23,8 +23,7 @@ void PointIndex::radius_search(const Eigen::Vector3d& q, double r, std::vector<i
   std::sort(out.begin(), out.end());
 }
 
-void PointIndex::knn(const Eigen::Vector3d& q, int k, std::vector<int>& out,
-                     std::vector<double>& d2) const {
+void PointIndex::knn(const Eigen::Vector3d& q, int k, std::vector<int>& out, std::vector<double>& d2) const {
   const std::size_t n = std::min<std::size_t>(std::size_t(std::max(k, 0)), points_.size());
   std::vector<std::size_t> idx(n);
   d2.assign(n, 0.0);

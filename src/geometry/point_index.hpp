@@ -28,10 +28,13 @@ class PointIndex {
     const std::vector<Eigen::Vector3d>* pts;
     std::size_t kdtree_get_point_count() const { return pts->size(); }
     double kdtree_get_pt(std::size_t i, std::size_t d) const { return (*pts)[i][int(d)]; }
-    template <class B> bool kdtree_get_bbox(B&) const { return false; }
+    template <class B>
+    bool kdtree_get_bbox(B&) const {
+      return false;
+    }
   };
-  using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Adaptor>,
-                                                   Adaptor, 3, std::size_t>;
+  using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Adaptor>, Adaptor, 3,
+                                                   std::size_t>;
   std::vector<Eigen::Vector3d> points_;
   Adaptor adaptor_;
   std::unique_ptr<Tree> tree_;

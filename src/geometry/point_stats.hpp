@@ -1,7 +1,7 @@
 #pragma once
 // Centroid, covariance and principal axes of a point set. Private to the library.
-#include <Eigen/Eigenvalues>
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 #include <vector>
 
 namespace graspmap {

@@ -5,10 +5,10 @@
 
 #include <Eigen/Geometry>
 
-#include "graspmap/preprocess.hpp"
 #include "common/messages.hpp"
 #include "geometry/point_index.hpp"
 #include "geometry/point_stats.hpp"
+#include "graspmap/preprocess.hpp"
 
 namespace graspmap {
 namespace {
@@ -105,10 +105,10 @@ Cloud segment_object(const Cloud& scene, const SegmentParams& params) {
   }
   if (chosen < 0)
     detail::fail(scene.source, "segmentation found no cluster of at least " +
-                               std::to_string(params.min_cluster_points) + " points (" +
-                               std::to_string(pts.size() - rest.size()) + " of " +
-                               std::to_string(pts.size()) + " points on the dominant plane; " +
-                               std::to_string(clusters.size()) + " clusters, all smaller)");
+                                   std::to_string(params.min_cluster_points) + " points (" +
+                                   std::to_string(pts.size() - rest.size()) + " of " +
+                                   std::to_string(pts.size()) + " points on the dominant plane; " +
+                                   std::to_string(clusters.size()) + " clusters, all smaller)");
 
   std::vector<int> ids;
   for (int i : clusters[std::size_t(chosen)]) ids.push_back(rest[std::size_t(i)]);

@@ -86,10 +86,20 @@ double scatter_isotropy(const std::vector<Eigen::Vector2d>& pts) {
 }  // namespace
 
 const std::array<std::string_view, kMeasureCount>& measure_names() {
-  static const std::array<std::string_view, kMeasureCount> names = {
-      "grade",         "alignment_mean", "alignment_min", "friction_cone", "centroid_distance",
-      "polygon_area",  "polygon_shape",  "support",       "force_closure", "epsilon_l1",
-      "epsilon_linf",  "gws_volume_l1",  "min_singular_value", "isotropy"};
+  static const std::array<std::string_view, kMeasureCount> names = {"grade",
+                                                                    "alignment_mean",
+                                                                    "alignment_min",
+                                                                    "friction_cone",
+                                                                    "centroid_distance",
+                                                                    "polygon_area",
+                                                                    "polygon_shape",
+                                                                    "support",
+                                                                    "force_closure",
+                                                                    "epsilon_l1",
+                                                                    "epsilon_linf",
+                                                                    "gws_volume_l1",
+                                                                    "min_singular_value",
+                                                                    "isotropy"};
   return names;
 }
 
@@ -211,8 +221,8 @@ MeasureValues evaluate_measures(const std::vector<FingerPatch>& patches, const O
 
   // Grasp polygon: area (Q_AGP) and shape regularity (Q_SGP), or the two-finger analogue.
   if (touching.size() == 2) {
-    const Eigen::Vector3d l = unit_or(sum[touching[1]].centroid - sum[touching[0]].centroid,
-                                      sum[touching[0]].direction);
+    const Eigen::Vector3d l =
+        unit_or(sum[touching[1]].centroid - sum[touching[0]].centroid, sum[touching[0]].direction);
     Eigen::Vector3d t, b;
     tangent_basis(l, t, b);
     std::vector<Eigen::Vector2d> q;
@@ -266,11 +276,13 @@ MeasureValues evaluate_measures(const std::vector<FingerPatch>& patches, const O
     double s_min = 1;
     for (std::size_t f = 0; f < patches.size(); ++f) {
       double s;
-      if (sum[f].count == 0) s = 0;
+      if (sum[f].count == 0)
+        s = 0;
       else if (patches[f].pad_area > 0 && object.spacing > 0)
         s = std::min(1.0, double(sum[f].count) /
                               std::max(1.0, patches[f].pad_area / (object.spacing * object.spacing)));
-      else s = 1;
+      else
+        s = 1;
       s_min = std::min(s_min, s);
     }
     v[kSupport] = s_min;

@@ -12,12 +12,18 @@ namespace graspmap {
 double normalised_measure(Measure m, double x) {
   if (!std::isfinite(x)) return 0.0;
   switch (m) {
-    case kCentroidDistance: return 1.0 - std::clamp(x, 0.0, 1.0);    // 1 - d / rho
-    case kEpsilonL1: return std::clamp(x / 0.2, 0.0, 1.0);            // saturates at 0.2
-    case kEpsilonLinf: return std::clamp(x / 1.0, 0.0, 1.0);          // saturates at 1
-    case kGwsVolumeL1: return std::clamp(std::cbrt(std::sqrt(std::max(0.0, x))), 0.0, 1.0);  // V^(1/6)
-    case kMinSingularValue: return x > 0 ? x / (1.0 + x) : 0.0;
-    default: return std::clamp(x, 0.0, 1.0);  // already in [0,1]
+    case kCentroidDistance:
+      return 1.0 - std::clamp(x, 0.0, 1.0);  // 1 - d / rho
+    case kEpsilonL1:
+      return std::clamp(x / 0.2, 0.0, 1.0);  // saturates at 0.2
+    case kEpsilonLinf:
+      return std::clamp(x / 1.0, 0.0, 1.0);  // saturates at 1
+    case kGwsVolumeL1:
+      return std::clamp(std::cbrt(std::sqrt(std::max(0.0, x))), 0.0, 1.0);  // V^(1/6)
+    case kMinSingularValue:
+      return x > 0 ? x / (1.0 + x) : 0.0;
+    default:
+      return std::clamp(x, 0.0, 1.0);  // already in [0,1]
   }
 }
 

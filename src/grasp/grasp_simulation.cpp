@@ -3,21 +3,24 @@
 #include <cmath>
 #include <limits>
 
+#include "geometry/point_grid.hpp"
 #include "graspmap/grasp.hpp"
 #include "gripper/gripper_geometry.hpp"
-#include "geometry/point_grid.hpp"
 
 namespace graspmap {
 
 int GraspResult::touching_fingers() const {
-  return int(std::count_if(fingers.begin(), fingers.end(),
-                           [](const FingerContact& f) { return f.touching; }));
+  return int(
+      std::count_if(fingers.begin(), fingers.end(), [](const FingerContact& f) { return f.touching; }));
 }
 
 GraspSimulator::GraspSimulator(const ObjectModel& object, const GripperModel& gripper,
                                const SimulationParams& params)
-    : object_(object), gripper_(gripper), params_(params),
-      geometry_(std::make_unique<GripperGeometry>(gripper)), reach_(geometry_->reach()),
+    : object_(object),
+      gripper_(gripper),
+      params_(params),
+      geometry_(std::make_unique<GripperGeometry>(gripper)),
+      reach_(geometry_->reach()),
       contact_band_(params.compliance + params.noise_band * object.noise()),
       points_(std::make_unique<PointGrid>(object.points(), object.spacing())) {}
 
@@ -40,9 +43,8 @@ Frame frame_of(const Eigen::Isometry3d& object_from_wrist, const Eigen::Isometry
 // negative); the search stops at the first such point.
 bool any_point_inside(const PointGrid& points, const Frame& frame, const LocalBox& box, double margin) {
   const LocalBox query = box.grown(std::max(0.0, margin));
-  return !points.visit_box(frame.rotation, frame.origin, query, [&](int, const Eigen::Vector3d& p) {
-    return !box.contains(p, margin);
-  });
+  return !points.visit_box(frame.rotation, frame.origin, query,
+                           [&](int, const Eigen::Vector3d& p) { return !box.contains(p, margin); });
 }
 
 // Sweeps one finger along its path: fills `contact` with its first contact and patch. The path
@@ -102,8 +104,8 @@ void centre_symmetric_jaws(double travel_limit, GraspResult& result) {
 
 }  // namespace
 
-void GraspSimulator::simulate(const Eigen::Isometry3d& object_from_wrist,
-                              SimulationWorkspace& workspace, GraspResult& result) const {
+void GraspSimulator::simulate(const Eigen::Isometry3d& object_from_wrist, SimulationWorkspace& workspace,
+                              GraspResult& result) const {
   const GripperGeometry& geometry = *geometry_;
   const PointGrid& points = *points_;
   result.fingers.resize(geometry.fingers.size());
@@ -116,17 +118,16 @@ void GraspSimulator::simulate(const Eigen::Isometry3d& object_from_wrist,
         any_point_inside(points, frame, finger.link, params_.collision_margin))
       return;
   }
-  if (any_point_inside(points, frame_of(object_from_wrist, Eigen::Isometry3d::Identity()),
-                       geometry.palm, params_.collision_margin))
+  if (any_point_inside(points, frame_of(object_from_wrist, Eigen::Isometry3d::Identity()), geometry.palm,
+                       params_.collision_margin))
     return;
   for (std::size_t f = 0; f < geometry.fingers.size(); ++f) {
     const FingerGeometry& finger = geometry.fingers[f];
-    sweep_finger(points, frame_of(object_from_wrist, finger.wrist_from_local), finger, params_,
-                 contact_band_, workspace, result.fingers[f]);
+    sweep_finger(points, frame_of(object_from_wrist, finger.wrist_from_local), finger, params_, contact_band_,
+                 workspace, result.fingers[f]);
   }
   if (geometry.symmetric) centre_symmetric_jaws(geometry.fingers[0].travel, result);
-  result.status =
-      result.touching_fingers() >= 2 ? GraspStatus::Grasp : GraspStatus::TooFewContacts;
+  result.status = result.touching_fingers() >= 2 ? GraspStatus::Grasp : GraspStatus::TooFewContacts;
 }
 
 }  // namespace graspmap

@@ -210,8 +210,8 @@ WrenchMeasures wrench_measures(const std::vector<Contact>& contacts, const std::
                                const WrenchParams& params, WrenchWorkspace& workspace) {
   WrenchMeasures res;
   if (contacts.empty()) return res;
-  const double rho = params.torque_scale > 0 && std::isfinite(params.torque_scale)
-                         ? params.torque_scale : 1.0;
+  const double rho =
+      params.torque_scale > 0 && std::isfinite(params.torque_scale) ? params.torque_scale : 1.0;
   WrenchParams wp = params;
   wp.torque_scale = rho;
 

@@ -10,8 +10,8 @@ namespace graspmap {
 namespace {
 
 /// Farthest corner from the origin of the box lo..hi given in the frame (origin, axes).
-double farthest_corner(const Eigen::Vector3d& origin, const Eigen::Matrix3d& axes,
-                       const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+double farthest_corner(const Eigen::Vector3d& origin, const Eigen::Matrix3d& axes, const Eigen::Vector3d& lo,
+                       const Eigen::Vector3d& hi) {
   double r = 0;
   for (int c = 0; c < 8; ++c) {
     const Eigen::Vector3d local((c & 1) ? hi.x() : lo.x(), (c & 2) ? hi.y() : lo.y(),

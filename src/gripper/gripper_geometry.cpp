@@ -36,9 +36,7 @@ FingerGeometry make_finger(const Finger& f, bool symmetric) {
 
 }  // namespace
 
-LocalBox FingerGeometry::body_box() const {
-  return {pad.lo.cwiseMin(link.lo), pad.hi.cwiseMax(link.hi)};
-}
+LocalBox FingerGeometry::body_box() const { return {pad.lo.cwiseMin(link.lo), pad.hi.cwiseMax(link.hi)}; }
 
 LocalBox FingerGeometry::query_box(double length) const {
   LocalBox q = body_box();
@@ -50,8 +48,7 @@ GripperGeometry::GripperGeometry(const GripperModel& gripper) {
   palm.lo = gripper.palm.center - 0.5 * gripper.palm.size;
   palm.hi = gripper.palm.center + 0.5 * gripper.palm.size;
   symmetric = gripper.closing == Closing::Symmetric && gripper.fingers.size() == 2 &&
-              gripper.fingers[0].closing.normalized().dot(gripper.fingers[1].closing.normalized()) <
-                  -0.999;
+              gripper.fingers[0].closing.normalized().dot(gripper.fingers[1].closing.normalized()) < -0.999;
   for (const Finger& f : gripper.fingers) fingers.push_back(make_finger(f, symmetric));
 }
 

@@ -25,10 +25,10 @@ struct LocalBox {
 /// y = v = w x u (pad width), z = w = wrist z (pad height, 0 at the pad centre).
 struct FingerGeometry {
   Eigen::Isometry3d wrist_from_local = Eigen::Isometry3d::Identity();
-  double travel = 0;        ///< the finger's own stroke
-  double sweep_length = 0;  ///< how far its path is searched (2 x travel for symmetric jaws)
-  LocalBox pad;             ///< open pad: x in [-thickness, 0]
-  LocalBox link;            ///< open link from the palm face to the pad (may be empty)
+  double travel = 0;          ///< the finger's own stroke
+  double sweep_length = 0;    ///< how far its path is searched (2 x travel for symmetric jaws)
+  LocalBox pad;               ///< open pad: x in [-thickness, 0]
+  LocalBox link;              ///< open link from the palm face to the pad (may be empty)
   Eigen::Vector2d half_face;  ///< pad half width (y) and half height (z)
 
   /// In the volume swept by the pad face from x = start (exclusive; negative: behind the open

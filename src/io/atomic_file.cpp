@@ -56,8 +56,7 @@ AtomicFile::AtomicFile(std::string final_path) : final_path_(std::move(final_pat
   if (::stat(folder.c_str(), &st) != 0)
     throw Error(final_path_ + ": cannot write: folder '" + folder + "' " +
                 (errno == ENOENT ? std::string("does not exist") : std::strerror(errno)));
-  if (!S_ISDIR(st.st_mode))
-    throw Error(final_path_ + ": cannot write: '" + folder + "' is not a folder");
+  if (!S_ISDIR(st.st_mode)) throw Error(final_path_ + ": cannot write: '" + folder + "' is not a folder");
   if (::stat(final_path_.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
     throw Error(final_path_ + ": cannot write: it is a folder");
   temp_path_ = final_path_ + ".tmp-" + std::to_string(::getpid()) + "-" + random_suffix();

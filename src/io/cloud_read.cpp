@@ -1,7 +1,7 @@
 // read_cloud / read_mesh / read_object_file: dispatch on the file extension.
-#include "io/file_formats.hpp"
 #include "graspmap/cloud.hpp"
 #include "graspmap/cloud_io.hpp"
+#include "io/file_formats.hpp"
 #include "io/io_util.hpp"
 
 namespace graspmap {
@@ -29,12 +29,10 @@ void check_mesh(const Mesh& mesh, const std::string& path) {
   for (std::size_t f = 0; f < mesh.faces.size(); ++f)
     for (int k = 0; k < 3; ++k)
       if (mesh.faces[f][k] < 0 || mesh.faces[f][k] >= nv)
-        io::fail(path, "face " + std::to_string(f) + ": vertex index " +
-                           std::to_string(mesh.faces[f][k]) + " out of range (" +
-                           std::to_string(nv) + " vertices)");
+        io::fail(path, "face " + std::to_string(f) + ": vertex index " + std::to_string(mesh.faces[f][k]) +
+                           " out of range (" + std::to_string(nv) + " vertices)");
   for (std::size_t v = 0; v < mesh.vertices.size(); ++v)
-    if (!mesh.vertices[v].allFinite())
-      io::fail(path, "vertex " + std::to_string(v) + " is not finite");
+    if (!mesh.vertices[v].allFinite()) io::fail(path, "vertex " + std::to_string(v) + " is not finite");
 }
 
 }  // namespace
@@ -58,13 +56,18 @@ Cloud read_cloud(const std::string& path) {
 Mesh read_mesh(const std::string& path) {
   const std::string ext = io::extension_of(path);
   Mesh mesh;
-  if (ext == ".obj") mesh = io::read_obj(path);
-  else if (ext == ".stl") mesh = io::read_stl(path);
-  else if (ext == ".off") mesh = io::read_off(path);
-  else if (ext == ".ply") mesh = io::read_ply_mesh(path);
+  if (ext == ".obj")
+    mesh = io::read_obj(path);
+  else if (ext == ".stl")
+    mesh = io::read_stl(path);
+  else if (ext == ".off")
+    mesh = io::read_off(path);
+  else if (ext == ".ply")
+    mesh = io::read_ply_mesh(path);
   else if (is_cloud_extension(ext))
     io::fail(path, "is a point cloud (" + ext + "), not a mesh (expected .obj, .stl, .off, .ply)");
-  else unknown_format(path, ext);
+  else
+    unknown_format(path, ext);
   check_mesh(mesh, path);
   return mesh;
 }

@@ -107,10 +107,20 @@ std::string_view strip_comment(std::string_view line) {
 
 int scalar_size(Scalar type) {
   switch (type) {
-    case Scalar::I8: case Scalar::U8: return 1;
-    case Scalar::I16: case Scalar::U16: return 2;
-    case Scalar::I32: case Scalar::U32: case Scalar::F32: return 4;
-    case Scalar::I64: case Scalar::U64: case Scalar::F64: return 8;
+    case Scalar::I8:
+    case Scalar::U8:
+      return 1;
+    case Scalar::I16:
+    case Scalar::U16:
+      return 2;
+    case Scalar::I32:
+    case Scalar::U32:
+    case Scalar::F32:
+      return 4;
+    case Scalar::I64:
+    case Scalar::U64:
+    case Scalar::F64:
+      return 8;
   }
   return 1;
 }
@@ -130,22 +140,33 @@ T load(const char* p, bool big_endian) {
 
 double decode_scalar(const char* p, Scalar type, bool big_endian) {
   switch (type) {
-    case Scalar::F32: return load<float>(p, big_endian);
-    case Scalar::F64: return load<double>(p, big_endian);
-    case Scalar::U64: return double(load<std::uint64_t>(p, big_endian));
-    default: return double(decode_integer(p, type, big_endian));
+    case Scalar::F32:
+      return load<float>(p, big_endian);
+    case Scalar::F64:
+      return load<double>(p, big_endian);
+    case Scalar::U64:
+      return double(load<std::uint64_t>(p, big_endian));
+    default:
+      return double(decode_integer(p, type, big_endian));
   }
 }
 
 long long decode_integer(const char* p, Scalar type, bool big_endian) {
   switch (type) {
-    case Scalar::I8: return load<std::int8_t>(p, big_endian);
-    case Scalar::U8: return load<std::uint8_t>(p, big_endian);
-    case Scalar::I16: return load<std::int16_t>(p, big_endian);
-    case Scalar::U16: return load<std::uint16_t>(p, big_endian);
-    case Scalar::I32: return load<std::int32_t>(p, big_endian);
-    case Scalar::U32: return load<std::uint32_t>(p, big_endian);
-    case Scalar::I64: return load<std::int64_t>(p, big_endian);
+    case Scalar::I8:
+      return load<std::int8_t>(p, big_endian);
+    case Scalar::U8:
+      return load<std::uint8_t>(p, big_endian);
+    case Scalar::I16:
+      return load<std::int16_t>(p, big_endian);
+    case Scalar::U16:
+      return load<std::uint16_t>(p, big_endian);
+    case Scalar::I32:
+      return load<std::int32_t>(p, big_endian);
+    case Scalar::U32:
+      return load<std::uint32_t>(p, big_endian);
+    case Scalar::I64:
+      return load<std::int64_t>(p, big_endian);
     case Scalar::U64: {
       const std::uint64_t v = load<std::uint64_t>(p, big_endian);
       return v > std::uint64_t(INT64_MAX) ? -1 : (long long)v;  // out of any valid range

@@ -5,8 +5,7 @@ namespace graspmap::io {
 // LZF stream: a control byte c; c < 32: c+1 literal bytes follow; else a back reference of
 // length (c >> 5) + 2 (a length of 7 is extended by the next byte) to offset
 // ((c & 31) << 8 | next byte) + 1 bytes back in the output. References may overlap.
-bool lzf_decompress(const char* data, std::size_t size, std::string& out,
-                    std::size_t expected_size) {
+bool lzf_decompress(const char* data, std::size_t size, std::string& out, std::size_t expected_size) {
   out.assign(expected_size, '\0');
   const auto* in = reinterpret_cast<const unsigned char*>(data);
   std::size_t ip = 0, op = 0;

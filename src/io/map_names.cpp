@@ -7,10 +7,14 @@ const char* to_string(ScanMethod method) { return method == ScanMethod::Volume ?
 
 const char* to_string(Observation observation) {
   switch (observation) {
-    case Observation::Complete: return "complete";
-    case Observation::SingleView: return "single_view";
-    case Observation::NotComputed: return "not_computed";
-    case Observation::Unknown: break;
+    case Observation::Complete:
+      return "complete";
+    case Observation::SingleView:
+      return "single_view";
+    case Observation::NotComputed:
+      return "not_computed";
+    case Observation::Unknown:
+      break;
   }
   return "";
 }

@@ -14,8 +14,8 @@
 
 #include "graspmap/error.hpp"
 #include "graspmap/map.hpp"
-#include "graspmap/so3_grid.hpp"
 #include "graspmap/map_io.hpp"
+#include "graspmap/so3_grid.hpp"
 #include "io/map_hdf5.hpp"
 
 namespace graspmap {
@@ -58,7 +58,9 @@ bool is_numeric(H5T_class_t c) { return c == H5T_INTEGER || c == H5T_FLOAT; }
 
 hssize_t point_count(const Handle& space) {
   const hssize_t n = H5Sget_simple_extent_npoints(space.get());
-  if (n < 0) malformed("H5Sget_simple_extent_npoints returns negative value for the number of elements in the dataspace");
+  if (n < 0)
+    malformed(
+        "H5Sget_simple_extent_npoints returns negative value for the number of elements in the dataspace");
   return n;
 }
 
@@ -136,7 +138,8 @@ class Reader {
     if (type_class(type) != H5T_STRING) fail(label(where, name) + " is not a string");
     if (point_count(attribute_space(a.get())) != 1) fail(label(where, name) + " is not a single string");
     return read_string(
-        type, [&](void* buf) { return H5Aread(a.get(), type.get(), buf); }, "H5Aread failed", "H5Aread failed");
+        type, [&](void* buf) { return H5Aread(a.get(), type.get(), buf); }, "H5Aread failed",
+        "H5Aread failed");
   }
 
   /// Numeric attribute with `count` elements (1 for a scalar), converted to T (`mem_type`).
@@ -147,7 +150,8 @@ class Reader {
     if (!is_numeric(type_class(attribute_type(a.get())))) fail(label(where, name) + " is not numeric");
     const hssize_t have = point_count(attribute_space(a.get()));
     if (have != count)
-      fail(label(where, name) + " must have " + std::to_string(count) + " value(s), has " + std::to_string(have));
+      fail(label(where, name) + " must have " + std::to_string(count) + " value(s), has " +
+           std::to_string(have));
     std::vector<T> v(static_cast<std::size_t>(count));
     if (H5Aread(a.get(), mem_type, v.data()) < 0) malformed("H5Aread failed");
     return v;
@@ -201,16 +205,19 @@ class Reader {
     if (!is_numeric(type_class(dataset_type(ds.get())))) fail("dataset '" + p + "' is not numeric");
     const Handle space = dataset_space(ds.get());
     const int have = H5Sget_simple_extent_ndims(space.get());
-    if (have < 0) malformed("H5Sget_simple_extent_ndims returns negative value for dimensionality of the dataspace");
+    if (have < 0)
+      malformed("H5Sget_simple_extent_ndims returns negative value for dimensionality of the dataspace");
     if (have != rank)
-      fail("dataset '" + p + "' must have " + std::to_string(rank) + " dimension(s), has " + std::to_string(have));
+      fail("dataset '" + p + "' must have " + std::to_string(rank) + " dimension(s), has " +
+           std::to_string(have));
     hsize_t dims[2] = {0, 0};
     if (H5Sget_simple_extent_dims(space.get(), dims, nullptr) < 0)
       malformed("H5Sget_simple_extent_dims returns negative number of dimensions");
     if (rows >= 0 && dims[0] != hsize_t(rows))
       fail("dataset '" + p + "' has " + std::to_string(dims[0]) + " rows, expected " + std::to_string(rows));
     if (rank == 2 && cols >= 0 && dims[1] != hsize_t(cols))
-      fail("dataset '" + p + "' has " + std::to_string(dims[1]) + " columns, expected " + std::to_string(cols));
+      fail("dataset '" + p + "' has " + std::to_string(dims[1]) + " columns, expected " +
+           std::to_string(cols));
     if (out_dims) {
       out_dims[0] = dims[0];
       out_dims[1] = rank == 2 ? dims[1] : 1;
@@ -278,8 +285,10 @@ GraspMap read_contents(const std::string& path, hid_t file) {
            std::to_string(kFormatVersion) + ")");
   map.version = r.get_string(root, "/", "version");
   const std::string method = r.get_string(root, "/", "method");
-  if (const auto m = parse_scan_method(method)) map.method = *m;
-  else r.fail("attribute 'method' on '/' is '" + method + "', expected 'surface' or 'volume'");
+  if (const auto m = parse_scan_method(method))
+    map.method = *m;
+  else
+    r.fail("attribute 'method' on '/' is '" + method + "', expected 'surface' or 'volume'");
   map.gripper_name = r.get_string(root, "/", "gripper_name");
   map.input_file = r.get_string(root, "/", "input_file");
   map.input_hash = r.get_string(root, "/", "input_hash");
@@ -294,9 +303,11 @@ GraspMap read_contents(const std::string& path, hid_t file) {
   // Observation (docs/observation.md); maps written before it have neither attribute.
   if (Reader::has_attribute(root, "observation")) {
     const std::string observation = r.get_string(root, "/", "observation");
-    if (const auto o = parse_observation(observation)) map.observation = *o;
-    else r.fail("attribute 'observation' on '/' is '" + observation +
-                "', expected 'single_view', 'complete' or 'not_computed'");
+    if (const auto o = parse_observation(observation))
+      map.observation = *o;
+    else
+      r.fail("attribute 'observation' on '/' is '" + observation +
+             "', expected 'single_view', 'complete' or 'not_computed'");
   }
   if (Reader::has_attribute(root, "viewpoint")) {
     const auto vp = r.get_numbers<double>(root, "/", "viewpoint", H5T_NATIVE_DOUBLE, 3);
@@ -324,7 +335,8 @@ GraspMap read_contents(const std::string& path, hid_t file) {
 
   // Cells.
   r.group("/cells");
-  const std::vector<std::int64_t> ids = r.get_array<std::int64_t>("/cells/cell_id", H5T_NATIVE_INT64, 1, -1, -1);
+  const std::vector<std::int64_t> ids =
+      r.get_array<std::int64_t>("/cells/cell_id", H5T_NATIVE_INT64, 1, -1, -1);
   const hssize_t n = hssize_t(ids.size());
   const auto voxel = r.get_array<std::int64_t>("/cells/voxel", H5T_NATIVE_INT64, 1, n, -1);
   const auto orientation = r.get_array<std::int64_t>("/cells/orientation", H5T_NATIVE_INT64, 1, n, -1);
@@ -347,10 +359,11 @@ GraspMap read_contents(const std::string& path, hid_t file) {
   }
 
   // Measures by name, so that a file with extra (newer) columns still reads.
-  const std::vector<std::string> names = r.get_strings(r.dataset("/cells/measures"), "/cells/measures", "names");
+  const std::vector<std::string> names =
+      r.get_strings(r.dataset("/cells/measures"), "/cells/measures", "names");
   if (names.size() != mdims[1])
-    r.fail("attribute 'names' on '/cells/measures' has " + std::to_string(names.size()) +
-           " names for " + std::to_string(mdims[1]) + " columns");
+    r.fail("attribute 'names' on '/cells/measures' has " + std::to_string(names.size()) + " names for " +
+           std::to_string(mdims[1]) + " columns");
   std::array<std::size_t, kMeasureCount> column{};
   for (int k = 0; k < kMeasureCount; ++k) {
     const std::string_view want = measure_names()[std::size_t(k)];
@@ -373,7 +386,8 @@ GraspMap read_contents(const std::string& path, hid_t file) {
       r.fail("cell " + std::to_string(ids[i]) + ": cell_id != voxel * orientation_count + orientation");
     c.position = Eigen::Vector3d(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
     c.rotation = Eigen::Quaterniond(quat[4 * i], quat[4 * i + 1], quat[4 * i + 2], quat[4 * i + 3]);
-    for (int k = 0; k < kMeasureCount; ++k) c.measures[std::size_t(k)] = meas[i * mc + column[std::size_t(k)]];
+    for (int k = 0; k < kMeasureCount; ++k)
+      c.measures[std::size_t(k)] = meas[i * mc + column[std::size_t(k)]];
     c.finger_support.assign(support.begin() + std::ptrdiff_t(i * std::size_t(f)),
                             support.begin() + std::ptrdiff_t((i + 1) * std::size_t(f)));
     c.finger_travel.assign(travel.begin() + std::ptrdiff_t(i * std::size_t(f)),
@@ -394,8 +408,8 @@ GraspMap read_contents(const std::string& path, hid_t file) {
     const auto w = r.get_array<double>("/metadata/weights", H5T_NATIVE_DOUBLE, 1, -1, -1, wd);
     const auto wnames = r.get_strings(r.dataset("/metadata/weights"), "/metadata/weights", "names");
     if (wnames.size() != w.size())
-      r.fail("attribute 'names' on '/metadata/weights' has " + std::to_string(wnames.size()) +
-             " names for " + std::to_string(w.size()) + " weights");
+      r.fail("attribute 'names' on '/metadata/weights' has " + std::to_string(wnames.size()) + " names for " +
+             std::to_string(w.size()) + " weights");
     for (int k = 0; k < kMeasureCount; ++k) {
       const std::string_view want = measure_names()[std::size_t(k)];
       const auto it = std::find(wnames.begin(), wnames.end(), want);
@@ -407,10 +421,12 @@ GraspMap read_contents(const std::string& path, hid_t file) {
     const Handle counts = r.group("/metadata/counts");
     const std::string where = "/metadata/counts";
     map.counts.cells_in_grid = r.get_number<std::int64_t>(counts, where, "cells_in_grid", H5T_NATIVE_INT64);
-    map.counts.cells_evaluated = r.get_number<std::int64_t>(counts, where, "cells_evaluated", H5T_NATIVE_INT64);
+    map.counts.cells_evaluated =
+        r.get_number<std::int64_t>(counts, where, "cells_evaluated", H5T_NATIVE_INT64);
     map.counts.cells_collision_free =
         r.get_number<std::int64_t>(counts, where, "cells_collision_free", H5T_NATIVE_INT64);
-    map.counts.cells_graspable = r.get_number<std::int64_t>(counts, where, "cells_graspable", H5T_NATIVE_INT64);
+    map.counts.cells_graspable =
+        r.get_number<std::int64_t>(counts, where, "cells_graspable", H5T_NATIVE_INT64);
     map.timings = r.get_all_numbers(r.group("/metadata/timings"), "/metadata/timings");
     map.parameters = r.get_all_numbers(r.group("/metadata/parameters"), "/metadata/parameters");
   }

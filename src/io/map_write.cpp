@@ -15,8 +15,8 @@
 #include "graspmap/atomic_file.hpp"
 #include "graspmap/error.hpp"
 #include "graspmap/map.hpp"
-#include "graspmap/so3_grid.hpp"
 #include "graspmap/map_io.hpp"
+#include "graspmap/so3_grid.hpp"
 #include "io/map_hdf5.hpp"
 
 namespace graspmap {
@@ -161,16 +161,15 @@ std::vector<std::string> measure_name_list() {
 std::vector<const MapCell*> checked_cells(const GraspMap& map, const std::string& path) {
   const GridSpec& g = map.grid;
   if (!is_valid_orientation_count(g.orientation_count))
-    throw Error(path + ": cannot write: grid orientation_count must be one of " + valid_orientation_counts() + ", got " +
-                std::to_string(g.orientation_count));
+    throw Error(path + ": cannot write: grid orientation_count must be one of " + valid_orientation_counts() +
+                ", got " + std::to_string(g.orientation_count));
   if ((g.dims.array() < 0).any()) throw Error(path + ": cannot write: grid dims must be >= 0");
   if (map.finger_count < 0) throw Error(path + ": cannot write: finger_count must be >= 0");
   std::vector<const MapCell*> cells;
   cells.reserve(map.cells.size());
   for (const MapCell& c : map.cells) cells.push_back(&c);
   const auto by_id = [](const MapCell* a, const MapCell* b) { return a->cell_id < b->cell_id; };
-  if (!std::is_sorted(cells.begin(), cells.end(), by_id))
-    std::stable_sort(cells.begin(), cells.end(), by_id);
+  if (!std::is_sorted(cells.begin(), cells.end(), by_id)) std::stable_sort(cells.begin(), cells.end(), by_id);
   const std::int64_t limit = g.cell_count();
   for (std::size_t i = 0; i < cells.size(); ++i) {
     const MapCell& c = *cells[i];
@@ -218,11 +217,13 @@ void write_contents(hid_t file, const GraspMap& map, const std::vector<const Map
     put_string(r, "quaternion_order", "wxyz");
     if (map.observation != Observation::Unknown) put_string(r, "observation", to_string(map.observation));
     if (map.viewpoint)
-      put_vector(r, "viewpoint", F64, NF64, std::vector<double>{map.viewpoint->x(), map.viewpoint->y(), map.viewpoint->z()});
+      put_vector(r, "viewpoint", F64, NF64,
+                 std::vector<double>{map.viewpoint->x(), map.viewpoint->y(), map.viewpoint->z()});
   }
   {
     const Handle grid = create_group(file, "/grid");
-    put_vector(grid.get(), "origin", F64, NF64, std::vector<double>{g.origin.x(), g.origin.y(), g.origin.z()});
+    put_vector(grid.get(), "origin", F64, NF64,
+               std::vector<double>{g.origin.x(), g.origin.y(), g.origin.z()});
     put_scalar(grid.get(), "resolution", F64, NF64, g.resolution);
     put_vector(grid.get(), "dims", I32, NI32, std::vector<std::int32_t>{g.dims.x(), g.dims.y(), g.dims.z()});
     put_scalar(grid.get(), "orientation_count", I32, NI32, std::int32_t(g.orientation_count));
@@ -254,7 +255,8 @@ void write_contents(hid_t file, const GraspMap& map, const std::vector<const Map
       meas.reserve(n * m);
       for (const MapCell* cell : cells) {
         pos.insert(pos.end(), {cell->position.x(), cell->position.y(), cell->position.z()});
-        quat.insert(quat.end(), {cell->rotation.w(), cell->rotation.x(), cell->rotation.y(), cell->rotation.z()});
+        quat.insert(quat.end(),
+                    {cell->rotation.w(), cell->rotation.x(), cell->rotation.y(), cell->rotation.z()});
         meas.insert(meas.end(), cell->measures.begin(), cell->measures.end());
       }
       put_dataset(c, "position", F64, NF64, {n, 3}, pos.data(), true);
@@ -283,9 +285,9 @@ void write_contents(hid_t file, const GraspMap& map, const std::vector<const Map
     {
       const Handle t = vlen_string_type();
       const Handle space = scalar_space();
-      const Handle ds = made(H5Dcreate2(md.get(), "gripper_yaml", t.get(), space.get(), H5P_DEFAULT,
-                                        H5P_DEFAULT, H5P_DEFAULT),
-                             H5Dclose, "writing dataset 'gripper_yaml'");
+      const Handle ds = made(
+          H5Dcreate2(md.get(), "gripper_yaml", t.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+          H5Dclose, "writing dataset 'gripper_yaml'");
       const char* p = map.gripper_yaml.c_str();
       check(H5Dwrite(ds.get(), t.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &p), "writing dataset 'gripper_yaml'");
     }

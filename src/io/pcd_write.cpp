@@ -8,8 +8,8 @@
 #include <string>
 
 #include "graspmap/atomic_file.hpp"
-#include "graspmap/error.hpp"
 #include "graspmap/cloud_io.hpp"
+#include "graspmap/error.hpp"
 
 namespace graspmap {
 namespace {
@@ -41,15 +41,17 @@ void write_pcd(const Cloud& cloud, int width, int height, const std::string& pat
     throw Error(path + ": cannot write PCD: WIDTH " + std::to_string(width) + " x HEIGHT " +
                 std::to_string(height) + " does not match " + std::to_string(n) + " points");
   if (!cloud.normals.empty() && cloud.normals.size() != n)
-    throw Error(path + ": cannot write PCD: " + std::to_string(cloud.normals.size()) +
-                " normals for " + std::to_string(n) + " points");
+    throw Error(path + ": cannot write PCD: " + std::to_string(cloud.normals.size()) + " normals for " +
+                std::to_string(n) + " points");
   const bool normals = options.normals && !cloud.normals.empty();
   const int nf = normals ? 6 : 3;
 
   std::string out;
   out += "# .PCD v0.7 - Point Cloud Data file format (written by graspmap)\nVERSION 0.7\n";
-  out += normals ? "FIELDS x y z normal_x normal_y normal_z\nSIZE 4 4 4 4 4 4\nTYPE F F F F F F\nCOUNT 1 1 1 1 1 1\n"
-                 : "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n";
+  out +=
+      normals
+          ? "FIELDS x y z normal_x normal_y normal_z\nSIZE 4 4 4 4 4 4\nTYPE F F F F F F\nCOUNT 1 1 1 1 1 1\n"
+          : "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n";
   out += "WIDTH " + std::to_string(width) + "\nHEIGHT " + std::to_string(height) + "\nVIEWPOINT ";
   const Eigen::Vector3d vp = cloud.viewpoint.value_or(Eigen::Vector3d::Zero());
   for (int k = 0; k < 3; ++k) {

@@ -9,20 +9,21 @@
 
 namespace graspmap {
 
-CellEvaluator::CellEvaluator(const ObjectModel& object, const GripperModel& gripper,
-                             const GridSpec& grid, const MapParams& params)
-    : object_(object), grid_(grid), params_(params),
+CellEvaluator::CellEvaluator(const ObjectModel& object, const GripperModel& gripper, const GridSpec& grid,
+                             const MapParams& params)
+    : object_(object),
+      grid_(grid),
+      params_(params),
       simulator_(object, gripper, params.simulation),
       orientations_(orientation_grid(grid.orientation_count)),
       check_acceptance_(!object.viewpoint() || params.acceptance.single_view) {
   rotations_.reserve(orientations_.size());
   for (const auto& q : orientations_) rotations_.push_back(q.toRotationMatrix());
   if (object.viewpoint() && params.observation.enabled) {
-    const double margin = params.observation.fov_margin > 0
-                              ? params.observation.fov_margin
-                              : std::max(simulator_.reach(), gripper.reach());
-    observation_ = std::make_unique<ObservationModel>(object.points(), *object.viewpoint(),
-                                                      object.spacing(), margin, params.observation);
+    const double margin = params.observation.fov_margin > 0 ? params.observation.fov_margin
+                                                            : std::max(simulator_.reach(), gripper.reach());
+    observation_ = std::make_unique<ObservationModel>(object.points(), *object.viewpoint(), object.spacing(),
+                                                      margin, params.observation);
   }
 }
 
@@ -79,7 +80,8 @@ PoseOutcome CellEvaluator::evaluate_pose(const Eigen::Vector3d& position, const 
                                          EvaluationWorkspace& workspace, MapCell& cell) const {
   // Normalised only when it is not unit already, so that a stored cell's quaternion is used as it
   // is (and its values come out bit for bit).
-  const Eigen::Quaterniond q = std::abs(rotation.squaredNorm() - 1.0) > 1e-12 ? rotation.normalized() : rotation;
+  const Eigen::Quaterniond q =
+      std::abs(rotation.squaredNorm() - 1.0) > 1e-12 ? rotation.normalized() : rotation;
   Eigen::Isometry3d object_from_wrist = Eigen::Isometry3d::Identity();
   object_from_wrist.linear() = q.toRotationMatrix();  // as the grid's rotations are made
   object_from_wrist.translation() = position;

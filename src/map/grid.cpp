@@ -52,13 +52,14 @@ Eigen::Vector3d GridSpec::voxel_center(std::int64_t index) const {
   return origin + resolution * voxel_coords(index).cast<double>();
 }
 
-GridSpec make_grid(const Eigen::AlignedBox3d& bounds, double margin, double resolution,
-                   int orientation_count, std::int64_t max_cells) {
+GridSpec make_grid(const Eigen::AlignedBox3d& bounds, double margin, double resolution, int orientation_count,
+                   std::int64_t max_cells) {
   if (!std::isfinite(resolution) || resolution <= 0)
     throw Error("MapParams::resolution: must be > 0, got " + fmt_shortest(resolution));
   if (!is_valid_orientation_count(orientation_count))
-    throw Error("MapParams::orientations: must be 72 * 8^l, or that plus the axis-aligned rotations: one of " +
-                valid_orientation_counts() + "; got " + std::to_string(orientation_count));
+    throw Error(
+        "MapParams::orientations: must be 72 * 8^l, or that plus the axis-aligned rotations: one of " +
+        valid_orientation_counts() + "; got " + std::to_string(orientation_count));
   if (!std::isfinite(margin) || margin < 0)
     throw Error("grid margin (gripper reach): must be >= 0, got " + fmt_shortest(margin));
   if (bounds.isEmpty() || !bounds.min().allFinite() || !bounds.max().allFinite())

@@ -10,12 +10,11 @@
 #include <mutex>
 #include <string>
 
+#include "common/parameter_check.hpp"
 #include "graspmap/error.hpp"
 #include "graspmap/map_builder.hpp"
-#include "graspmap/version.hpp"
-#include "common/parameter_check.hpp"
 #include "graspmap/so3_grid.hpp"
-
+#include "graspmap/version.hpp"
 
 namespace graspmap {
 
@@ -63,8 +62,8 @@ class Progress {
 
 // Runs `body(item, state, out)` over items [0, n) in fixed blocks; returns the block outputs.
 template <class Body>
-std::vector<BlockOutput> run_blocks(std::int64_t n, std::int64_t block, int threads,
-                                    Progress& progress, const Body& body) {
+std::vector<BlockOutput> run_blocks(std::int64_t n, std::int64_t block, int threads, Progress& progress,
+                                    const Body& body) {
   const std::int64_t blocks = (n + block - 1) / block;
   std::vector<BlockOutput> outputs(std::size_t(std::max<std::int64_t>(blocks, 0)));
   tbb::enumerable_thread_specific<ThreadState> states;
@@ -111,8 +110,8 @@ void check_map_params(const MapParams& p) {
                     "finite and within [-0.05, 0.05] m", margin);
   require_parameter(std::isfinite(compliance) && compliance >= 0, "SimulationParams", "compliance",
                     "finite and >= 0", compliance);
-  require_parameter(std::isfinite(p.simulation.noise_band) && p.simulation.noise_band >= 0, "SimulationParams",
-                    "noise_band", "finite and >= 0", p.simulation.noise_band);
+  require_parameter(std::isfinite(p.simulation.noise_band) && p.simulation.noise_band >= 0,
+                    "SimulationParams", "noise_band", "finite and >= 0", p.simulation.noise_band);
   const AcceptanceParams& a = p.acceptance;
   require_parameter(a.min_support >= 0 && a.min_support <= 1, "AcceptanceParams", "min_support",
                     "within [0, 1]", a.min_support);
@@ -140,8 +139,8 @@ GridSpec map_grid(const ObjectModel& object, const GripperModel& gripper, const 
     return g;
   }
   const GraspSimulator simulator(object, gripper, params.simulation);
-  return make_grid(object.bounds(), std::max(simulator.reach(), gripper.reach()),
-                   params.resolution, params.orientations, params.max_cells);
+  return make_grid(object.bounds(), std::max(simulator.reach(), gripper.reach()), params.resolution,
+                   params.orientations, params.max_cells);
 }
 
 GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const MapParams& params,
@@ -180,9 +179,9 @@ GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const
     Progress progress(progress_fn, map.grid.voxel_count());
     outputs = run_blocks(map.grid.voxel_count(), 64, params.threads, progress,
                          [&](std::int64_t voxel, ThreadState& state, BlockOutput& out) {
-      for (int o = 0; o < orientations; ++o)
-        evaluate_into(evaluator, map.grid.cell_id(voxel, o), state, out);
-    });
+                           for (int o = 0; o < orientations; ++o)
+                             evaluate_into(evaluator, map.grid.cell_id(voxel, o), state, out);
+                         });
     map.timings["candidates"] = 0;
   } else {
     const auto t0 = Clock::now();
@@ -191,8 +190,8 @@ GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const
     Progress progress(progress_fn, std::int64_t(cells.size()));
     outputs = run_blocks(std::int64_t(cells.size()), 256, params.threads, progress,
                          [&](std::int64_t i, ThreadState& state, BlockOutput& out) {
-      evaluate_into(evaluator, cells[std::size_t(i)], state, out);
-    });
+                           evaluate_into(evaluator, cells[std::size_t(i)], state, out);
+                         });
   }
   collect(outputs, map);
   map.timings["total"] = seconds_since(t_start);

@@ -18,13 +18,15 @@ const double kMinCos = std::cos(85.0 * 3.14159265358979323846 / 180.0);
 constexpr std::int64_t kMaxBins = std::int64_t(1) << 24;
 constexpr int kMaxPathSamples = 1024;
 
-bool in_view(const Eigen::Vector3d& d, double z) { return z > 0 && z * z > kMinCos * kMinCos * d.squaredNorm(); }
+bool in_view(const Eigen::Vector3d& d, double z) {
+  return z > 0 && z * z > kMinCos * kMinCos * d.squaredNorm();
+}
 
 }  // namespace
 
 ObservationModel::ObservationModel(const std::vector<Eigen::Vector3d>& points,
-                                   const Eigen::Vector3d& viewpoint, double spacing,
-                                   double fov_margin, const ObservationParams& params)
+                                   const Eigen::Vector3d& viewpoint, double spacing, double fov_margin,
+                                   const ObservationParams& params)
     : viewpoint_(viewpoint) {
   if (!viewpoint.allFinite()) throw Error("observation model: the viewpoint is not finite");
   if (points.empty()) throw Error("observation model: the cloud has no points");
@@ -35,7 +37,8 @@ ObservationModel::ObservationModel(const std::vector<Eigen::Vector3d>& points,
   if (params.face_points < 2 || params.face_points > 64)
     throw Error("observation: 'face_points' must be in 2..64, got " + std::to_string(params.face_points));
   for (const auto& [name, value] : {std::pair<const char*, double>{"tolerance", params.tolerance},
-                                    {"path_step", params.path_step}, {"fov_margin", fov_margin}})
+                                    {"path_step", params.path_step},
+                                    {"fov_margin", fov_margin}})
     if (!(value >= 0) || !std::isfinite(value))
       throw Error(std::string("observation: '") + name + "' must be >= 0, got " + std::to_string(value));
 
@@ -68,8 +71,7 @@ ObservationModel::ObservationModel(const std::vector<Eigen::Vector3d>& points,
     hi = hi.cwiseMax(Eigen::Vector2d(q.u, q.v));
     seen.push_back(q);
   }
-  if (seen.empty())
-    throw Error("observation model: no point of the cloud lies in front of the viewpoint");
+  if (seen.empty()) throw Error("observation model: no point of the cloud lies in front of the viewpoint");
 
   std::vector<double> ranges(seen.size());
   for (std::size_t i = 0; i < seen.size(); ++i) ranges[i] = seen[i].range;
@@ -84,7 +86,9 @@ ObservationModel::ObservationModel(const std::vector<Eigen::Vector3d>& points,
   fov_margin_ = fov_margin;
   bin_ = params.bin_factor * point_spacing / median_range;
   const int dil = params.dilation;
-  const auto bins_along = [&](double extent) { return std::max<std::int64_t>(1, std::int64_t(std::ceil(extent / bin_))) + 2 * dil; };
+  const auto bins_along = [&](double extent) {
+    return std::max<std::int64_t>(1, std::int64_t(std::ceil(extent / bin_))) + 2 * dil;
+  };
   while (double(bins_along(hi.x() - lo.x())) * double(bins_along(hi.y() - lo.y())) > double(kMaxBins))
     bin_ *= 1.5;  // a cloud too large for the buffer: coarser bins
   inv_bin_ = 1 / bin_;

@@ -52,14 +52,16 @@ bool identical(const MapCell& a, const MapCell& b) {
 std::string describe(const GridSpec& g) {
   char buf[256];
   std::snprintf(buf, sizeof buf, "origin (%.9g, %.9g, %.9g), resolution %.9g, dims %dx%dx%d, %d orientations",
-                g.origin.x(), g.origin.y(), g.origin.z(), g.resolution, g.dims.x(), g.dims.y(),
-                g.dims.z(), g.orientation_count);
+                g.origin.x(), g.origin.y(), g.origin.z(), g.resolution, g.dims.x(), g.dims.y(), g.dims.z(),
+                g.orientation_count);
   return buf;
 }
 
 }  // namespace
 
-std::vector<const MapCell*> best_cells(const GraspMap& map, int k) { return best_cells(map, k, CellFilter{}); }
+std::vector<const MapCell*> best_cells(const GraspMap& map, int k) {
+  return best_cells(map, k, CellFilter{});
+}
 
 std::vector<const MapCell*> best_cells(const GraspMap& map, int k, const CellFilter& filter) {
   std::vector<const MapCell*> all;
@@ -113,8 +115,7 @@ MapComparison compare_maps(const GraspMap& a, const GraspMap& b) {
   const bool same = ga.dims == gb.dims && ga.orientation_count == gb.orientation_count &&
                     std::abs(ga.resolution - gb.resolution) <= tol &&
                     (ga.origin - gb.origin).cwiseAbs().maxCoeff() <= tol;
-  if (!same)
-    throw Error("maps are on different grids: A has " + describe(ga) + "; B has " + describe(gb));
+  if (!same) throw Error("maps are on different grids: A has " + describe(ga) + "; B has " + describe(gb));
 
   MapComparison r;
   r.same_grid = true;

@@ -176,8 +176,7 @@ std::vector<Eigen::Quaterniond> orientation_grid(int n) {
 
 std::vector<Eigen::Quaterniond> hopf_grid(int n) {
   const int level = level_of(n);
-  if (level < 0)
-    throw Error("Hopf grid size must be 72 * 8^l, got " + std::to_string(n));
+  if (level < 0) throw Error("Hopf grid size must be 72 * 8^l, got " + std::to_string(n));
   const int nside = 1 << level;
   const int m = 6 << level;
   const std::vector<Direction> pixels = healpix_ring_centres(nside);

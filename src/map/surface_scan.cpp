@@ -51,13 +51,13 @@ void rasterise_box(const GridSpec& grid, const Eigen::Matrix3d& M, const Eigen::
 
 }  // namespace
 
-std::vector<std::int64_t> surface_scan_cells(const CellEvaluator& evaluator,
-                                             const SurfaceScanParams& params, int threads) {
+std::vector<std::int64_t> surface_scan_cells(const CellEvaluator& evaluator, const SurfaceScanParams& params,
+                                             int threads) {
   const GridSpec& grid = evaluator.grid();
   const GraspSimulator& simulator = evaluator.simulator();
   const auto& fingers = simulator.geometry().fingers;
-  const double spacing = params.sample_spacing > 0 ? params.sample_spacing
-                                                   : default_sample_spacing(grid, fingers);
+  const double spacing =
+      params.sample_spacing > 0 ? params.sample_spacing : default_sample_spacing(grid, fingers);
   const Cloud samples = surface_samples(simulator.object(), spacing);
   // The palm is large: a coarser subset of real points still finds most palm collisions, at a
   // ninth of the rasterisation cost.
@@ -83,9 +83,9 @@ std::vector<std::int64_t> surface_scan_cells(const CellEvaluator& evaluator,
         const Eigen::Matrix3d object_from_local = rotation * finger.wrist_from_local.linear();
         const Eigen::Vector3d pad_center_object = rotation * finger.wrist_from_local.translation();
         const Eigen::Vector3d force = object_from_local.col(0);
-        const LocalBox sweep{{start - margin, -finger.half_face.x() - margin, -finger.half_face.y() - margin},
-                             {finger.sweep_length + margin, finger.half_face.x() + margin,
-                              finger.half_face.y() + margin}};
+        const LocalBox sweep{
+            {start - margin, -finger.half_face.x() - margin, -finger.half_face.y() - margin},
+            {finger.sweep_length + margin, finger.half_face.x() + margin, finger.half_face.y() + margin}};
         const std::uint32_t bit = 1u << f;
         for (std::size_t i = 0; i < samples.points.size(); ++i) {
           if (-samples.normals[i].dot(force) < cos_cone) continue;  // inward normal vs force

@@ -7,11 +7,11 @@
 #include <system_error>
 #include <unordered_map>
 
+#include "common/parameter_check.hpp"
 #include "graspmap/cloud.hpp"
+#include "graspmap/cloud_io.hpp"
 #include "graspmap/error.hpp"
 #include "graspmap/physics.hpp"
-#include "graspmap/cloud_io.hpp"
-#include "common/parameter_check.hpp"
 #include "physics/physics_hull.hpp"
 
 namespace graspmap {
@@ -82,8 +82,9 @@ ObjectGeometry load_collision_hulls(const std::string& dir, const Eigen::Isometr
   }
   if (ec) throw Error(dir + ": cannot list the folder: " + ec.message());
   if (files.empty()) throw Error(dir + ": no *.obj or *.stl collision hulls in the folder");
-  std::sort(files.begin(), files.end(),
-            [](const fs::path& a, const fs::path& b) { return a.filename().string() < b.filename().string(); });
+  std::sort(files.begin(), files.end(), [](const fs::path& a, const fs::path& b) {
+    return a.filename().string() < b.filename().string();
+  });
 
   ObjectGeometry geometry;
   geometry.source = dir;
@@ -103,7 +104,8 @@ ObjectGeometry load_collision_hulls(const std::string& dir, const Eigen::Isometr
 
 ObjectGeometry convex_hull_of_mesh(const std::string& mesh_file, const Eigen::Isometry3d& object_from_input) {
   if (!is_mesh_file(mesh_file))
-    throw Error(mesh_file + ": not a mesh (.obj, .stl, .off, .ply with faces): no vertices to take the convex hull of");
+    throw Error(mesh_file +
+                ": not a mesh (.obj, .stl, .off, .ply with faces): no vertices to take the convex hull of");
   const Mesh mesh = read_mesh(mesh_file);  // throws naming the file
   std::vector<Eigen::Vector3d> vertices;
   vertices.reserve(mesh.vertices.size());
@@ -149,13 +151,20 @@ ObjectGeometry spheres_from_points(const std::vector<Eigen::Vector3d>& points,
 
 const char* to_string(TrialOutcome outcome) {
   switch (outcome) {
-    case TrialOutcome::Success: return "success";
-    case TrialOutcome::Infeasible: return "infeasible";
-    case TrialOutcome::NoGrasp: return "no_grasp";
-    case TrialOutcome::DroppedLift: return "dropped_lift";
-    case TrialOutcome::DroppedHold: return "dropped_hold";
-    case TrialOutcome::DroppedShake: return "dropped_shake";
-    case TrialOutcome::Slipped: return "slipped";
+    case TrialOutcome::Success:
+      return "success";
+    case TrialOutcome::Infeasible:
+      return "infeasible";
+    case TrialOutcome::NoGrasp:
+      return "no_grasp";
+    case TrialOutcome::DroppedLift:
+      return "dropped_lift";
+    case TrialOutcome::DroppedHold:
+      return "dropped_hold";
+    case TrialOutcome::DroppedShake:
+      return "dropped_shake";
+    case TrialOutcome::Slipped:
+      return "slipped";
   }
   return "unknown";
 }

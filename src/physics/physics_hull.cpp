@@ -92,13 +92,14 @@ bool convex_solid(const std::vector<Eigen::Vector3d>& points, ConvexSolid& out, 
   }
   if (!(volume > 0) || !std::isfinite(volume)) return false;
   for (const auto& t : triangles)
-    out.triangles.push_back({points[std::size_t(t[0])], points[std::size_t(t[1])], points[std::size_t(t[2])]});
+    out.triangles.push_back(
+        {points[std::size_t(t[0])], points[std::size_t(t[1])], points[std::size_t(t[2])]});
   const Eigen::Vector3d centroid_local = first / volume;
   out.volume = volume;
   out.centroid = centroid_local + mean;
   // Back to the original origin: integral of (y + m)(y + m)^T over the solid.
-  out.second_moment = second + volume * (centroid_local * mean.transpose() + mean * centroid_local.transpose() +
-                                         mean * mean.transpose());
+  out.second_moment = second + volume * (centroid_local * mean.transpose() +
+                                         mean * centroid_local.transpose() + mean * mean.transpose());
   return true;
 }
 

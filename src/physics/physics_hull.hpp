@@ -11,7 +11,7 @@ namespace graspmap::physics {
 struct ConvexSolid {
   std::vector<Eigen::Vector3d> vertices;  ///< the hull's vertices only (a subset of the input)
   std::vector<std::array<Eigen::Vector3d, 3>> triangles;  ///< the hull's faces (Qhull's triangulation)
-  double volume = 0;                      ///< m^3
+  double volume = 0;                                      ///< m^3
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   Eigen::Matrix3d second_moment = Eigen::Matrix3d::Zero();  ///< integral of x x^T dV (about the origin)
 };

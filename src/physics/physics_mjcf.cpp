@@ -23,8 +23,9 @@ std::string quat(const Eigen::Matrix3d& r) {
 std::string box_geom(const char* indent, const std::string& name, const Eigen::Isometry3d& frame,
                      const LocalBox& box) {
   const Eigen::Vector3d half = 0.5 * (box.hi - box.lo);
-  return fmt::format("{}<geom class=\"gripper\" name=\"{}\" type=\"box\" pos=\"{}\" quat=\"{}\" size=\"{}\"/>\n",
-                     indent, name, vec(frame * box.center()), quat(frame.linear()), vec(half));
+  return fmt::format(
+      "{}<geom class=\"gripper\" name=\"{}\" type=\"box\" pos=\"{}\" quat=\"{}\" size=\"{}\"/>\n", indent,
+      name, vec(frame * box.center()), quat(frame.linear()), vec(half));
 }
 
 }  // namespace
@@ -35,8 +36,8 @@ std::string make_mjcf(const ObjectBody& object, const GripperModel& gripper, boo
   const double timeconst = std::max(kContactTimeConstant, 2 * params.timestep);
   const std::string friction = num(params.friction) + " " + num(params.torsional_friction) + " 0";
   const std::string contact = fmt::format(
-      "condim=\"4\" friction=\"{}\" margin=\"{}\" gap=\"{}\" solref=\"{} 1\" solimp=\"0.95 0.99 0.001\"", friction,
-      num(params.touch_distance), num(params.touch_distance), num(timeconst));
+      "condim=\"4\" friction=\"{}\" margin=\"{}\" gap=\"{}\" solref=\"{} 1\" solimp=\"0.95 0.99 0.001\"",
+      friction, num(params.touch_distance), num(params.touch_distance), num(timeconst));
 
   // Contact list and constraint rows: the gripper's few geoms against every object geom near it.
   const std::size_t object_geoms = object.hulls.size() + object.sphere_centers.size();
@@ -75,11 +76,13 @@ std::string make_mjcf(const ObjectBody& object, const GripperModel& gripper, boo
   // The object: a free body at the origin of the map's object frame.
   const MassProperties& mp = object.mass;
   x += fmt::format("    <body name=\"{}\">\n      <freejoint name=\"{}\"/>\n", kObjectBody, kObjectBody);
-  x += fmt::format("      <inertial pos=\"{}\" mass=\"{}\" fullinertia=\"{} {} {} {} {} {}\"/>\n", vec(mp.com),
-                   num(mp.mass), num(mp.inertia(0, 0)), num(mp.inertia(1, 1)), num(mp.inertia(2, 2)),
-                   num(mp.inertia(0, 1)), num(mp.inertia(0, 2)), num(mp.inertia(1, 2)));
+  x +=
+      fmt::format("      <inertial pos=\"{}\" mass=\"{}\" fullinertia=\"{} {} {} {} {} {}\"/>\n", vec(mp.com),
+                  num(mp.mass), num(mp.inertia(0, 0)), num(mp.inertia(1, 1)), num(mp.inertia(2, 2)),
+                  num(mp.inertia(0, 1)), num(mp.inertia(0, 2)), num(mp.inertia(1, 2)));
   for (std::size_t h = 0; h < object.hulls.size(); ++h)
-    x += fmt::format("      <geom class=\"object\" name=\"hull_{}\" type=\"mesh\" mesh=\"hull_{}\"/>\n", h, h);
+    x +=
+        fmt::format("      <geom class=\"object\" name=\"hull_{}\" type=\"mesh\" mesh=\"hull_{}\"/>\n", h, h);
   for (std::size_t s = 0; s < object.sphere_centers.size(); ++s)
     x += fmt::format("      <geom class=\"object\" type=\"sphere\" size=\"{}\" pos=\"{}\"/>\n",
                      num(object.sphere_radius), vec(object.sphere_centers[s]));
@@ -101,12 +104,14 @@ std::string make_mjcf(const ObjectBody& object, const GripperModel& gripper, boo
   for (std::size_t i = 0; i < gripper.fingers.size(); ++i) {
     const Finger& f = gripper.fingers[i];
     const FingerGeometry& g = geometry.fingers[i];
-    const double inertia = params.finger_mass *
-                           (f.pad_width * f.pad_width + f.pad_height * f.pad_height +
-                            f.pad_thickness * f.pad_thickness) / 18.0;
+    const double inertia =
+        params.finger_mass *
+        (f.pad_width * f.pad_width + f.pad_height * f.pad_height + f.pad_thickness * f.pad_thickness) / 18.0;
     x += fmt::format("      <body name=\"{}\">\n", finger_name(i));
-    x += fmt::format("        <joint name=\"{}\" type=\"slide\" axis=\"{}\" range=\"0 {}\" damping=\"{}\" armature=\"{}\"/>\n",
-                     finger_name(i), vec(f.closing.normalized()), num(f.travel), num(damping), num(armature));
+    x += fmt::format(
+        "        <joint name=\"{}\" type=\"slide\" axis=\"{}\" range=\"0 {}\" damping=\"{}\" "
+        "armature=\"{}\"/>\n",
+        finger_name(i), vec(f.closing.normalized()), num(f.travel), num(damping), num(armature));
     x += fmt::format("        <inertial pos=\"{}\" mass=\"{}\" diaginertia=\"{} {} {}\"/>\n",
                      vec(g.to_wrist(g.pad.center())), num(params.finger_mass), num(inertia), num(inertia),
                      num(inertia));
@@ -119,7 +124,8 @@ std::string make_mjcf(const ObjectBody& object, const GripperModel& gripper, boo
 
   if (symmetric)
     x += fmt::format(
-        "  <equality>\n    <joint joint1=\"{}\" joint2=\"{}\" polycoef=\"0 1 0 0 0\" solref=\"{} 1\"/>\n  </equality>\n",
+        "  <equality>\n    <joint joint1=\"{}\" joint2=\"{}\" polycoef=\"0 1 0 0 0\" solref=\"{} 1\"/>\n  "
+        "</equality>\n",
         finger_name(1), finger_name(0), num(timeconst));
   x += "  <actuator>\n";
   for (std::size_t i = 0; i < gripper.fingers.size(); ++i)

@@ -19,8 +19,8 @@ inline std::string link_name(std::size_t i) { return "link_" + std::to_string(i 
 
 /// Mass and inertia of the wrist body. Its pose and velocity are overwritten before every step,
 /// so these only make contact impulses move it negligibly within one step.
-constexpr double kWristMass = 10.0;   // kg
-constexpr double kWristInertia = 0.1; // kg m^2, each principal axis
+constexpr double kWristMass = 10.0;    // kg
+constexpr double kWristInertia = 0.1;  // kg m^2, each principal axis
 
 /// Contact softness (MuJoCo solref / solimp) of every object-gripper contact.
 constexpr double kContactTimeConstant = 0.004;  // s (>= 2 timesteps at 2 ms)

@@ -21,7 +21,8 @@ void add_direction(std::vector<Eigen::Vector3d>& dirs, const Eigen::Vector3d& d)
 /// Overlap of the two shapes' projections on unit axis `a` (negative: a gap).
 double overlap_on(const Eigen::Vector3d& a, const OrientedBox& box, const ConvexPolytope& poly) {
   const double c = a.dot(box.center);
-  const double r = box.half.x() * std::abs(a.dot(box.axes.col(0))) + box.half.y() * std::abs(a.dot(box.axes.col(1))) +
+  const double r = box.half.x() * std::abs(a.dot(box.axes.col(0))) +
+                   box.half.y() * std::abs(a.dot(box.axes.col(1))) +
                    box.half.z() * std::abs(a.dot(box.axes.col(2)));
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (const auto& v : poly.vertices) {
@@ -40,7 +41,8 @@ ConvexPolytope make_polytope(const ConvexSolid& solid) {
   for (const auto& v : p.vertices) p.lo = p.lo.cwiseMin(v), p.hi = p.hi.cwiseMax(v);
   for (const auto& t : solid.triangles) {
     add_direction(p.face_normals, (t[1] - t[0]).cross(t[2] - t[0]));
-    for (int k = 0; k < 3; ++k) add_direction(p.edge_directions, t[std::size_t((k + 1) % 3)] - t[std::size_t(k)]);
+    for (int k = 0; k < 3; ++k)
+      add_direction(p.edge_directions, t[std::size_t((k + 1) % 3)] - t[std::size_t(k)]);
   }
   return p;
 }
@@ -51,7 +53,8 @@ double penetration_depth(const OrientedBox& box, const ConvexPolytope& poly) {
   for (int k = 0; k < 3; ++k) extent += (box.axes.col(k) * box.half[k]).cwiseAbs();
   double depth = std::numeric_limits<double>::infinity();
   for (int k = 0; k < 3; ++k) {
-    const double o = std::min(poly.hi[k] - (box.center[k] - extent[k]), (box.center[k] + extent[k]) - poly.lo[k]);
+    const double o =
+        std::min(poly.hi[k] - (box.center[k] - extent[k]), (box.center[k] + extent[k]) - poly.lo[k]);
     if (o <= 0) return o;
   }
   const auto axis = [&](const Eigen::Vector3d& a) {

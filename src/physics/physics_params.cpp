@@ -34,12 +34,16 @@ const std::vector<ParamField<PhysicsParams>>& physics_param_fields() {
       {"shake_rotation", &P::shake_rotation, R::NonNegative, "rad", "Shake rotation amplitude"},
       {"shake_frequency", &P::shake_frequency, R::Positive, "Hz", "Shake frequency"},
       {"shake_cycles", &P::shake_cycles, R::NonNegative, "", "Shake cycles per axis (0 = no shake)"},
-      {"max_slip", &P::max_slip, R::Positive, "m", "Success: object moved less than this relative to the wrist"},
-      {"min_pads", &P::min_pads, R::Positive, "", "Success: at least this many pads touch the object at the end"},
+      {"max_slip", &P::max_slip, R::Positive, "m",
+       "Success: object moved less than this relative to the wrist"},
+      {"min_pads", &P::min_pads, R::Positive, "",
+       "Success: at least this many pads touch the object at the end"},
       {"penetration_tolerance", &P::penetration_tolerance, R::NonNegative, "m",
        "Open gripper deeper than this in the object: infeasible"},
-      {"touch_distance", &P::touch_distance, R::Positive, "m", "A pad touches the object when nearer than this"},
-      {"drop_distance", &P::drop_distance, R::Positive, "m", "Object this far from its grasped pose: dropped"},
+      {"touch_distance", &P::touch_distance, R::Positive, "m",
+       "A pad touches the object when nearer than this"},
+      {"drop_distance", &P::drop_distance, R::Positive, "m",
+       "Object this far from its grasped pose: dropped"},
       {"sphere_radius", &P::sphere_radius, R::NonNegative, "m",
        "Cloud approximation: sphere radius (0 = the point spacing)"},
   };
@@ -50,7 +54,8 @@ void check(const PhysicsParams& p) {
   const char* g = "PhysicsParams";
   require_fields(p, physics_param_fields(), g);
   require_parameter(p.timestep <= 0.01, g, "timestep", "<= 0.01 s", p.timestep);
-  require_parameter(p.lift_height == 0 || p.lift_time > 0, g, "lift_time", "> 0 when lift_height > 0", p.lift_time);
+  require_parameter(p.lift_height == 0 || p.lift_time > 0, g, "lift_time", "> 0 when lift_height > 0",
+                    p.lift_time);
 }
 
 }  // namespace graspmap

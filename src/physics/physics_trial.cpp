@@ -17,10 +17,10 @@
 #include <mutex>
 #include <string>
 
+#include "common/parameter_check.hpp"
 #include "graspmap/error.hpp"
 #include "graspmap/physics.hpp"
 #include "gripper/gripper_geometry.hpp"
-#include "common/parameter_check.hpp"
 #include "physics/physics_hull.hpp"
 #include "physics/physics_mjcf.hpp"
 #include "physics/physics_overlap.hpp"
@@ -77,18 +77,25 @@ double shake_rate(double phi) { return (std::cos(phi) - std::cos(2 * phi)) / kSh
 enum class Phase { Close, Lift, Hold, Shake };
 const char* phase_name(Phase p) {
   switch (p) {
-    case Phase::Close: return "close";
-    case Phase::Lift: return "lift";
-    case Phase::Hold: return "hold";
-    case Phase::Shake: return "shake";
+    case Phase::Close:
+      return "close";
+    case Phase::Lift:
+      return "lift";
+    case Phase::Hold:
+      return "hold";
+    case Phase::Shake:
+      return "shake";
   }
   return "";
 }
 TrialOutcome dropped(Phase p) {
   switch (p) {
-    case Phase::Lift: return TrialOutcome::DroppedLift;
-    case Phase::Hold: return TrialOutcome::DroppedHold;
-    default: return TrialOutcome::DroppedShake;
+    case Phase::Lift:
+      return TrialOutcome::DroppedLift;
+    case Phase::Hold:
+      return TrialOutcome::DroppedHold;
+    default:
+      return TrialOutcome::DroppedShake;
   }
 }
 
@@ -113,10 +120,10 @@ struct TrialModel {
   int object_body = -1;
   int object_qpos = 0, wrist_qpos = 0, wrist_dof = 0;
   std::vector<int> finger_qpos, finger_dof;
-  std::vector<Role> role;       // per geom
-  std::vector<int> finger_of;   // per geom: finger index of a pad or link, else -1
+  std::vector<Role> role;      // per geom
+  std::vector<int> finger_of;  // per geom: finger index of a pad or link, else -1
   // The placement test's exact geometry (MuJoCo's own depth is not: src/physics/physics_overlap.hpp).
-  std::vector<physics::ConvexPolytope> polytopes;     // the collision hulls (simplified, as collided)
+  std::vector<physics::ConvexPolytope> polytopes;  // the collision hulls (simplified, as collided)
   std::vector<Eigen::Vector3d> sphere_centers;
   double sphere_radius = 0;
   struct GripperBox {
@@ -149,7 +156,8 @@ TrialWorkspace& TrialWorkspace::operator=(TrialWorkspace&&) noexcept = default;
 PhysicsTrial::~PhysicsTrial() = default;
 const std::string& PhysicsTrial::mjcf() const { return impl_->mjcf; }
 
-PhysicsTrial::PhysicsTrial(const ObjectGeometry& object, const GripperModel& gripper, const PhysicsParams& params)
+PhysicsTrial::PhysicsTrial(const ObjectGeometry& object, const GripperModel& gripper,
+                           const PhysicsParams& params)
     : params_(params), impl_(std::make_unique<Impl>()) {
   check(params);
   const std::string what = object.source.empty() ? std::string("object") : "'" + object.source + "'";
@@ -183,9 +191,10 @@ PhysicsTrial::PhysicsTrial(const ObjectGeometry& object, const GripperModel& gri
     body.mass = physics::uniform_mass(solids, params.object_mass);
   } else {
     physics::ConvexSolid solid;
-    body.mass = physics::convex_solid(object.sphere_centers, solid)
-                    ? physics::uniform_mass({solid}, params.object_mass)
-                    : physics::sphere_set_mass(object.sphere_centers, object.sphere_radius, params.object_mass);
+    body.mass =
+        physics::convex_solid(object.sphere_centers, solid)
+            ? physics::uniform_mass({solid}, params.object_mass)
+            : physics::sphere_set_mass(object.sphere_centers, object.sphere_radius, params.object_mass);
   }
   impl_->mass = body.mass;
 
@@ -229,7 +238,8 @@ PhysicsTrial::PhysicsTrial(const ObjectGeometry& object, const GripperModel& gri
   }
   mj_deleteVFS(vfs.get());
   if (!m) throw Error("physics trial for " + what + ": MuJoCo cannot compile the model: " + one_line(error));
-  impl_->model = std::shared_ptr<const mjModel>(m, [](const mjModel* p) { mj_deleteModel(const_cast<mjModel*>(p)); });
+  impl_->model =
+      std::shared_ptr<const mjModel>(m, [](const mjModel* p) { mj_deleteModel(const_cast<mjModel*>(p)); });
 
   Impl& I = *impl_;
   I.object_body = mj_name2id(m, mjOBJ_BODY, physics::kObjectBody);
@@ -277,7 +287,7 @@ class TrialRun {
   struct Contacts {
     std::vector<char> pad;  // per finger: its pad touches the object
     int pads = 0;
-    bool any = false;       // any gripper geom touches the object
+    bool any = false;  // any gripper geom touches the object
   };
 
   void set_wrist(const WristState& w);
@@ -306,7 +316,7 @@ class TrialRun {
   TrialRecord* record_;
   long long steps_ = 0;
   Eigen::Isometry3d reference_ = Eigen::Isometry3d::Identity();  // object in the wrist after closing
-  bool grasped_ = false;                                          // reference_ is set
+  bool grasped_ = false;                                         // reference_ is set
 };
 
 void TrialRun::set_wrist(const WristState& w) {
@@ -409,15 +419,16 @@ TrialResult TrialRun::run(const Eigen::Isometry3d& object_from_wrist) {
     box.axes = pose.linear();
     box.half = b.half;
     double depth = -std::numeric_limits<double>::infinity();
-    for (const physics::ConvexPolytope& poly : I_.polytopes) depth = std::max(depth, physics::penetration_depth(box, poly));
+    for (const physics::ConvexPolytope& poly : I_.polytopes)
+      depth = std::max(depth, physics::penetration_depth(box, poly));
     for (const Eigen::Vector3d& c : I_.sphere_centers)
       depth = std::max(depth, physics::penetration_depth(box, c, I_.sphere_radius));
     if (depth > deepest) deepest = depth, deepest_label = &b.label;
   }
   if (deepest > p_.penetration_tolerance)
-    return finish(TrialOutcome::Infeasible, "the open gripper's " + *deepest_label + " penetrates the object by " +
-                                                mm(deepest) + " (penetration_tolerance " +
-                                                mm(p_.penetration_tolerance) + ")");
+    return finish(TrialOutcome::Infeasible,
+                  "the open gripper's " + *deepest_label + " penetrates the object by " + mm(deepest) +
+                      " (penetration_tolerance " + mm(p_.penetration_tolerance) + ")");
 
   // Close: every finger pushes with finger_force until all are stalled for stall_time.
   for (int a = 0; a < m_->nu; ++a) d_->ctrl[a] = p_.finger_force;
@@ -518,8 +529,8 @@ TrialResult TrialRun::run(const Eigen::Isometry3d& object_from_wrist) {
   if (!held_after(Phase::Shake, &detail)) return finish(TrialOutcome::DroppedShake, detail);
   const double s = slip();
   if (s > p_.max_slip)
-    return finish(TrialOutcome::Slipped, "the object moved " + cm(s) + " relative to the wrist (max_slip " +
-                                             cm(p_.max_slip) + ")");
+    return finish(TrialOutcome::Slipped,
+                  "the object moved " + cm(s) + " relative to the wrist (max_slip " + cm(p_.max_slip) + ")");
   return finish(TrialOutcome::Success, "");
 }
 
@@ -537,7 +548,8 @@ TrialResult PhysicsTrial::run(const Eigen::Isometry3d& object_from_wrist, TrialW
     if (!w.data) throw Error("physics trial: MuJoCo cannot allocate its data (mj_makeData failed)");
   }
   if (record) {
-    if (record->stride < 1) throw Error("TrialRecord: 'stride' must be >= 1, got " + std::to_string(record->stride));
+    if (record->stride < 1)
+      throw Error("TrialRecord: 'stride' must be >= 1, got " + std::to_string(record->stride));
     const int stride = record->stride;
     *record = TrialRecord{};
     record->stride = stride;

@@ -7,9 +7,9 @@
 #include <sstream>
 #include <string>
 
+#include "common/parameter_check.hpp"
 #include "graspmap/error.hpp"
 #include "graspmap/sensor.hpp"
-#include "common/parameter_check.hpp"
 
 namespace graspmap {
 namespace {

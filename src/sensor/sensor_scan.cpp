@@ -19,10 +19,10 @@
 #include <sstream>
 #include <string>
 
+#include "common/parameter_check.hpp"
+#include "graspmap/cloud_io.hpp"
 #include "graspmap/error.hpp"
 #include "graspmap/sensor.hpp"
-#include "graspmap/cloud_io.hpp"
-#include "common/parameter_check.hpp"
 
 namespace graspmap {
 namespace {
@@ -36,13 +36,20 @@ void require_camera(bool ok, const char* field, const char* what, double got) {
 
 const char* embree_error_name(RTCError e) {
   switch (e) {
-    case RTC_ERROR_NONE: return "no error";
-    case RTC_ERROR_UNKNOWN: return "unknown error";
-    case RTC_ERROR_INVALID_ARGUMENT: return "invalid argument";
-    case RTC_ERROR_INVALID_OPERATION: return "invalid operation";
-    case RTC_ERROR_OUT_OF_MEMORY: return "out of memory";
-    case RTC_ERROR_UNSUPPORTED_CPU: return "unsupported CPU";
-    case RTC_ERROR_CANCELLED: return "cancelled";
+    case RTC_ERROR_NONE:
+      return "no error";
+    case RTC_ERROR_UNKNOWN:
+      return "unknown error";
+    case RTC_ERROR_INVALID_ARGUMENT:
+      return "invalid argument";
+    case RTC_ERROR_INVALID_OPERATION:
+      return "invalid operation";
+    case RTC_ERROR_OUT_OF_MEMORY:
+      return "out of memory";
+    case RTC_ERROR_UNSUPPORTED_CPU:
+      return "unsupported CPU";
+    case RTC_ERROR_CANCELLED:
+      return "cancelled";
   }
   return "unknown error";
 }
@@ -79,8 +86,7 @@ class RayScene {
       for (int k = 0; k < 3; ++k)
         if (mesh.faces[f][k] < 0 || mesh.faces[f][k] >= nv)
           throw Error("scan: mesh face " + std::to_string(f) + " has vertex index " +
-                      std::to_string(mesh.faces[f][k]) + ", mesh has " + std::to_string(nv) +
-                      " vertices");
+                      std::to_string(mesh.faces[f][k]) + ", mesh has " + std::to_string(nv) + " vertices");
 
     device_.reset(rtcNewDevice(nullptr));
     if (!device_) {
@@ -92,15 +98,14 @@ class RayScene {
     std::unique_ptr<RTCGeometryTy, GeometryDeleter> geom(
         rtcNewGeometry(device_.get(), RTC_GEOMETRY_TYPE_TRIANGLE));
     check_embree(device_.get(), "rtcNewGeometry");
-    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom.get(), RTC_BUFFER_TYPE_VERTEX, 0,
-                                                          RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-                                                          mesh.vertices.size()));
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
+        geom.get(), RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.vertices.size()));
     check_embree(device_.get(), "rtcSetNewGeometryBuffer (vertices)");
     for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
       for (int k = 0; k < 3; ++k) v[3 * i + k] = static_cast<float>(mesh.vertices[i][k]);
-    auto* t = static_cast<std::uint32_t*>(rtcSetNewGeometryBuffer(
-        geom.get(), RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(std::uint32_t),
-        mesh.faces.size()));
+    auto* t = static_cast<std::uint32_t*>(rtcSetNewGeometryBuffer(geom.get(), RTC_BUFFER_TYPE_INDEX, 0,
+                                                                  RTC_FORMAT_UINT3, 3 * sizeof(std::uint32_t),
+                                                                  mesh.faces.size()));
     check_embree(device_.get(), "rtcSetNewGeometryBuffer (triangles)");
     for (std::size_t f = 0; f < mesh.faces.size(); ++f)
       for (int k = 0; k < 3; ++k) t[3 * f + k] = static_cast<std::uint32_t>(mesh.faces[f][k]);
@@ -114,9 +119,9 @@ class RayScene {
 
   struct Hit {
     bool hit = false;
-    double t = 0;             ///< ray parameter (the direction is not normalised)
-    Eigen::Vector3d normal;   ///< unit, facing the ray origin
-    double incidence = 0;     ///< angle between −direction and the normal, rad
+    double t = 0;            ///< ray parameter (the direction is not normalised)
+    Eigen::Vector3d normal;  ///< unit, facing the ray origin
+    double incidence = 0;    ///< angle between −direction and the normal, rad
   };
 
   /// First hit along o + t d, t > 0. Thread-safe.
@@ -144,7 +149,8 @@ class RayScene {
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return out;
     const Eigen::Vector3i& f = mesh_.faces[rh.hit.primID];
     const Eigen::Vector3d& a = mesh_.vertices[std::size_t(f[0])];
-    const Eigen::Vector3d n = (mesh_.vertices[std::size_t(f[1])] - a).cross(mesh_.vertices[std::size_t(f[2])] - a);
+    const Eigen::Vector3d n =
+        (mesh_.vertices[std::size_t(f[1])] - a).cross(mesh_.vertices[std::size_t(f[2])] - a);
     const double nd = n.dot(d);
     const double nn = n.norm();
     double t = double(rh.ray.tfar);
@@ -228,7 +234,8 @@ DepthScan scan_with(const RayScene& scene, const View& view, const CameraIntrins
         const auto [gu, gv] = g.pair();
         const auto [gz, unused] = g.pair();
         (void)unused;
-        const Eigen::Vector3d d_centre = rot * Eigen::Vector3d((u - cam.cx) / cam.fx, (v - cam.cy) / cam.fy, 1.0);
+        const Eigen::Vector3d d_centre =
+            rot * Eigen::Vector3d((u - cam.cx) / cam.fx, (v - cam.cy) / cam.fy, 1.0);
         RayScene::Hit hit = scene.trace(o, d_centre);
         Eigen::Vector3d d = d_centre;
         if (lateral) {
@@ -267,8 +274,8 @@ void CameraIntrinsics::validate() const {
   require_camera(std::isfinite(cx), "cx", "finite", cx);
   require_camera(std::isfinite(cy), "cy", "finite", cy);
   require_camera(std::isfinite(min_depth) && min_depth >= 0, "min_depth", "finite and >= 0", min_depth);
-  require_camera(std::isfinite(max_depth) && max_depth > min_depth, "max_depth",
-                 "finite and > min_depth", max_depth);
+  require_camera(std::isfinite(max_depth) && max_depth > min_depth, "max_depth", "finite and > min_depth",
+                 max_depth);
 }
 
 View look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, const Eigen::Vector3d& up) {
@@ -278,15 +285,15 @@ View look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, const Ei
   if (!(fwd.norm() > 0)) throw Error("look_at: eye and target coincide");
   const Eigen::Vector3d z = fwd.normalized();
   Eigen::Vector3d up_used = up;
-  for (const Eigen::Vector3d& candidate : {up, Eigen::Vector3d(Eigen::Vector3d::UnitY()),
-                                           Eigen::Vector3d(Eigen::Vector3d::UnitX())}) {
+  for (const Eigen::Vector3d& candidate :
+       {up, Eigen::Vector3d(Eigen::Vector3d::UnitY()), Eigen::Vector3d(Eigen::Vector3d::UnitX())}) {
     if (candidate.norm() > 0 && candidate.normalized().cross(z).norm() > 1e-6) {
       up_used = candidate.normalized();
       break;
     }
   }
   const Eigen::Vector3d y = -(up_used - up_used.dot(z) * z).normalized();  // image down
-  const Eigen::Vector3d x = y.cross(z);                                     // image right
+  const Eigen::Vector3d x = y.cross(z);                                    // image right
   View view;
   Eigen::Matrix3d r;
   r.col(0) = x;
@@ -297,8 +304,7 @@ View look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, const Ei
   return view;
 }
 
-View view_from_direction(const Eigen::Vector3d& direction, double distance,
-                         const Eigen::Vector3d& target) {
+View view_from_direction(const Eigen::Vector3d& direction, double distance, const Eigen::Vector3d& target) {
   if (!direction.allFinite() || !(direction.norm() > 0))
     throw Error("view: 'direction' must be a finite non-zero vector");
   if (!std::isfinite(distance) || !(distance > 0))

@@ -69,10 +69,11 @@ ValidationRun run_validation(const GraspMap& map, const TrialFunctionFactory& fa
                              const std::function<void(std::int64_t, std::int64_t)>& progress) {
   if (map.cells.empty()) throw Error("map has no graspable cells: nothing to validate");
   const std::vector<SelectedCell> selected = select_trial_cells(map, params.selection);
-  if (selected.empty()) throw Error("no trials selected (TrialSelectionParams: stratified, top_k and top10_sample are all 0)");
+  if (selected.empty())
+    throw Error("no trials selected (TrialSelectionParams: stratified, top_k and top10_sample are all 0)");
   if (params.record_trial && *params.record_trial >= selected.size())
-    throw Error(fmt::format("ValidationParams::record_trial: trial {} does not exist (trials 0..{})", *params.record_trial,
-                            selected.size() - 1));
+    throw Error(fmt::format("ValidationParams::record_trial: trial {} does not exist (trials 0..{})",
+                            *params.record_trial, selected.size() - 1));
 
   ValidationRun run;
   run.trials.resize(selected.size());
@@ -91,7 +92,9 @@ ValidationRun run_validation(const GraspMap& map, const TrialFunctionFactory& fa
   rp.record_stride = params.record_stride;
   rp.progress = progress;
   if (on_record && (params.record_all || params.record_trial)) {
-    rp.record = [&](std::size_t i) { return params.record_all || (params.record_trial && *params.record_trial == i); };
+    rp.record = [&](std::size_t i) {
+      return params.record_all || (params.record_trial && *params.record_trial == i);
+    };
     rp.on_record = [&](std::size_t i, const TrialRecord& record, const TrialResult& result) {
       ValidationTrial t = run.trials[i];  // a copy: the shared entry gets its result later
       t.result = result;

@@ -15,9 +15,12 @@ namespace graspmap {
 
 const char* to_string(TrialSource source) {
   switch (source) {
-    case TrialSource::TopK: return "top_k";
-    case TrialSource::Top10Sample: return "top10_sample";
-    case TrialSource::Stratified: break;
+    case TrialSource::TopK:
+      return "top_k";
+    case TrialSource::Top10Sample:
+      return "top10_sample";
+    case TrialSource::Stratified:
+      break;
   }
   return "stratified";
 }

@@ -103,8 +103,8 @@ ValidationSummary summarize_validation(const GraspMap& map, const std::vector<Va
   sum.top10_percent_cells = std::int64_t(top_ids.size());
   RateStats census;  // top-k trials among the top 10 %
 
-  for (const char* name : {"success", "infeasible", "no_grasp", "dropped_lift", "dropped_hold", "dropped_shake",
-                           "slipped"})
+  for (const char* name :
+       {"success", "infeasible", "no_grasp", "dropped_lift", "dropped_hold", "dropped_shake", "slipped"})
     sum.outcomes[name] = 0;
   for (const ValidationTrial& t : trials) {
     add(sum.all, t.result);
@@ -117,8 +117,12 @@ ValidationSummary summarize_validation(const GraspMap& map, const std::vector<Va
         add(sum.top_k, t.result);
         if (in_top) add(census, t.result);
         break;
-      case TrialSource::Top10Sample: add(sum.top10_sample, t.result); break;
-      case TrialSource::Stratified: add(sum.stratified, t.result); break;
+      case TrialSource::Top10Sample:
+        add(sum.top10_sample, t.result);
+        break;
+      case TrialSource::Stratified:
+        add(sum.stratified, t.result);
+        break;
     }
     if (in_top && t.source != TrialSource::Stratified) add(sum.top10_percent, t.result);
   }
