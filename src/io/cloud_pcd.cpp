@@ -55,7 +55,7 @@ std::optional<Scalar> scalar_of(char type, int size) {
   }
 }
 
-Header parse_header(const std::string& text, const std::string& path) {
+Header parse_header(std::string_view text, const std::string& path) {
   Header h;
   LineReader lines(text);
   std::string_view line;
@@ -176,7 +176,7 @@ Wanted find_fields(const Header& h, const std::string& path) {
   return w;
 }
 
-void read_ascii(const std::string& text, const Header& h, const Wanted& w,
+void read_ascii(std::string_view text, const Header& h, const Wanted& w,
                 const std::string& path, std::vector<Eigen::Vector3d>& pts,
                 std::vector<Eigen::Vector3d>& nrm) {
   std::vector<long long> column(h.fields.size());  // first token of each field
@@ -244,8 +244,7 @@ void read_binary(const char* data, const Header& h, const Wanted& w, bool column
 
 }  // namespace
 
-Cloud read_pcd(const std::string& path) {
-  const std::string text = read_file(path);
+Cloud parse_pcd(std::string_view text, const std::string& path) {
   const Header h = parse_header(text, path);
   const Wanted w = find_fields(h, path);
   std::vector<Eigen::Vector3d> pts, nrm;
@@ -286,5 +285,7 @@ Cloud read_pcd(const std::string& path) {
   cloud.viewpoint = h.viewpoint;
   return cloud;
 }
+
+Cloud read_pcd(const std::string& path) { return parse_pcd(read_file(path), path); }
 
 }  // namespace graspmap::io

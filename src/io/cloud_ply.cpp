@@ -52,7 +52,7 @@ std::optional<Scalar> scalar_named(std::string_view t) {
   return std::nullopt;
 }
 
-Header parse_header(const std::string& text, const std::string& path) {
+Header parse_header(std::string_view text, const std::string& path) {
   Header h;
   LineReader lines(text);
   std::string_view line;
@@ -110,7 +110,7 @@ Header parse_header(const std::string& text, const std::string& path) {
 /// Sequential access to the values of the body, ascii tokens or binary scalars.
 class Body {
  public:
-  Body(const std::string& text, const Header& h, const std::string& path)
+  Body(std::string_view text, const Header& h, const std::string& path)
       : text_(text), pos_(h.body_start), format_(h.format), path_(path) {}
   const std::string* element = nullptr;  // where we are, for messages
   long long row = 0;
@@ -168,10 +168,10 @@ class Body {
     if (pos_ >= text_.size()) return false;
     const std::size_t start = pos_;
     while (pos_ < text_.size() && !space(text_[pos_])) ++pos_;
-    t = std::string_view(text_).substr(start, pos_ - start);
+    t = text_.substr(start, pos_ - start);
     return true;
   }
-  const std::string& text_;
+  std::string_view text_;
   std::size_t pos_;
   Format format_;
   const std::string& path_;
@@ -215,8 +215,7 @@ bool read_row(Body& body, const Element& e, std::vector<double>& scalars, int li
   return true;
 }
 
-PlyData read_ply(const std::string& path, bool want_faces) {
-  const std::string text = read_file(path);
+PlyData parse_ply(std::string_view text, const std::string& path, bool want_faces) {
   const Header h = parse_header(text, path);
   Body body(text, h, path);
   PlyData out;
@@ -281,21 +280,20 @@ PlyData read_ply(const std::string& path, bool want_faces) {
 
 }  // namespace
 
-Cloud read_ply_cloud(const std::string& path) {
-  PlyData d = read_ply(path, false);
+Cloud parse_ply_cloud(std::string_view text, const std::string& path) {
+  PlyData d = parse_ply(text, path, false);
   return finish_cloud(std::move(d.points), std::move(d.normals), path);
 }
 
-Mesh read_ply_mesh(const std::string& path) {
-  PlyData d = read_ply(path, true);
+Mesh parse_ply_mesh(std::string_view text, const std::string& path) {
+  PlyData d = parse_ply(text, path, true);
   Mesh m;
   m.vertices = std::move(d.points);
   m.faces = std::move(d.faces);
   return m;
 }
 
-bool ply_has_faces(const std::string& path) {
-  const std::string head = read_file_prefix(path, 1 << 20);
+bool ply_text_has_faces(std::string_view head, const std::string& path) {
   try {
     const Header h = parse_header(head, path);
     for (const Element& e : h.elements)
@@ -303,6 +301,13 @@ bool ply_has_faces(const std::string& path) {
   } catch (const Error&) {
   }
   return false;
+}
+
+Cloud read_ply_cloud(const std::string& path) { return parse_ply_cloud(read_file(path), path); }
+Mesh read_ply_mesh(const std::string& path) { return parse_ply_mesh(read_file(path), path); }
+
+bool ply_has_faces(const std::string& path) {
+  return ply_text_has_faces(read_file_prefix(path, 1 << 20), path);
 }
 
 }  // namespace graspmap::io

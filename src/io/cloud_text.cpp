@@ -6,8 +6,7 @@
 
 namespace graspmap::io {
 
-Cloud read_text_cloud(const std::string& path) {
-  const std::string text = read_file(path);
+Cloud parse_text_cloud(std::string_view text, const std::string& path) {
   LineReader lines(text);
   std::string_view line;
   std::vector<std::string_view> tok;
@@ -43,5 +42,7 @@ Cloud read_text_cloud(const std::string& path) {
   }
   return finish_cloud(std::move(pts), std::move(nrm), path);
 }
+
+Cloud read_text_cloud(const std::string& path) { return parse_text_cloud(read_file(path), path); }
 
 }  // namespace graspmap::io

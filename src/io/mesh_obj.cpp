@@ -6,8 +6,7 @@
 
 namespace graspmap::io {
 
-Mesh read_obj(const std::string& path) {
-  const std::string text = read_file(path);
+Mesh parse_obj(std::string_view text, const std::string& path) {
   LineReader lines(text);
   std::string_view line;
   std::vector<std::string_view> tok;
@@ -44,5 +43,7 @@ Mesh read_obj(const std::string& path) {
   }
   return mesh;
 }
+
+Mesh read_obj(const std::string& path) { return parse_obj(read_file(path), path); }
 
 }  // namespace graspmap::io

@@ -7,8 +7,7 @@
 
 namespace graspmap::io {
 
-Mesh read_off(const std::string& path) {
-  const std::string text = read_file(path);
+Mesh parse_off(std::string_view text, const std::string& path) {
   LineReader lines(text);
   std::string_view line;
   std::vector<std::string_view> tok;
@@ -67,5 +66,7 @@ Mesh read_off(const std::string& path) {
   }
   return mesh;
 }
+
+Mesh read_off(const std::string& path) { return parse_off(read_file(path), path); }
 
 }  // namespace graspmap::io

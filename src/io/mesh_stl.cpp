@@ -24,7 +24,7 @@ class Welder {
   std::map<std::array<double, 3>, int> ids_;
 };
 
-Mesh read_binary_stl(const std::string& data) {
+Mesh read_binary_stl(std::string_view data) {
   const std::size_t n = std::size_t(decode_integer(data.data() + 80, Scalar::U32, false));
   Welder w;
   for (std::size_t t = 0; t < n; ++t) {
@@ -38,7 +38,7 @@ Mesh read_binary_stl(const std::string& data) {
   return std::move(w.mesh);
 }
 
-Mesh read_ascii_stl(const std::string& text, const std::string& path) {
+Mesh read_ascii_stl(std::string_view text, const std::string& path) {
   LineReader lines(text);
   std::string_view line;
   std::vector<std::string_view> tok;
@@ -72,8 +72,7 @@ Mesh read_ascii_stl(const std::string& text, const std::string& path) {
 
 }  // namespace
 
-Mesh read_stl(const std::string& path) {
-  const std::string data = read_file(path);
+Mesh parse_stl(std::string_view data, const std::string& path) {
   if (data.size() >= 84) {
     const unsigned long long n = (unsigned long long)decode_integer(data.data() + 80, Scalar::U32, false);
     if (data.size() == 84 + 50 * n) return read_binary_stl(data);
@@ -90,5 +89,7 @@ Mesh read_stl(const std::string& path) {
                  std::to_string(84 + 50 * n) + " bytes) but the file has " +
                  std::to_string(data.size()) + " bytes");
 }
+
+Mesh read_stl(const std::string& path) { return parse_stl(read_file(path), path); }
 
 }  // namespace graspmap::io
