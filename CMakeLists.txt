@@ -21,6 +21,17 @@ if(GRASPMAP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# The fuzz build (docs/development.md): everything instrumented for libFuzzer's coverage and
+# checked by ASan/UBSan, and the fuzz targets of tests/fuzz, which link libFuzzer's main. The
+# programs and tests still build (scripts/ci_sanitizers.sh runs the unit tests of such a build).
+if(GRASPMAP_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "GRASPMAP_FUZZ needs clang (libFuzzer), e.g. -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Warnings on every target of the project.
 function(graspmap_warnings target)
@@ -44,6 +55,9 @@ configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/graspmap/versi
 add_subdirectory(src)
 target_include_directories(graspmap_core PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>)
 add_subdirectory(apps)
+if(GRASPMAP_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 
 if(GRASPMAP_BUILD_TESTS)
   enable_testing()
