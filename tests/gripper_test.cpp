@@ -452,6 +452,22 @@ TEST(GripperValidation, SyntaxAndStructure) {
   expect_error("just text\n", {"expected a map", "got 'just text'"});
 }
 
+// Inputs found by the fuzz target tests/fuzz/fuzz_gripper.cpp.
+TEST(GripperValidation, FuzzFindings) {
+  // A key with a line break (or another control character) keeps the message on one line.
+  expect_error(kParallel + "\"col\\nour\\x01\": red\n", {"unknown key 'col\\x0aour\\x01'"});
+  // A huge direction is normalised like any other (its squared norm overflows).
+  const GripperModel g = parse_gripper(edit(kCustom, "direction: [-1, 0, 0]", "direction: [-1e200, 0, 0]"), "c.yaml");
+  EXPECT_EQ(g.fingers[1].closing, Eigen::Vector3d(-1, 0, 0));
+  expect_error(edit(kCustom, "direction: [-1, 0, 0]", "direction: [-1e200, 0, 1e200]"),
+               {"field 'fingers[1].direction': must be orthogonal to the approach axis z"});
+  // A pad thinner than the 1e-9 m tolerance, just behind the palm face: inside the palm.
+  expect_error(edit(edit(kCustom, "base: [-0.05, 0, 0.1]", "base: [-0.05, 0, -5e-10]"),
+                    "pad: {width: 0.02, height: 0.04, thickness: 0.01}\n  - base",
+                    "pad: {width: 0.02, height: 1e-12, thickness: 0.01}\n  - base"),
+               {"field 'fingers[0].base': the pad's upper edge", "must lie in front of the palm face"});
+}
+
 TEST(GripperValidation, ErrorsNameTheLine) {
   const std::string msg = error_of([&] { parse_gripper(edit(kParallel, "  width: 0.022", "  widht: 0.022"), "x.yaml"); });
   EXPECT_NE(msg.find("(line 13)"), std::string::npos) << msg;

@@ -52,6 +52,22 @@ std::string one_line(std::string s) {
   return s;
 }
 
+/// Text from the file as it appears in a message: control characters (a key may hold line
+/// breaks) escaped as \xNN, so that the message stays one line.
+std::string printable(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u >= 32 && u != 127) {
+      out += c;
+    } else {
+      static const char* kHex = "0123456789abcdef";
+      out += {'\\', 'x', kHex[u >> 4], kHex[u & 15]};
+    }
+  }
+  return out;
+}
+
 /// "got ..." part of a type error.
 std::string describe(const YAML::Node& node) {
   switch (node.Type()) {
@@ -124,12 +140,12 @@ class Fields {
     for (const auto& kv : node) {
       const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : describe(kv.first);
       if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-        std::string msg = "unknown key '" + join(key) + "'";
+        std::string msg = "unknown key '" + printable(join(key)) + "'";
         if (std::find(other_kinds_keys.begin(), other_kinds_keys.end(), key) != other_kinds_keys.end())
           msg += " " + std::string(hint);
         rep_.fail(msg, kv.first);
       }
-      if (!seen.insert(key).second) rep_.fail("duplicate key '" + join(key) + "'", kv.first);
+      if (!seen.insert(key).second) rep_.fail("duplicate key '" + printable(join(key)) + "'", kv.first);
       values_.emplace_back(key, kv.second);
     }
   }
@@ -464,7 +480,8 @@ void parse_custom(const Reporter& rep, const Fields& top, GripperModel& g) {
                                       " m, got " + format_vector(base),
                   f.required("base"));
     Eigen::Vector3d dir = read_vector3(rep, f, "direction");
-    const double norm = dir.norm();
+    double norm = dir.norm();
+    if (std::isinf(norm)) norm = dir.stableNorm();  // [1e200, 0, 0]: the squares overflow
     if (!(norm > 1e-12))
       rep.field(path + ".direction", "must be a non-zero vector, got " + format_vector(dir),
                 f.required("direction"));
@@ -490,6 +507,11 @@ void parse_custom(const Reporter& rep, const Fields& top, GripperModel& g) {
                     format_number(base.z() - 0.5 * pad.height) + ") lies behind the palm face z = 0",
                 f.required("base"));
     const double top_z = base.z() + 0.5 * pad.height;
+    if (!(top_z > 0))  // only a pad thinner than kOverlapTol gets here: it lies inside the palm
+      rep.field(path + ".base",
+                "the pad's upper edge (base z + pad.height/2 = " + format_number(top_z) +
+                    ") must lie in front of the palm face z = 0",
+                f.required("base"));
     double length = top_z;
     if (auto given = f.optional_length("finger_length")) {
       if (*given < top_z - kOverlapTol)
