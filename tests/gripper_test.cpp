@@ -18,7 +18,9 @@ namespace {
 
 constexpr double kTol = 1e-12;
 
-std::string shipped(const std::string& name) { return std::string(GRASPMAP_SOURCE_DIR) + "/grippers/" + name; }
+std::string shipped(const std::string& name) {
+  return std::string(GRASPMAP_SOURCE_DIR) + "/grippers/" + name;
+}
 std::string fixture(const std::string& name) {
   return std::string(GRASPMAP_SOURCE_DIR) + "/tests/data/grippers/" + name;
 }
@@ -227,7 +229,8 @@ TEST(GripperParallel, GeometryAndDefaults) {
   EXPECT_EQ(d.closing, Closing::Symmetric);
   EXPECT_NEAR(d.fingers[0].travel, 0.0425, kTol);
   EXPECT_NEAR(d.tcp_offset, 0.06 - 0.01875, kTol);
-  const GripperModel i = parse_gripper(edit(kParallel, "closing: symmetric", "closing: independent"), "p.yaml");
+  const GripperModel i =
+      parse_gripper(edit(kParallel, "closing: symmetric", "closing: independent"), "p.yaml");
   EXPECT_EQ(i.closing, Closing::Independent);
   const GripperModel m = parse_gripper(edit(kParallel, "min_aperture: 0.0", "min_aperture: 0.025"), "p.yaml");
   EXPECT_NEAR(m.fingers[0].travel, 0.03, kTol);
@@ -268,12 +271,15 @@ TEST(GripperCustom, DirectionNormalisationAndDerivedLength) {
   EXPECT_NEAR(g.fingers[1].travel, 0.03, kTol);
   EXPECT_NEAR(g.fingers[1].link_width, 0.02, kTol);
   // A tiny out-of-plane component below the tolerance is accepted and removed.
-  const GripperModel t = parse_gripper(edit(kCustom, "direction: [-1, 0, 0]", "direction: [-1, 0, 1e-8]"), "c.yaml");
+  const GripperModel t =
+      parse_gripper(edit(kCustom, "direction: [-1, 0, 0]", "direction: [-1, 0, 1e-8]"), "c.yaml");
   EXPECT_EQ(t.fingers[1].closing.z(), 0.0);
   EXPECT_NEAR(t.fingers[1].closing.norm(), 1, kTol);
   // An explicit finger_length and link_width are kept.
-  const GripperModel l = parse_gripper(
-      edit(kCustom, "    travel: 0.03\n", "    travel: 0.03\n    finger_length: 0.15\n    link_width: 0.03\n"), "c.yaml");
+  const GripperModel l =
+      parse_gripper(edit(kCustom, "    travel: 0.03\n",
+                         "    travel: 0.03\n    finger_length: 0.15\n    link_width: 0.03\n"),
+                    "c.yaml");
   EXPECT_NEAR(l.fingers[0].length, 0.15, kTol);
   EXPECT_NEAR(l.fingers[0].link_width, 0.03, kTol);
   EXPECT_NEAR(l.fingers[1].length, 0.12, kTol);
@@ -294,13 +300,14 @@ TEST(GripperReach, FingerCorner) {
   const GripperModel g = parse_gripper(kCustom, "c.yaml");
   EXPECT_NEAR(g.reach(), std::sqrt(0.06 * 0.06 + 0.01 * 0.01 + 0.12 * 0.12), 1e-12);
   // A finger with a wide link: the link's corner (-0.06, 0.1, 0.08) is the farthest.
-  const GripperModel w = parse_gripper(edit(kCustom, "    travel: 0.03\n", "    travel: 0.03\n    link_width: 0.2\n"), "c.yaml");
+  const GripperModel w =
+      parse_gripper(edit(kCustom, "    travel: 0.03\n", "    travel: 0.03\n    link_width: 0.2\n"), "c.yaml");
   EXPECT_NEAR(w.reach(), std::sqrt(0.06 * 0.06 + 0.1 * 0.1 + 0.08 * 0.08), 1e-12);
   // The sweep counts: a travel longer than the pad's offset moves the far corner to the +x side.
   // (Finger 2 moves down, out of finger 1's path: z in [0.03, 0.07].)
-  const GripperModel s = parse_gripper(
-      edit(edit(kCustom, "    travel: 0.03\n", "    travel: 0.15\n"), "base: [0.05, 0, 0.1]", "base: [0.05, 0, 0.05]"),
-      "c.yaml");
+  const GripperModel s = parse_gripper(edit(edit(kCustom, "    travel: 0.03\n", "    travel: 0.15\n"),
+                                            "base: [0.05, 0, 0.1]", "base: [0.05, 0, 0.05]"),
+                                       "c.yaml");
   EXPECT_NEAR(s.reach(), std::sqrt(0.1 * 0.1 + 0.01 * 0.01 + 0.12 * 0.12), 1e-12);
 }
 
@@ -316,7 +323,8 @@ TEST(GripperValidation, UnknownKeys) {
   expect_error(edit(kParallel, "  width: 0.022", "  widht: 0.022"), {"unknown key 'pad.widht'"});
   expect_error(edit(kParallel, "  depth: 0.07", "  dept: 0.07"), {"unknown key 'palm.dept'"});
   expect_error(kParallel + "colour: red\n", {"unknown key 'colour'"});
-  expect_error(edit(kCustom, "  - base: [0.05, 0, 0.1]", "  - bse: [0.05, 0, 0.1]"), {"unknown key 'fingers[1].bse'"});
+  expect_error(edit(kCustom, "  - base: [0.05, 0, 0.1]", "  - bse: [0.05, 0, 0.1]"),
+               {"unknown key 'fingers[1].bse'"});
   expect_error(edit(kCustom, "travel: 0.03\n    pad: {width: 0.02,", "travel: 0.03\n    pad: {wide: 0.02,"),
                {"unknown key 'fingers[0].pad.wide'"});
   // A field of another kind says so.
@@ -337,7 +345,8 @@ TEST(GripperValidation, MissingFields) {
   expect_error(edit(kRadial, "open_radius: 0.06\n", ""), {"missing required field 'open_radius'"});
   expect_error(edit(kRadial, "finger_count: 3\n", ""), {"missing required field 'finger_count'"});
   expect_error(edit(kCustom, "    travel: 0.03\n", ""), {"missing required field 'fingers[0].travel'"});
-  expect_error(edit(kCustom, "    direction: [-1, 0, 0]\n", ""), {"missing required field 'fingers[1].direction'"});
+  expect_error(edit(kCustom, "    direction: [-1, 0, 0]\n", ""),
+               {"missing required field 'fingers[1].direction'"});
 }
 
 TEST(GripperValidation, WrongTypes) {
@@ -347,19 +356,25 @@ TEST(GripperValidation, WrongTypes) {
                {"field 'max_aperture': expected a number, got a list"});
   expect_error(edit(kParallel, "max_aperture: 0.085", "max_aperture:"),
                {"field 'max_aperture': expected a number"});
-  expect_error(edit(kParallel, "  height: 0.0375", "  height: true"), {"field 'pad.height': expected a number, got 'true'"});
+  expect_error(edit(kParallel, "  height: 0.0375", "  height: true"),
+               {"field 'pad.height': expected a number, got 'true'"});
   expect_error(edit(kParallel, "pad:\n  width: 0.022\n  height: 0.0375\n  thickness: 0.008\n", "pad: 5\n"),
                {"field 'pad': expected a map, got '5'"});
-  expect_error(edit(kParallel, "name: test-parallel", "name: [a, b]"), {"field 'name': expected a string, got a list"});
+  expect_error(edit(kParallel, "name: test-parallel", "name: [a, b]"),
+               {"field 'name': expected a string, got a list"});
   expect_error(edit(kParallel, "name: test-parallel", "name: ''"), {"field 'name': must not be empty"});
   expect_error(edit(kParallel, "kind: parallel", "kind: suction"), {"field 'kind'", "'suction'"});
   expect_error(edit(kParallel, "closing: symmetric", "closing: sym"), {"field 'closing'", "'sym'"});
-  expect_error(edit(kRadial, "finger_count: 3", "finger_count: 2.5"), {"field 'finger_count': expected an integer, got '2.5'"});
-  expect_error(edit(kRadial, "finger_count: 3", "finger_count: three"), {"field 'finger_count': expected a number"});
-  expect_error(edit(kRadial, "finger_count: 3\n", "finger_count: 3\nangles: 0\n"), {"field 'angles': expected a list"});
+  expect_error(edit(kRadial, "finger_count: 3", "finger_count: 2.5"),
+               {"field 'finger_count': expected an integer, got '2.5'"});
+  expect_error(edit(kRadial, "finger_count: 3", "finger_count: three"),
+               {"field 'finger_count': expected a number"});
+  expect_error(edit(kRadial, "finger_count: 3\n", "finger_count: 3\nangles: 0\n"),
+               {"field 'angles': expected a list"});
   expect_error(edit(kRadial, "finger_count: 3\n", "finger_count: 3\nangles: [0, x, 2]\n"),
                {"field 'angles[1]': expected a number, got 'x'"});
-  expect_error(edit(kCustom, "base: [-0.05, 0, 0.1]", "base: [-0.05, 0]"), {"field 'fingers[0].base': expected a list of 3 numbers"});
+  expect_error(edit(kCustom, "base: [-0.05, 0, 0.1]", "base: [-0.05, 0]"),
+               {"field 'fingers[0].base': expected a list of 3 numbers"});
   expect_error(edit(kCustom, "base: [-0.05, 0, 0.1]", "base: [-0.05, zero, 0.1]"),
                {"field 'fingers[0].base[1]': expected a number, got 'zero'"});
   expect_error("name: c\nkind: custom\npalm: {width: 0.1, depth: 0.1, height: 0.1}\nfingers: 2\n",
@@ -369,21 +384,29 @@ TEST(GripperValidation, WrongTypes) {
 }
 
 TEST(GripperValidation, BadNumbers) {
-  expect_error(edit(kParallel, "  width: 0.022", "  width: -0.01"), {"field 'pad.width': must be > 0, got -0.01"});
+  expect_error(edit(kParallel, "  width: 0.022", "  width: -0.01"),
+               {"field 'pad.width': must be > 0, got -0.01"});
   expect_error(edit(kParallel, "  height: 0.09", "  height: 0"), {"field 'palm.height': must be > 0, got 0"});
   expect_error(edit(kParallel, "max_aperture: 0.085", "max_aperture: .nan"),
                {"field 'max_aperture': must be a finite number, got nan"});
   expect_error(edit(kParallel, "finger_length: 0.06", "finger_length: .inf"),
                {"field 'finger_length': must be a finite number, got inf"});
-  expect_error(edit(kParallel, "  thickness: 0.008", "  thickness: -.Inf"), {"field 'pad.thickness': must be a finite"});
-  expect_error(edit(kParallel, "tcp_offset: 0.05", "tcp_offset: -0.1"), {"field 'tcp_offset': must be >= 0, got -0.1"});
-  expect_error(edit(kParallel, "min_aperture: 0.0", "min_aperture: -0.001"), {"field 'min_aperture': must be >= 0"});
-  expect_error(edit(kCustom, "    travel: 0.03\n", "    travel: 0\n"), {"field 'fingers[0].travel': must be > 0, got 0"});
-  expect_error(edit(kRadial, "closed_radius: 0.012", "closed_radius: -0.012"), {"field 'closed_radius': must be >= 0"});
+  expect_error(edit(kParallel, "  thickness: 0.008", "  thickness: -.Inf"),
+               {"field 'pad.thickness': must be a finite"});
+  expect_error(edit(kParallel, "tcp_offset: 0.05", "tcp_offset: -0.1"),
+               {"field 'tcp_offset': must be >= 0, got -0.1"});
+  expect_error(edit(kParallel, "min_aperture: 0.0", "min_aperture: -0.001"),
+               {"field 'min_aperture': must be >= 0"});
+  expect_error(edit(kCustom, "    travel: 0.03\n", "    travel: 0\n"),
+               {"field 'fingers[0].travel': must be > 0, got 0"});
+  expect_error(edit(kRadial, "closed_radius: 0.012", "closed_radius: -0.012"),
+               {"field 'closed_radius': must be >= 0"});
   // Absurd sizes (millimetres written as metres).
-  expect_error(edit(kParallel, "max_aperture: 0.085", "max_aperture: 85"), {"field 'max_aperture': must be <= 1 m", "got 85"});
+  expect_error(edit(kParallel, "max_aperture: 0.085", "max_aperture: 85"),
+               {"field 'max_aperture': must be <= 1 m", "got 85"});
   expect_error(edit(kParallel, "  width: 0.08", "  width: 80"), {"field 'palm.width': must be <= 1 m"});
-  expect_error(edit(kCustom, "base: [-0.05, 0, 0.1]", "base: [-50, 0, 0.1]"), {"field 'fingers[0].base'", "within"});
+  expect_error(edit(kCustom, "base: [-0.05, 0, 0.1]", "base: [-50, 0, 0.1]"),
+               {"field 'fingers[0].base'", "within"});
 }
 
 TEST(GripperValidation, ImpossibleGeometry) {
@@ -392,44 +415,56 @@ TEST(GripperValidation, ImpossibleGeometry) {
   expect_error(edit(kParallel, "min_aperture: 0.0", "min_aperture: 0.09"), {"field 'min_aperture'"});
   expect_error(edit(kParallel, "finger_length: 0.06", "finger_length: 0.03"),
                {"field 'finger_length': must be >= pad.height (0.0375)"});
-  expect_error(edit(kRadial, "finger_count: 3", "finger_count: 1"), {"field 'finger_count': must be between 2"});
+  expect_error(edit(kRadial, "finger_count: 3", "finger_count: 1"),
+               {"field 'finger_count': must be between 2"});
   expect_error(edit(kRadial, "finger_count: 3\n", "finger_count: 3\nangles: [0, 2]\n"),
                {"field 'angles': expected 3 angles", "got 2"});
-  expect_error(edit(kRadial, "finger_count: 3\n", "finger_count: 3\nangles: [0.5, 2, 4]\n"), {"field 'angles[0]': must be 0"});
+  expect_error(edit(kRadial, "finger_count: 3\n", "finger_count: 3\nangles: [0.5, 2, 4]\n"),
+               {"field 'angles[0]': must be 0"});
   expect_error(edit(kRadial, "closed_radius: 0.012", "closed_radius: 0.06"),
                {"field 'closed_radius': must be < open_radius (0.06), got 0.06"});
   expect_error(kRadial + "closing: symmetric\n", {"field 'closing'", "independent"});
   EXPECT_NO_THROW(parse_gripper(kRadial + "closing: independent\n", "r.yaml"));
   // Symmetric custom jaws: two opposed fingers with equal travel.
   EXPECT_NO_THROW(parse_gripper(edit(kCustom, "fingers:\n", "closing: symmetric\nfingers:\n"), "c.yaml"));
-  expect_error(edit(edit(kCustom, "fingers:\n", "closing: symmetric\nfingers:\n"), "direction: [-1, 0, 0]", "direction: [-1, 1, 0]"),
+  expect_error(edit(edit(kCustom, "fingers:\n", "closing: symmetric\nfingers:\n"), "direction: [-1, 0, 0]",
+                    "direction: [-1, 1, 0]"),
                {"field 'closing'", "symmetric"});
   // Custom fingers.
-  expect_error(edit(kCustom, "direction: [-1, 0, 0]", "direction: [0, 0, 0]"), {"field 'fingers[1].direction': must be a non-zero"});
+  expect_error(edit(kCustom, "direction: [-1, 0, 0]", "direction: [0, 0, 0]"),
+               {"field 'fingers[1].direction': must be a non-zero"});
   expect_error(edit(kCustom, "direction: [-1, 0, 0]", "direction: [-1, 0, 0.1]"),
                {"field 'fingers[1].direction': must be orthogonal to the approach axis z"});
-  expect_error(edit(kCustom, "direction: [2, 0, 0]", "direction: [0, 1, 0]"), {"field 'fingers[0].direction'", "+x"});
+  expect_error(edit(kCustom, "direction: [2, 0, 0]", "direction: [0, 1, 0]"),
+               {"field 'fingers[0].direction'", "+x"});
   expect_error(edit(kCustom, "base: [-0.05, 0, 0.1]", "base: [-0.05, 0, 0.01]"),
                {"field 'fingers[0].base'", "behind the palm face"});
   expect_error(edit(kCustom, "    travel: 0.03\n", "    travel: 0.03\n    finger_length: 0.1\n"),
                {"field 'fingers[0].finger_length': must be >= base z + pad.height/2 (0.12"});
-  expect_error(edit(kCustom, "  - base: [0.05, 0, 0.1]\n    direction: [-1, 0, 0]\n    travel: 0.03\n    pad: {width: 0.02, height: 0.04, thickness: 0.01}\n", ""),
+  expect_error(edit(kCustom,
+                    "  - base: [0.05, 0, 0.1]\n    direction: [-1, 0, 0]\n    travel: 0.03\n    pad: {width: "
+                    "0.02, height: 0.04, thickness: 0.01}\n",
+                    ""),
                {"field 'fingers': expected between 2 and"});
 }
 
 TEST(GripperValidation, OverlappingPads) {
   // Custom: both pads travel 55 mm from -+50 mm: they overlap by 10 mm when closed.
-  expect_error(edit(edit(kCustom, "    travel: 0.03\n", "    travel: 0.055\n"), "    travel: 0.03\n", "    travel: 0.055\n"),
+  expect_error(edit(edit(kCustom, "    travel: 0.03\n", "    travel: 0.055\n"), "    travel: 0.03\n",
+                    "    travel: 0.055\n"),
                {"field 'fingers'", "fingers 1 and 2 overlap in the closed position"});
   // 60 mm each: the closed pads only touch, back to back, but they pass through each other on the way.
-  expect_error(edit(edit(kCustom, "    travel: 0.03\n", "    travel: 0.06\n"), "    travel: 0.03\n", "    travel: 0.06\n"),
+  expect_error(edit(edit(kCustom, "    travel: 0.03\n", "    travel: 0.06\n"), "    travel: 0.03\n",
+                    "    travel: 0.06\n"),
                {"field 'fingers'", "fingers 1 and 2 overlap while closing"});
   // Custom: two pads at the same place when open.
-  expect_error(edit(kCustom, "base: [0.05, 0, 0.1]\n    direction: [-1, 0, 0]", "base: [-0.05, 0, 0.1]\n    direction: [1, 0, 0]"),
+  expect_error(edit(kCustom, "base: [0.05, 0, 0.1]\n    direction: [-1, 0, 0]",
+                    "base: [-0.05, 0, 0.1]\n    direction: [1, 0, 0]"),
                {"field 'fingers'", "overlap in the open position"});
   // Pads that only touch when closed are fine (parallel jaws with min_aperture 0).
-  EXPECT_NO_THROW(parse_gripper(edit(edit(kCustom, "    travel: 0.03\n", "    travel: 0.05\n"), "    travel: 0.03\n",
-                                     "    travel: 0.05\n"), "c.yaml"));
+  EXPECT_NO_THROW(parse_gripper(edit(edit(kCustom, "    travel: 0.03\n", "    travel: 0.05\n"),
+                                     "    travel: 0.03\n", "    travel: 0.05\n"),
+                                "c.yaml"));
   // Radial: three 20 mm pads cannot meet at a 1 mm radius (they fit down to 10 / tan 60 = 5.8 mm).
   expect_error(edit(kRadial, "closed_radius: 0.012", "closed_radius: 0.001"),
                {"field 'closed_radius'", "overlap in the closed position"});
@@ -438,10 +473,10 @@ TEST(GripperValidation, OverlappingPads) {
   expect_error(edit(kRadial, "finger_count: 3\n", "finger_count: 3\nangles: [0, 0.1, 3]\n"),
                {"field 'angles'", "fingers 1 and 2 overlap"});
   // Pads at different heights do not overlap.
-  EXPECT_NO_THROW(parse_gripper(
-      edit(edit(edit(kCustom, "    travel: 0.03\n", "    travel: 0.06\n"), "    travel: 0.03\n", "    travel: 0.06\n"),
-           "base: [0.05, 0, 0.1]", "base: [0.05, 0, 0.05]"),
-      "c.yaml"));
+  EXPECT_NO_THROW(parse_gripper(edit(edit(edit(kCustom, "    travel: 0.03\n", "    travel: 0.06\n"),
+                                          "    travel: 0.03\n", "    travel: 0.06\n"),
+                                     "base: [0.05, 0, 0.1]", "base: [0.05, 0, 0.05]"),
+                                "c.yaml"));
 }
 
 TEST(GripperValidation, SyntaxAndStructure) {
@@ -457,7 +492,8 @@ TEST(GripperValidation, FuzzFindings) {
   // A key with a line break (or another control character) keeps the message on one line.
   expect_error(kParallel + "\"col\\nour\\x01\": red\n", {"unknown key 'col\\x0aour\\x01'"});
   // A huge direction is normalised like any other (its squared norm overflows).
-  const GripperModel g = parse_gripper(edit(kCustom, "direction: [-1, 0, 0]", "direction: [-1e200, 0, 0]"), "c.yaml");
+  const GripperModel g =
+      parse_gripper(edit(kCustom, "direction: [-1, 0, 0]", "direction: [-1e200, 0, 0]"), "c.yaml");
   EXPECT_EQ(g.fingers[1].closing, Eigen::Vector3d(-1, 0, 0));
   expect_error(edit(kCustom, "direction: [-1, 0, 0]", "direction: [-1e200, 0, 1e200]"),
                {"field 'fingers[1].direction': must be orthogonal to the approach axis z"});
@@ -469,7 +505,8 @@ TEST(GripperValidation, FuzzFindings) {
 }
 
 TEST(GripperValidation, ErrorsNameTheLine) {
-  const std::string msg = error_of([&] { parse_gripper(edit(kParallel, "  width: 0.022", "  widht: 0.022"), "x.yaml"); });
+  const std::string msg =
+      error_of([&] { parse_gripper(edit(kParallel, "  width: 0.022", "  widht: 0.022"), "x.yaml"); });
   EXPECT_NE(msg.find("(line 13)"), std::string::npos) << msg;
 }
 

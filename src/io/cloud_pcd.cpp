@@ -29,13 +29,12 @@ struct Header {
 long long parse_count(const std::string& path, std::string_view key, std::string_view token) {
   long long v = 0;
   if (!parse_int(token, v) || v < 0)
-    fail(path, "header field '" + std::string(key) + "': expected a non-negative integer, got " +
-                   quote(token));
+    fail(path,
+         "header field '" + std::string(key) + "': expected a non-negative integer, got " + quote(token));
   return v;
 }
 
-void expect_values(const std::string& path, std::string_view key, std::size_t got,
-                   std::size_t want) {
+void expect_values(const std::string& path, std::string_view key, std::size_t got, std::size_t want) {
   if (got != want)
     fail(path, "header field '" + std::string(key) + "': expected " + std::to_string(want) +
                    " values (one per field), got " + std::to_string(got));
@@ -43,15 +42,22 @@ void expect_values(const std::string& path, std::string_view key, std::size_t go
 
 std::optional<Scalar> scalar_of(char type, int size) {
   switch (type) {
-    case 'F': return size == 4 ? std::optional(Scalar::F32)
-                   : size == 8 ? std::optional(Scalar::F64) : std::nullopt;
-    case 'I': return size == 1 ? std::optional(Scalar::I8) : size == 2 ? std::optional(Scalar::I16)
-                   : size == 4 ? std::optional(Scalar::I32) : size == 8 ? std::optional(Scalar::I64)
-                   : std::nullopt;
-    case 'U': return size == 1 ? std::optional(Scalar::U8) : size == 2 ? std::optional(Scalar::U16)
-                   : size == 4 ? std::optional(Scalar::U32) : size == 8 ? std::optional(Scalar::U64)
-                   : std::nullopt;
-    default: return std::nullopt;
+    case 'F':
+      return size == 4 ? std::optional(Scalar::F32) : size == 8 ? std::optional(Scalar::F64) : std::nullopt;
+    case 'I':
+      return size == 1   ? std::optional(Scalar::I8)
+             : size == 2 ? std::optional(Scalar::I16)
+             : size == 4 ? std::optional(Scalar::I32)
+             : size == 8 ? std::optional(Scalar::I64)
+                         : std::nullopt;
+    case 'U':
+      return size == 1   ? std::optional(Scalar::U8)
+             : size == 2 ? std::optional(Scalar::U16)
+             : size == 4 ? std::optional(Scalar::U32)
+             : size == 8 ? std::optional(Scalar::U64)
+                         : std::nullopt;
+    default:
+      return std::nullopt;
   }
 }
 
@@ -94,8 +100,7 @@ Header parse_header(std::string_view text, const std::string& path) {
       for (std::size_t i = 0; i < nv; ++i) {
         h.fields[i].count = parse_count(path, key, tok[i + 1]);
         if (h.fields[i].count < 1 || h.fields[i].count > (1 << 20))
-          fail(path, "header field 'COUNT': expected a count from 1 to 1048576, got " +
-                         quote(tok[i + 1]));
+          fail(path, "header field 'COUNT': expected a count from 1 to 1048576, got " + quote(tok[i + 1]));
       }
     } else if (key == "WIDTH" || key == "HEIGHT" || key == "POINTS") {
       if (nv != 1) fail(path, "header field '" + std::string(key) + "': expected one value");
@@ -103,8 +108,8 @@ Header parse_header(std::string_view text, const std::string& path) {
       (key == "WIDTH" ? h.width : key == "HEIGHT" ? h.height : h.points) = v;
     } else if (key == "VIEWPOINT") {
       if (nv != 7)
-        fail(path, "header field 'VIEWPOINT': expected 7 values (tx ty tz qw qx qy qz), got " +
-                       std::to_string(nv));
+        fail(path,
+             "header field 'VIEWPOINT': expected 7 values (tx ty tz qw qx qy qz), got " + std::to_string(nv));
       double v[7];
       for (int i = 0; i < 7; ++i)
         if (!parse_double(tok[i + 1], v[i]) || !std::isfinite(v[i]))
@@ -114,13 +119,12 @@ Header parse_header(std::string_view text, const std::string& path) {
       if (nv != 1) fail(path, "header field 'DATA': expected one value");
       h.data = std::string(tok[1]);
       if (h.data != "ascii" && h.data != "binary" && h.data != "binary_compressed")
-        fail(path, "header field 'DATA': expected ascii, binary or binary_compressed, got " +
-                       quote(tok[1]));
+        fail(path, "header field 'DATA': expected ascii, binary or binary_compressed, got " + quote(tok[1]));
       h.data_start = lines.position();
       break;
     } else {
-      fail(path, "header line " + std::to_string(lines.line_number()) +
-                     ": unknown keyword " + quote(key) + " (is this a PCD file?)");
+      fail(path, "header line " + std::to_string(lines.line_number()) + ": unknown keyword " + quote(key) +
+                     " (is this a PCD file?)");
     }
   }
   if (h.data.empty()) fail(path, "header has no DATA line (is this a PCD file?)");
@@ -130,21 +134,19 @@ Header parse_header(std::string_view text, const std::string& path) {
   for (Field& f : h.fields) {
     const auto s = scalar_of(f.type, f.size);
     if (!s)
-      fail(path, "field " + quote(f.name) + ": unsupported TYPE " + std::string(1, f.type) +
-                     " with SIZE " + std::to_string(f.size));
+      fail(path, "field " + quote(f.name) + ": unsupported TYPE " + std::string(1, f.type) + " with SIZE " +
+                     std::to_string(f.size));
     f.scalar = *s;
   }
   if (h.points < 0 && h.width < 0) fail(path, "header has neither POINTS nor WIDTH");
   if (h.height < 0) h.height = 1;
   if (h.width < 0) h.width = h.points / std::max(h.height, 1LL);
   long long wh = 0;
-  if (__builtin_mul_overflow(h.width, h.height, &wh))
-    fail(path, "header: WIDTH x HEIGHT is too large");
+  if (__builtin_mul_overflow(h.width, h.height, &wh)) fail(path, "header: WIDTH x HEIGHT is too large");
   if (h.points < 0) h.points = wh;
   if (wh != h.points)
-    fail(path, "header: WIDTH x HEIGHT (" + std::to_string(h.width) + " x " +
-                   std::to_string(h.height) + ") does not match POINTS " +
-                   std::to_string(h.points));
+    fail(path, "header: WIDTH x HEIGHT (" + std::to_string(h.width) + " x " + std::to_string(h.height) +
+                   ") does not match POINTS " + std::to_string(h.points));
   return h;
 }
 
@@ -176,9 +178,8 @@ Wanted find_fields(const Header& h, const std::string& path) {
   return w;
 }
 
-void read_ascii(std::string_view text, const Header& h, const Wanted& w,
-                const std::string& path, std::vector<Eigen::Vector3d>& pts,
-                std::vector<Eigen::Vector3d>& nrm) {
+void read_ascii(std::string_view text, const Header& h, const Wanted& w, const std::string& path,
+                std::vector<Eigen::Vector3d>& pts, std::vector<Eigen::Vector3d>& nrm) {
   std::vector<long long> column(h.fields.size());  // first token of each field
   long long total = 0;
   for (std::size_t f = 0; f < h.fields.size(); ++f) {
@@ -205,15 +206,15 @@ void read_ascii(std::string_view text, const Header& h, const Wanted& w,
     split_tokens(line, tok);
     if (tok.empty()) continue;
     if (tok.size() != std::size_t(total))
-      fail(path, "point " + std::to_string(i + 1) + ": expected " + std::to_string(total) +
-                     " values, got " + std::to_string(tok.size()));
+      fail(path, "point " + std::to_string(i + 1) + ": expected " + std::to_string(total) + " values, got " +
+                     std::to_string(tok.size()));
     pts.emplace_back(value(w.xyz[0], i), value(w.xyz[1], i), value(w.xyz[2], i));
     if (normals) nrm.emplace_back(value(w.normal[0], i), value(w.normal[1], i), value(w.normal[2], i));
     ++i;
   }
   if (i < h.points)
-    fail(path, "truncated: expected " + std::to_string(h.points) + " points, file ends after " +
-                   std::to_string(i));
+    fail(path,
+         "truncated: expected " + std::to_string(h.points) + " points, file ends after " + std::to_string(i));
 }
 
 /// Binary layouts: the value of field f for point i is at base[f] + i * stride[f] in `data`.
@@ -262,12 +263,13 @@ Cloud parse_pcd(std::string_view text, const std::string& path) {
       read_binary(text.data() + h.data_start, h, w, false, pts, nrm);
     } else {
       if (left < 8) fail(path, "truncated: binary_compressed data has no size header");
-      const std::uint32_t packed = std::uint32_t(decode_integer(text.data() + h.data_start, Scalar::U32, false));
-      const std::uint32_t unpacked = std::uint32_t(decode_integer(text.data() + h.data_start + 4, Scalar::U32, false));
+      const std::uint32_t packed =
+          std::uint32_t(decode_integer(text.data() + h.data_start, Scalar::U32, false));
+      const std::uint32_t unpacked =
+          std::uint32_t(decode_integer(text.data() + h.data_start + 4, Scalar::U32, false));
       if (need != unpacked)
-        fail(path, "binary_compressed: uncompressed size " + std::to_string(unpacked) +
-                       " does not match " + std::to_string(h.points) + " points of " +
-                       std::to_string(point_step) + " bytes");
+        fail(path, "binary_compressed: uncompressed size " + std::to_string(unpacked) + " does not match " +
+                       std::to_string(h.points) + " points of " + std::to_string(point_step) + " bytes");
       if (packed > left - 8)
         fail(path, "truncated: binary_compressed data of " + std::to_string(packed) +
                        " bytes, file ends after " + std::to_string(left - 8));

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <optional>
 
-#include "io/file_formats.hpp"
 #include "graspmap/error.hpp"
+#include "io/file_formats.hpp"
 #include "io/io_util.hpp"
 
 namespace graspmap::io {
@@ -75,10 +75,14 @@ Header parse_header(std::string_view text, const std::string& path) {
     }
     if (tok[0] == "format") {
       if (tok.size() < 2) fail(path, at() + "format line has no format");
-      if (tok[1] == "ascii") h.format = Format::Ascii;
-      else if (tok[1] == "binary_little_endian") h.format = Format::BinaryLE;
-      else if (tok[1] == "binary_big_endian") h.format = Format::BinaryBE;
-      else fail(path, at() + "unknown format " + quote(tok[1]));
+      if (tok[1] == "ascii")
+        h.format = Format::Ascii;
+      else if (tok[1] == "binary_little_endian")
+        h.format = Format::BinaryLE;
+      else if (tok[1] == "binary_big_endian")
+        h.format = Format::BinaryBE;
+      else
+        fail(path, at() + "unknown format " + quote(tok[1]));
       have_format = true;
     } else if (tok[0] == "element") {
       long long n = 0;
@@ -157,8 +161,7 @@ class Body {
   }
   std::size_t bytes_left() const { return text_.size() - pos_; }
   [[noreturn]] void error(const std::string& what) const {
-    fail(path_, (element ? *element : std::string("element")) + " " + std::to_string(row) + ": " +
-                    what);
+    fail(path_, (element ? *element : std::string("element")) + " " + std::to_string(row) + ": " + what);
   }
 
  private:

@@ -28,12 +28,10 @@ Cloud parse_text_cloud(std::string_view text, const std::string& path) {
     }
     if (columns == 0) {
       if (tok.size() != 3 && tok.size() != 6)
-        fail(path, at() + "expected 3 or 6 values (x y z [nx ny nz]), got " +
-                       std::to_string(tok.size()));
+        fail(path, at() + "expected 3 or 6 values (x y z [nx ny nz]), got " + std::to_string(tok.size()));
       columns = tok.size();
     } else if (tok.size() != columns) {
-      fail(path, at() + "expected " + std::to_string(columns) + " values, got " +
-                     std::to_string(tok.size()));
+      fail(path, at() + "expected " + std::to_string(columns) + " values, got " + std::to_string(tok.size()));
     }
     for (std::size_t i = 0; i < columns; ++i)
       if (!parse_double(tok[i], v[i])) fail(path, at() + "expected a number, got " + quote(tok[i]));

@@ -5,16 +5,16 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <charconv>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
-#include <charconv>
-#include <cmath>
 #include <limits>
 #include <numbers>
 #include <optional>
 #include <set>
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -27,10 +27,10 @@ namespace graspmap {
 
 namespace {
 
-constexpr double kMaxLength = 1.0;       // m: anything longer than this is a typo (mm for m...)
-constexpr double kDirectionTol = 1e-6;   // |z| of a normalised closing direction
-constexpr double kOverlapTol = 1e-9;     // m: pads closer than this "touch" rather than overlap
-constexpr int kMaxFingers = 16;  // the surface scan keeps one bit per finger
+constexpr double kMaxLength = 1.0;      // m: anything longer than this is a typo (mm for m...)
+constexpr double kDirectionTol = 1e-6;  // |z| of a normalised closing direction
+constexpr double kOverlapTol = 1e-9;    // m: pads closer than this "touch" rather than overlap
+constexpr int kMaxFingers = 16;         // the surface scan keeps one bit per finger
 
 std::string format_number(double v) {
   if (std::isnan(v)) return "nan";
@@ -71,11 +71,16 @@ std::string printable(const std::string& s) {
 /// "got ..." part of a type error.
 std::string describe(const YAML::Node& node) {
   switch (node.Type()) {
-    case YAML::NodeType::Scalar: return "'" + one_line(node.Scalar()) + "'";
-    case YAML::NodeType::Sequence: return "a list";
-    case YAML::NodeType::Map: return "a map";
-    case YAML::NodeType::Null: return "an empty value";
-    default: return "nothing";
+    case YAML::NodeType::Scalar:
+      return "'" + one_line(node.Scalar()) + "'";
+    case YAML::NodeType::Sequence:
+      return "a list";
+    case YAML::NodeType::Map:
+      return "a map";
+    case YAML::NodeType::Null:
+      return "an empty value";
+    default:
+      return "nothing";
   }
 }
 
@@ -114,8 +119,7 @@ class Reporter {
   }
   [[noreturn]] void fail(const std::string& message) const { throw Error(source_ + ": " + message); }
 
-  [[noreturn]] void field(const std::string& path, const std::string& message,
-                          const YAML::Node& at) const {
+  [[noreturn]] void field(const std::string& path, const std::string& message, const YAML::Node& at) const {
     fail("field '" + path + "': " + message, at);
   }
 
@@ -197,11 +201,13 @@ class Fields {
 
   double check_length(const std::string& path, double d, const YAML::Node& v, bool allow_zero) const {
     if (allow_zero ? d < 0 : d <= 0)
-      rep_.field(path, std::string(allow_zero ? "must be >= 0" : "must be > 0") + ", got " +
-                           format_number(d), v);
+      rep_.field(path, std::string(allow_zero ? "must be >= 0" : "must be > 0") + ", got " + format_number(d),
+                 v);
     if (d > kMaxLength)
-      rep_.field(path, "must be <= " + format_number(kMaxLength) + " m (lengths are in metres), got " +
-                           format_number(d), v);
+      rep_.field(
+          path,
+          "must be <= " + format_number(kMaxLength) + " m (lengths are in metres), got " + format_number(d),
+          v);
     return d;
   }
 
@@ -258,8 +264,9 @@ Eigen::Vector3d read_vector3(const Reporter& rep, const Fields& f, const std::st
   const YAML::Node& v = f.required(key);
   const std::string path = f.join(key);
   if (!v.IsSequence() || v.size() != 3)
-    rep.field(path, "expected a list of 3 numbers [x, y, z], got " +
-                        (v.IsSequence() ? "a list of " + std::to_string(v.size()) : describe(v)),
+    rep.field(path,
+              "expected a list of 3 numbers [x, y, z], got " +
+                  (v.IsSequence() ? "a list of " + std::to_string(v.size()) : describe(v)),
               v);
   Eigen::Vector3d out;
   for (int i = 0; i < 3; ++i) out[i] = f.to_number(path + "[" + std::to_string(i) + "]", v[i]);
@@ -305,8 +312,8 @@ bool pads_overlap(const Finger& a, const Eigen::Vector3d& face_a, const Finger& 
 
 /// Checks that no two pads overlap: open, closed, or on the way (all fingers moving together,
 /// each over its own travel). `field` names what to fix in the message.
-void check_pad_overlaps(const Reporter& rep, const std::vector<Finger>& fingers,
-                        const std::string& field, const YAML::Node& at) {
+void check_pad_overlaps(const Reporter& rep, const std::vector<Finger>& fingers, const std::string& field,
+                        const YAML::Node& at) {
   // Steps fine enough that pads cannot jump through each other between two samples.
   double max_travel = 0, min_thickness = 1e300;
   for (const Finger& f : fingers) {
@@ -324,20 +331,21 @@ void check_pad_overlaps(const Reporter& rep, const std::vector<Finger>& fingers,
         if (!pads_overlap(a, a.pad_center + s * a.travel * a.closing, b,
                           b.pad_center + s * b.travel * b.closing))
           continue;
-        const std::string when = k == 0       ? "in the open position"
-                                 : k == steps ? "in the closed position"
-                                              : "while closing (at " + std::to_string(100 * k / steps) +
-                                                    "% of their travel)";
-        rep.field(field, "the pads of fingers " + std::to_string(i + 1) + " and " +
-                             std::to_string(j + 1) + " overlap " + when,
+        const std::string when =
+            k == 0       ? "in the open position"
+            : k == steps ? "in the closed position"
+                         : "while closing (at " + std::to_string(100 * k / steps) + "% of their travel)";
+        rep.field(field,
+                  "the pads of fingers " + std::to_string(i + 1) + " and " + std::to_string(j + 1) +
+                      " overlap " + when,
                   at);
       }
     }
   }
 }
 
-Finger make_finger(const Eigen::Vector3d& face, const Eigen::Vector3d& closing, double travel,
-                   const Pad& pad, double length, double link_width) {
+Finger make_finger(const Eigen::Vector3d& face, const Eigen::Vector3d& closing, double travel, const Pad& pad,
+                   double length, double link_width) {
   Finger f;
   f.pad_center = (face.array() + 0.0).matrix();  // + 0.0 turns -0 into 0 (cleaner output)
   f.closing = (closing.array() + 0.0).matrix();
@@ -377,11 +385,11 @@ FingerShape read_finger_shape(const Reporter& rep, const Fields& f) {
 }
 
 const std::vector<std::string_view> kCommonKeys = {"name", "kind", "tcp_offset", "palm"};
-const std::vector<std::string_view> kParallelKeys = {"max_aperture", "min_aperture", "pad",
-                                                     "finger_length", "link_width", "closing"};
-const std::vector<std::string_view> kRadialKeys = {"finger_count", "angles", "open_radius",
-                                                   "closed_radius", "pad", "finger_length",
-                                                   "link_width", "closing"};
+const std::vector<std::string_view> kParallelKeys = {"max_aperture",  "min_aperture", "pad",
+                                                     "finger_length", "link_width",   "closing"};
+const std::vector<std::string_view> kRadialKeys = {"finger_count",  "angles", "open_radius",
+                                                   "closed_radius", "pad",    "finger_length",
+                                                   "link_width",    "closing"};
 const std::vector<std::string_view> kCustomKeys = {"fingers", "closing"};
 
 std::vector<std::string_view> concat(const std::vector<std::string_view>& a,
@@ -403,8 +411,10 @@ void parse_parallel(const Reporter& rep, const Fields& top, GripperModel& g) {
 
   const double z = length - 0.5 * pad.height;
   const double travel = 0.5 * (max_ap - min_ap);
-  g.fingers.push_back(make_finger({-0.5 * max_ap, 0, z}, Eigen::Vector3d::UnitX(), travel, pad, length, link));
-  g.fingers.push_back(make_finger({0.5 * max_ap, 0, z}, -Eigen::Vector3d::UnitX(), travel, pad, length, link));
+  g.fingers.push_back(
+      make_finger({-0.5 * max_ap, 0, z}, Eigen::Vector3d::UnitX(), travel, pad, length, link));
+  g.fingers.push_back(
+      make_finger({0.5 * max_ap, 0, z}, -Eigen::Vector3d::UnitX(), travel, pad, length, link));
   check_pad_overlaps(rep, g.fingers, "min_aperture", top.node());
 }
 
@@ -414,8 +424,8 @@ void parse_radial(const Reporter& rep, const Fields& top, GripperModel& g) {
   if (count_d != std::floor(count_d))
     rep.field("finger_count", "expected an integer, got " + describe(count_node), count_node);
   if (count_d < 2 || count_d > kMaxFingers)
-    rep.field("finger_count", "must be between 2 and " + std::to_string(kMaxFingers) + ", got " +
-                                  format_number(count_d),
+    rep.field("finger_count",
+              "must be between 2 and " + std::to_string(kMaxFingers) + ", got " + format_number(count_d),
               count_node);
   const int n = static_cast<int>(count_d);
 
@@ -424,8 +434,9 @@ void parse_radial(const Reporter& rep, const Fields& top, GripperModel& g) {
     const YAML::Node& a = top.required("angles");
     if (!a.IsSequence()) rep.field("angles", "expected a list of angles (radians), got " + describe(a), a);
     if (static_cast<int>(a.size()) != n)
-      rep.field("angles", "expected " + std::to_string(n) + " angles (one per finger, finger_count = " +
-                              std::to_string(n) + "), got " + std::to_string(a.size()),
+      rep.field("angles",
+                "expected " + std::to_string(n) + " angles (one per finger, finger_count = " +
+                    std::to_string(n) + "), got " + std::to_string(a.size()),
                 a);
     for (std::size_t k = 0; k < a.size(); ++k)
       angles.push_back(top.to_number("angles[" + std::to_string(k) + "]", a[k]));
@@ -464,21 +475,22 @@ void parse_custom(const Reporter& rep, const Fields& top, GripperModel& g) {
   const YAML::Node& list = top.required("fingers");
   if (!list.IsSequence()) rep.field("fingers", "expected a list of fingers, got " + describe(list), list);
   if (list.size() < 2 || list.size() > static_cast<std::size_t>(kMaxFingers))
-    rep.field("fingers", "expected between 2 and " + std::to_string(kMaxFingers) + " fingers, got " +
-                             std::to_string(list.size()),
+    rep.field("fingers",
+              "expected between 2 and " + std::to_string(kMaxFingers) + " fingers, got " +
+                  std::to_string(list.size()),
               list);
   g.closing = read_closing(rep, top, Closing::Independent);
 
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string path = "fingers[" + std::to_string(i) + "]";
-    const Fields f(rep, list[i], path,
-                   {"base", "direction", "travel", "pad", "finger_length", "link_width"});
+    const Fields f(rep, list[i], path, {"base", "direction", "travel", "pad", "finger_length", "link_width"});
     const Eigen::Vector3d base = read_vector3(rep, f, "base");
     for (int k = 0; k < 3; ++k)
       if (std::abs(base[k]) > kMaxLength)
-        rep.field(path + ".base", "coordinates must be within +-" + format_number(kMaxLength) +
-                                      " m, got " + format_vector(base),
-                  f.required("base"));
+        rep.field(
+            path + ".base",
+            "coordinates must be within +-" + format_number(kMaxLength) + " m, got " + format_vector(base),
+            f.required("base"));
     Eigen::Vector3d dir = read_vector3(rep, f, "direction");
     double norm = dir.norm();
     if (std::isinf(norm)) norm = dir.stableNorm();  // [1e200, 0, 0]: the squares overflow
@@ -487,16 +499,15 @@ void parse_custom(const Reporter& rep, const Fields& top, GripperModel& g) {
                 f.required("direction"));
     dir /= norm;
     if (std::abs(dir.z()) > kDirectionTol)
-      rep.field(path + ".direction",
-                "must be orthogonal to the approach axis z (normalised z component " +
-                    format_number(dir.z()) + ")",
-                f.required("direction"));
+      rep.field(
+          path + ".direction",
+          "must be orthogonal to the approach axis z (normalised z component " + format_number(dir.z()) + ")",
+          f.required("direction"));
     dir.z() = 0.0;
     dir.normalize();
     if (i == 0 && (dir - Eigen::Vector3d::UnitX()).norm() > kDirectionTol)
       rep.field(path + ".direction",
-                "finger 1 defines the wrist's x axis and must close along +x, got " +
-                    format_vector(dir),
+                "finger 1 defines the wrist's x axis and must close along +x, got " + format_vector(dir),
                 f.required("direction"));
     if (i == 0) dir = Eigen::Vector3d::UnitX();
     const double travel = f.length("travel");
@@ -527,8 +538,7 @@ void parse_custom(const Reporter& rep, const Fields& top, GripperModel& g) {
   if (g.closing == Closing::Symmetric) {
     if (g.fingers.size() != 2 || g.fingers[0].closing.dot(g.fingers[1].closing) > -1 + kDirectionTol ||
         std::abs(g.fingers[0].travel - g.fingers[1].travel) > kOverlapTol)
-      rep.field("closing",
-                "'symmetric' needs exactly 2 opposed fingers with equal travel; use 'independent'",
+      rep.field("closing", "'symmetric' needs exactly 2 opposed fingers with equal travel; use 'independent'",
                 top.required("closing"));
   }
   check_pad_overlaps(rep, g.fingers, "fingers", list);
@@ -548,7 +558,8 @@ GripperModel parse_gripper(const std::string& yaml_text, const std::string& sour
     rep.fail("YAML syntax error" + where + ": " + one_line(e.msg));
   }
   if (!root.IsDefined() || root.IsNull()) rep.fail("empty gripper description (expected a map of fields)");
-  if (!root.IsMap()) rep.fail("expected a map of gripper fields at the top level, got " + describe(root), root);
+  if (!root.IsMap())
+    rep.fail("expected a map of gripper fields at the top level, got " + describe(root), root);
 
   // The kind decides which keys are allowed, so read it first.
   const YAML::Node& const_root = root;
@@ -557,9 +568,12 @@ GripperModel parse_gripper(const std::string& yaml_text, const std::string& sour
   if (!kind_node.IsScalar()) rep.field("kind", "expected a string, got " + describe(kind_node), kind_node);
   const std::string kind = kind_node.Scalar();
   const std::vector<std::string_view>* specific = nullptr;
-  if (kind == "parallel") specific = &kParallelKeys;
-  else if (kind == "radial") specific = &kRadialKeys;
-  else if (kind == "custom") specific = &kCustomKeys;
+  if (kind == "parallel")
+    specific = &kParallelKeys;
+  else if (kind == "radial")
+    specific = &kRadialKeys;
+  else if (kind == "custom")
+    specific = &kCustomKeys;
   else
     rep.field("kind", "expected 'parallel', 'radial' or 'custom', got '" + one_line(kind) + "'", kind_node);
 
@@ -572,9 +586,12 @@ GripperModel parse_gripper(const std::string& yaml_text, const std::string& sour
   g.name = top.string("name");
   if (g.name.empty()) rep.field("name", "must not be empty", top.required("name"));
   g.palm = read_palm(rep, top);
-  if (kind == "parallel") parse_parallel(rep, top, g);
-  else if (kind == "radial") parse_radial(rep, top, g);
-  else parse_custom(rep, top, g);
+  if (kind == "parallel")
+    parse_parallel(rep, top, g);
+  else if (kind == "radial")
+    parse_radial(rep, top, g);
+  else
+    parse_custom(rep, top, g);
 
   if (auto tcp = top.optional_length("tcp_offset", /*allow_zero=*/true)) {
     g.tcp_offset = *tcp;
@@ -589,7 +606,8 @@ GripperModel parse_gripper(const std::string& yaml_text, const std::string& sour
 
 GripperModel load_gripper(const std::string& path) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw Error("cannot open '" + path + "': " + std::strerror(EISDIR));
+  if (std::filesystem::is_directory(path, ec))
+    throw Error("cannot open '" + path + "': " + std::strerror(EISDIR));
   errno = 0;
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error("cannot open '" + path + "': " + std::strerror(errno));

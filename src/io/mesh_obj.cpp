@@ -30,8 +30,7 @@ Mesh parse_obj(std::string_view text, const std::string& path) {
       for (std::size_t i = 1; i < tok.size(); ++i) {
         const std::string_view ref = tok[i].substr(0, tok[i].find('/'));
         long long idx = 0;
-        if (!parse_int(ref, idx) || idx == 0)
-          fail(path, at() + "bad face vertex reference " + quote(tok[i]));
+        if (!parse_int(ref, idx) || idx == 0) fail(path, at() + "bad face vertex reference " + quote(tok[i]));
         const long long zero_based = idx < 0 ? nv + idx : idx - 1;
         if (zero_based < 0 || zero_based >= nv)
           fail(path, at() + "face vertex index " + std::to_string(idx) + " out of range (" +

@@ -28,15 +28,14 @@ Mesh parse_off(std::string_view text, const std::string& path) {
     counts = tok;
   }
   long long nv = 0, nf = 0;
-  if (counts.size() < 2 || !parse_int(counts[0], nv) || !parse_int(counts[1], nf) || nv < 0 ||
-      nf < 0)
+  if (counts.size() < 2 || !parse_int(counts[0], nv) || !parse_int(counts[1], nf) || nv < 0 || nf < 0)
     fail(path, at() + "expected the counts 'vertices faces edges'");
   Mesh mesh;
   mesh.vertices.reserve(std::min<std::size_t>(std::size_t(nv), text.size() / 6 + 1));
   for (long long i = 0; i < nv; ++i) {
     if (!next_tokens())
-      fail(path, "truncated: expected " + std::to_string(nv) + " vertices, file ends after " +
-                     std::to_string(i));
+      fail(path,
+           "truncated: expected " + std::to_string(nv) + " vertices, file ends after " + std::to_string(i));
     if (tok.size() < 3) fail(path, at() + "vertex needs 3 coordinates");
     double c[3];
     for (int k = 0; k < 3; ++k)
@@ -47,8 +46,8 @@ Mesh parse_off(std::string_view text, const std::string& path) {
   std::vector<int> poly;
   for (long long f = 0; f < nf; ++f) {
     if (!next_tokens())
-      fail(path, "truncated: expected " + std::to_string(nf) + " faces, file ends after " +
-                     std::to_string(f));
+      fail(path,
+           "truncated: expected " + std::to_string(nf) + " faces, file ends after " + std::to_string(f));
     long long n = 0;
     if (!parse_int(tok[0], n) || n < 3 || std::size_t(n) + 1 > tok.size())
       fail(path, at() + "expected 'n i0 ... i(n-1)' with n >= 3");

@@ -79,15 +79,15 @@ Mesh parse_stl(std::string_view data, const std::string& path) {
   }
   // ASCII: starts with "solid" and its beginning is text (binary floats are not).
   const std::size_t start = data.find_first_not_of(" \t\r\n");
-  const bool text = std::all_of(data.begin(), data.begin() + std::ptrdiff_t(std::min<std::size_t>(data.size(), 1024)),
-                                [](char c) { return (c >= 32 && c < 127) || c == '\n' || c == '\r' || c == '\t'; });
+  const bool text =
+      std::all_of(data.begin(), data.begin() + std::ptrdiff_t(std::min<std::size_t>(data.size(), 1024)),
+                  [](char c) { return (c >= 32 && c < 127) || c == '\n' || c == '\r' || c == '\t'; });
   if (text && start != std::string::npos && data.compare(start, 5, "solid") == 0)
     return read_ascii_stl(data, path);
   if (data.size() < 84) fail(path, "not an STL file (too short for binary STL, not ascii STL)");
   const unsigned long long n = (unsigned long long)decode_integer(data.data() + 80, Scalar::U32, false);
-  fail(path, "binary STL: header says " + std::to_string(n) + " triangles (" +
-                 std::to_string(84 + 50 * n) + " bytes) but the file has " +
-                 std::to_string(data.size()) + " bytes");
+  fail(path, "binary STL: header says " + std::to_string(n) + " triangles (" + std::to_string(84 + 50 * n) +
+                 " bytes) but the file has " + std::to_string(data.size()) + " bytes");
 }
 
 Mesh read_stl(const std::string& path) { return parse_stl(read_file(path), path); }

@@ -5,7 +5,7 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace graspmap;
   const std::string source = "fuzz.stl";
-  fuzz::expect_result_or_error(source, [&] { return io::parse_stl(fuzz::bytes_of(data, size), source); },
-                               fuzz::check_mesh);
+  fuzz::expect_result_or_error(
+      source, [&] { return io::parse_stl(fuzz::bytes_of(data, size), source); }, fuzz::check_mesh);
   return 0;
 }
