@@ -8,7 +8,7 @@
 #   FUZZ_RUNS=1000000 scripts/fuzz.sh        a number of executions per target instead of a time
 #
 # Environment: FUZZ_SECONDS (20), FUZZ_RUNS (unset), FUZZ_MAX_LEN (4096 bytes), FUZZ_TIMEOUT
-# (10 s for one input), BUILD_DIR (build-fuzz), JOBS (2), CC/CXX (clang-14/clang++-14).
+# (10 s for one input), BUILD_DIR (build-fuzz), JOBS (nproc), CC/CXX (clang-14/clang++-14).
 # New inputs the fuzzer finds go to BUILD_DIR/fuzz-corpus/<target> (kept between runs, never
 # into the committed seeds); a crashing input to BUILD_DIR/fuzz-artifacts/<target>/.
 set -euo pipefail
@@ -16,7 +16,7 @@ cd "$(dirname "$0")/.."
 
 ALL_TARGETS=(fuzz_pcd fuzz_ply fuzz_obj fuzz_stl fuzz_off fuzz_gripper)
 BUILD_DIR="${BUILD_DIR:-build-fuzz}"
-JOBS="${JOBS:-2}"
+JOBS="${JOBS:-$(nproc)}"
 FUZZ_SECONDS="${FUZZ_SECONDS:-20}"
 FUZZ_RUNS="${FUZZ_RUNS:-}"
 FUZZ_MAX_LEN="${FUZZ_MAX_LEN:-4096}"
@@ -27,9 +27,17 @@ for t in "${targets[@]}"; do
   [[ " ${ALL_TARGETS[*]} " == *" $t "* ]] || { echo "fuzz: unknown target '$t' (${ALL_TARGETS[*]})" >&2; exit 2; }
 done
 
-cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_C_COMPILER="${CC:-clang-14}" \
-  -DCMAKE_CXX_COMPILER="${CXX:-clang++-14}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGRASPMAP_FUZZ=ON \
-  -DGRASPMAP_BUILD_TESTS=OFF -DGRASPMAP_BUILD_BENCH=OFF -DGRASPMAP_BUILD_PYTHON=OFF >/dev/null
+# A new build folder is configured for the fuzz targets only; an existing one (such as the one
+# of scripts/ci_sanitizers.sh) is used as it is configured, if it is a GRASPMAP_FUZZ build.
+if [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
+  cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_C_COMPILER="${CC:-clang-14}" \
+    -DCMAKE_CXX_COMPILER="${CXX:-clang++-14}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGRASPMAP_FUZZ=ON \
+    -DGRASPMAP_BUILD_TESTS=OFF -DGRASPMAP_BUILD_BENCH=OFF -DGRASPMAP_BUILD_PYTHON=OFF >/dev/null
+fi
+if ! grep -q '^GRASPMAP_FUZZ:BOOL=ON$' "$BUILD_DIR/CMakeCache.txt"; then
+  echo "fuzz: $BUILD_DIR is not a GRASPMAP_FUZZ build (remove it, or set BUILD_DIR)" >&2
+  exit 2
+fi
 cmake --build "$BUILD_DIR" -j"$JOBS" --target "${targets[@]}"
 
 limit=(-max_total_time="$FUZZ_SECONDS")

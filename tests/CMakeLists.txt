@@ -20,7 +20,9 @@ function(graspmap_test_program name label)
     GRASPMAP_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
     GRASPMAP_CLI="$<TARGET_FILE:graspmap>")
   graspmap_warnings(${name})
-  add_dependencies(${name} graspmap)
+  if(NOT label STREQUAL "unit")  # the unit tests do not run build/graspmap
+    add_dependencies(${name} graspmap)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${label})
 endfunction()
 graspmap_test_program(graspmap_unit_tests unit ${GRASPMAP_UNIT_TESTS})

@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# CI: the unit tests under AddressSanitizer + UndefinedBehaviorSanitizer, then a short run of
+# every fuzz target (docs/development.md). One clang-14 build in build-sanitizers/ serves both:
+# GRASPMAP_SANITIZE and GRASPMAP_FUZZ together compile the project once, with
+# -fsanitize=fuzzer-no-link,address,undefined, and only the targets needed are built.
+# Installs clang-14 with its runtimes (and the build dependencies, as scripts/setup.sh does) when
+# missing; safe to rerun (apt skips what is installed, the build is incremental).
+# Environment: BUILD_DIR (build-sanitizers), FUZZ_SECONDS (10, per target), JOBS (nproc).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BUILD_DIR="${BUILD_DIR:-build-sanitizers}"
+JOBS="${JOBS:-$(nproc)}"
+FUZZ_SECONDS="${FUZZ_SECONDS:-10}"
+start=$(date +%s)
+
+PACKAGES=(
+  clang-14 libclang-rt-14-dev llvm-14  # compiler, ASan/UBSan/libFuzzer runtimes, llvm-symbolizer
+  cmake ninja-build pkg-config
+  libeigen3-dev libnanoflann-dev libtbb-dev libqhull-dev libyaml-cpp-dev libhdf5-dev
+  libfmt-dev libcli11-dev nlohmann-json3-dev libembree-dev libmujoco-dev libgtest-dev
+)
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "ci_sanitizers: installing ${missing[*]}"
+  SUDO=""
+  [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+# Compiling is most of the run: -O1 with line tables only takes about 40 % less than
+# RelWithDebInfo's -O2 -g and still gives symbolised stack traces. (-O0 would halve it again,
+# but the unit tests then run several times longer: much of their work is inlined Eigen code.)
+cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
+  -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" \
+  -DGRASPMAP_SANITIZE=ON -DGRASPMAP_FUZZ=ON -DGRASPMAP_BUILD_TESTS=ON -DGRASPMAP_BUILD_BENCH=OFF \
+  -DGRASPMAP_BUILD_PYTHON=OFF >/dev/null
+cmake --build "$BUILD_DIR" -j"$JOBS" --target graspmap_unit_tests graspmap_fuzz
+built=$(date +%s)
+
+# Any ASan/LSan/UBSan report fails its test: ASan and LSan exit non-zero, UBSan aborts
+# (-fno-sanitize-recover=undefined). Nothing is suppressed.
+ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:check_initialization_order=1:strict_init_order=1:detect_stack_use_after_return=1}" \
+UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}" \
+  ctest --test-dir "$BUILD_DIR" -L unit --output-on-failure -j"$JOBS"
+tested=$(date +%s)
+
+BUILD_DIR="$BUILD_DIR" JOBS="$JOBS" FUZZ_SECONDS="$FUZZ_SECONDS" ./scripts/fuzz.sh
+end=$(date +%s)
+echo "ci_sanitizers: build $((built - start)) s, unit tests $((tested - built)) s," \
+     "fuzzing $((end - tested)) s, total $((end - start)) s"
