@@ -268,15 +268,8 @@ void bind_building(py::module_& m) {
           "orientations",
           [](const Evaluator& e) {
             const auto& q = e.evaluator().orientations();
-            py::array_t<double> out({py::ssize_t(q.size()), py::ssize_t(4)});
-            auto a = out.mutable_unchecked<2>();
-            for (std::size_t i = 0; i < q.size(); ++i) {
-              a(py::ssize_t(i), 0) = q[i].w();
-              a(py::ssize_t(i), 1) = q[i].x();
-              a(py::ssize_t(i), 2) = q[i].y();
-              a(py::ssize_t(i), 3) = q[i].z();
-            }
-            return out;
+            return quaternions_to_array(
+                q.size(), [&](std::size_t i) -> const auto& { return q[i]; });
           },
           "(orientation_count, 4) the grid's orientations in (w, x, y, z) order")
       .def_property_readonly(

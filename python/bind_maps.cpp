@@ -143,16 +143,8 @@ void bind_maps(py::module_& m) {
       .def_property_readonly(
           "quaternions",
           [](const GraspMap& map) {
-            py::array_t<double> out({py::ssize_t(map.cells.size()), py::ssize_t(4)});
-            auto a = out.mutable_unchecked<2>();
-            for (std::size_t i = 0; i < map.cells.size(); ++i) {
-              const Eigen::Quaterniond& q = map.cells[i].rotation;
-              a(py::ssize_t(i), 0) = q.w();
-              a(py::ssize_t(i), 1) = q.x();
-              a(py::ssize_t(i), 2) = q.y();
-              a(py::ssize_t(i), 3) = q.z();
-            }
-            return out;
+            return quaternions_to_array(
+                map.cells.size(), [&](std::size_t i) -> const auto& { return map.cells[i].rotation; });
           },
           "(N, 4) float64 wrist orientations, object frame, in (w, x, y, z) order (scalar first)")
       .def_property_readonly(

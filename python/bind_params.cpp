@@ -211,15 +211,8 @@ void bind_params(py::module_& m) {
       "orientation_grid",
       [](int n) {
         const std::vector<Eigen::Quaterniond> q = orientation_grid(n);
-        py::array_t<double> out({py::ssize_t(q.size()), py::ssize_t(4)});
-        auto a = out.mutable_unchecked<2>();
-        for (std::size_t i = 0; i < q.size(); ++i) {
-          a(py::ssize_t(i), 0) = q[i].w();
-          a(py::ssize_t(i), 1) = q[i].x();
-          a(py::ssize_t(i), 2) = q[i].y();
-          a(py::ssize_t(i), 3) = q[i].z();
-        }
-        return out;
+        return quaternions_to_array(
+            q.size(), [&](std::size_t i) -> const auto& { return q[i]; });
       },
       py::arg("n"),
       "The map's n orientations as an (n, 4) array of quaternions in (w, x, y, z) order; row i is\n"

@@ -38,6 +38,21 @@ Eigen::Quaterniond to_quaternion(const DoubleArray& a, const char* what);
 /// (w, x, y, z) as a float64 array of 4.
 py::array_t<double> quaternion_to_array(const Eigen::Quaterniond& q);
 
+/// An (n, 4) float64 array of quaternions in (w, x, y, z) order; quaternion(i) gives the i-th.
+template <class Get>
+py::array_t<double> quaternions_to_array(std::size_t n, const Get& quaternion) {
+  py::array_t<double> out({py::ssize_t(n), py::ssize_t(4)});
+  auto a = out.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Quaterniond& q = quaternion(i);
+    a(py::ssize_t(i), 0) = q.w();
+    a(py::ssize_t(i), 1) = q.x();
+    a(py::ssize_t(i), 2) = q.y();
+    a(py::ssize_t(i), 3) = q.z();
+  }
+  return out;
+}
+
 /// A 4x4 float64 array of a rigid transform.
 py::array_t<double> isometry_to_array(const Eigen::Isometry3d& t);
 

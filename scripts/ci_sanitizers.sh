@@ -19,17 +19,7 @@ PACKAGES=(
   libeigen3-dev libnanoflann-dev libtbb-dev libqhull-dev libyaml-cpp-dev libhdf5-dev
   libfmt-dev libcli11-dev nlohmann-json3-dev libembree-dev libmujoco-dev libgtest-dev
 )
-missing=()
-for p in "${PACKAGES[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  echo "ci_sanitizers: installing ${missing[*]}"
-  SUDO=""
-  [ "$(id -u)" -ne 0 ] && SUDO="sudo"
-  $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
-fi
+./scripts/install_packages.sh ci_sanitizers "${PACKAGES[@]}"
 
 # Compiling is most of the run: -O1 with line tables only takes about 40 % less than
 # RelWithDebInfo's -O2 -g and still gives symbolised stack traces. (-O0 would halve it again,
