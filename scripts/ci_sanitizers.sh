@@ -22,8 +22,9 @@ PACKAGES=(
 ./scripts/install_packages.sh ci_sanitizers "${PACKAGES[@]}"
 
 # Compiling is most of the run: -O1 with line tables only takes about 40 % less than
-# RelWithDebInfo's -O2 -g and still gives symbolised stack traces. (-O0 would halve it again,
-# but the unit tests then run several times longer: much of their work is inlined Eigen code.)
+# RelWithDebInfo's -O2 -g (src/grasp/wrench.cpp: 32 s instead of 53 s) and still gives
+# symbolised stack traces. -O0 would halve it again, but the slowest unit tests then run about
+# 3 times longer: much of their work is Eigen code inlined into them.
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" \
   -DGRASPMAP_SANITIZE=ON -DGRASPMAP_FUZZ=ON -DGRASPMAP_BUILD_TESTS=ON -DGRASPMAP_BUILD_BENCH=OFF \
