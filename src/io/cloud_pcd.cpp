@@ -283,7 +283,7 @@ Cloud parse_pcd(std::string_view text, const std::string& path) {
       read_binary(raw.data(), h, w, true, pts, nrm);
     }
   }
-  Cloud cloud = finish_cloud(std::move(pts), std::move(nrm), path);
+  Cloud cloud = make_cloud(std::move(pts), std::move(nrm), path);
   cloud.viewpoint = h.viewpoint;
   return cloud;
 }

@@ -285,7 +285,7 @@ PlyData parse_ply(std::string_view text, const std::string& path, bool want_face
 
 Cloud parse_ply_cloud(std::string_view text, const std::string& path) {
   PlyData d = parse_ply(text, path, false);
-  return finish_cloud(std::move(d.points), std::move(d.normals), path);
+  return make_cloud(std::move(d.points), std::move(d.normals), path);
 }
 
 Mesh parse_ply_mesh(std::string_view text, const std::string& path) {

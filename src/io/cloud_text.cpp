@@ -38,7 +38,7 @@ Cloud parse_text_cloud(std::string_view text, const std::string& path) {
     pts.emplace_back(v[0], v[1], v[2]);
     if (columns == 6) nrm.emplace_back(v[3], v[4], v[5]);
   }
-  return finish_cloud(std::move(pts), std::move(nrm), path);
+  return make_cloud(std::move(pts), std::move(nrm), path);
 }
 
 Cloud read_text_cloud(const std::string& path) { return parse_text_cloud(read_file(path), path); }

@@ -56,12 +56,6 @@ double decode_scalar(const char* p, Scalar type, bool big_endian);
 /// As decode_scalar, for integer types exactly (list counts and indices).
 long long decode_integer(const char* p, Scalar type, bool big_endian);
 
-/// Common last step of the cloud readers (make_cloud in cloud.hpp).
-inline Cloud finish_cloud(std::vector<Eigen::Vector3d> points, std::vector<Eigen::Vector3d> normals,
-                          const std::string& file) {
-  return make_cloud(std::move(points), std::move(normals), file);
-}
-
 /// Appends a polygon's fan triangulation (v0, vi, vi+1) to `faces`; fewer than 3 vertices add
 /// nothing. Shared by every mesh reader.
 template <class Index>
