@@ -22,6 +22,9 @@ struct SimulationParams {
   /// on a noisy scan the first point a pad meets lies in front of the surface by up to about
   /// twice the noise, and the band must still reach the surface's points behind it.
   double noise_band = 3.0;
+  /// The approach corridor: the open gripper swept back along -approach (wrist -z) by this much
+  /// must be free of cloud points and clear the support by collision_margin (m; 0 = no corridor).
+  double approach_clearance = 0.05;
 };
 
 /// One finger's outcome.

@@ -11,6 +11,7 @@
 
 #include "graspmap/grid.hpp"
 #include "graspmap/measures.hpp"
+#include "graspmap/support.hpp"
 
 namespace graspmap {
 
@@ -68,6 +69,8 @@ struct GraspMap {
   int finger_count = 0;
   Observation observation = Observation::Unknown;
   std::optional<Eigen::Vector3d> viewpoint;  ///< sensor position, object frame (SingleView)
+  /// The plane the object rests on (object frame), which every cell clears; none = no support.
+  std::optional<SupportPlane> support;
 };
 
 }  // namespace graspmap

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "graspmap/cloud.hpp"
+#include "graspmap/support.hpp"
 
 namespace graspmap {
 
@@ -22,6 +23,10 @@ struct ObjectParams {
   /// instead of the cloud's own centroid frame; `frame` is then ignored. Must be rigid
   /// (orthonormal rotation with determinant +1, last row 0 0 0 1, to 1e-6).
   std::optional<Eigen::Matrix4d> input_from_object;
+  /// The plane the object rests on, input frame (choose_support). When set and the frame is not
+  /// given, the object frame's z is its normal: x is the input x (FrameMode::Input) or the major
+  /// principal axis (FrameMode::PCA) projected onto the plane.
+  std::optional<SupportPlane> support;
 };
 
 class PointIndex;  // k-d tree over the model's points (src/geometry/point_index.hpp)
@@ -53,6 +58,8 @@ class ObjectModel {
   Eigen::AlignedBox3d bounds() const { return bounds_; }
   /// Sensor viewpoint in the object frame, when the cloud was a single view.
   const std::optional<Eigen::Vector3d>& viewpoint() const { return viewpoint_; }
+  /// The plane the object rests on, object frame; none = no support.
+  const std::optional<SupportPlane>& support() const { return support_; }
   /// The k nearest points to q (nearest first): their indices in `ids` and squared distances in
   /// `d2` (fewer than k when the model is smaller). Thread-safe.
   void nearest(const Eigen::Vector3d& q, int k, std::vector<int>& ids, std::vector<double>& d2) const;
@@ -64,6 +71,7 @@ class ObjectModel {
   double radius_ = 0, spacing_ = 0, noise_ = 0;
   Eigen::AlignedBox3d bounds_;
   std::optional<Eigen::Vector3d> viewpoint_;
+  std::optional<SupportPlane> support_;
   std::unique_ptr<PointIndex> index_;
 };
 
