@@ -49,6 +49,55 @@ Eigen::Vector3d parse_vector3(const std::string& text, const std::string& option
   return v;
 }
 
+void parse_support(const std::string& text, SupportParams& support) {
+  const auto number = [&](const std::string& part) {
+    std::size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(part, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (part.empty() || used != part.size() || !std::isfinite(v))
+      throw Error(fmt::format("--support: expected auto, none, z=H or plane=a,b,c,d, got '{}'", text));
+    return v;
+  };
+  if (text == "auto") {
+    support.mode = SupportMode::Auto;
+  } else if (text == "none") {
+    support.mode = SupportMode::None;
+  } else if (text.rfind("z=", 0) == 0) {
+    support.mode = SupportMode::Height;
+    support.height = number(text.substr(2));
+  } else if (text.rfind("plane=", 0) == 0) {
+    support.mode = SupportMode::Plane;
+    std::stringstream in(text.substr(6));
+    std::string part;
+    int n = 0;
+    while (std::getline(in, part, ',')) {
+      if (n == 4) number("");  // a fifth number
+      support.plane[n++] = number(part);
+    }
+    if (n != 4) number("");
+  } else {
+    number("");
+  }
+}
+
+std::string support_text(const GraspMap& map) {
+  if (!map.support) return "support: none (grasps from every side)";
+  const SupportPlane& s = *map.support;
+  return fmt::format(
+      "support: plane n = [{:+.4f} {:+.4f} {:+.4f}], offset {:+.4f} m (object frame; n . p + offset = 0)",
+      s.normal.x(), s.normal.y(), s.normal.z(), s.offset);
+}
+
+json support_json(const GraspMap& map) {
+  if (!map.support) return nullptr;
+  return {{"normal", {map.support->normal.x(), map.support->normal.y(), map.support->normal.z()}},
+          {"offset", map.support->offset}};
+}
+
 namespace {
 
 // Pose of a cell as JSON: position + quaternion (w, x, y, z) in the object and input frames.
@@ -152,6 +201,12 @@ int run_compute(const ComputeOptions& options) {
     const GraspMap reference = read_map(options.reference);
     object_params.object.input_from_object = reference.input_from_object;
     params.grid = reference.grid;
+    // ... and its support, so that the two maps judge the same cells against the same plane.
+    const Eigen::Isometry3d input_from_object(reference.input_from_object);
+    if (reference.support)
+      object_params.object.support = reference.support->transformed(input_from_object);
+    else
+      object_params.support.mode = SupportMode::None;
   }
   const ObjectModel object = load_object(options.input, object_params);
   if (!options.weights_file.empty()) params.weights = load_grade_weights(options.weights_file);
@@ -168,13 +223,10 @@ int run_compute(const ComputeOptions& options) {
   write_map(map, options.output);
   const auto best = best_cells(map, 1);
   if (options.json) {
-    json j = {{"output", options.output},
-              {"method", to_string(map.method)},
-              {"counts", counts_json(map.counts)},
-              {"timings", map.timings},
-              {"object_points", map.object_points},
-              {"observation", observation_name(map)},
-              {"cells_unobserved", count_unobserved(map)}};
+    json j = {{"output", options.output},           {"method", to_string(map.method)},
+              {"counts", counts_json(map.counts)},  {"timings", map.timings},
+              {"object_points", map.object_points}, {"observation", observation_name(map)},
+              {"support", support_json(map)},       {"cells_unobserved", count_unobserved(map)}};
     if (!options.reference.empty()) j["reference"] = options.reference;
     if (!best.empty()) j["best"] = pose_json(map, *best.front());
     std::cout << j.dump(2) << "\n";
@@ -185,6 +237,7 @@ int run_compute(const ComputeOptions& options) {
                map.grid.dims.y(), map.grid.dims.z(), map.grid.resolution, map.grid.orientation_count,
                map.counts.cells_in_grid);
     if (!options.reference.empty()) fmt::print("object frame and grid from {}\n", options.reference);
+    fmt::print("{}\n", support_text(map));
     fmt::print("evaluated {} cells, {} collision-free, {} graspable in {:.2f} s\n",
                map.counts.cells_evaluated, map.counts.cells_collision_free, map.counts.cells_graspable,
                map.timings["total"]);
@@ -246,6 +299,7 @@ int run_info(const ViewOptions& options) {
               {"grade_histogram", summary.grade_histogram},
               {"timings", map.timings},
               {"observation", observation_name(map)},
+              {"support", support_json(map)},
               {"cells_unobserved", summary.cells_unobserved}};
     if (map.viewpoint) j["viewpoint"] = {map.viewpoint->x(), map.viewpoint->y(), map.viewpoint->z()};
     json top = json::array();
@@ -263,6 +317,7 @@ int run_info(const ViewOptions& options) {
   fmt::print("cells: {} evaluated, {} collision-free, {} graspable\n", map.counts.cells_evaluated,
              map.counts.cells_collision_free, map.counts.cells_graspable);
   fmt::print("{}\n", observation_text(map, summary.cells_unobserved));
+  fmt::print("{}\n", support_text(map));
   fmt::print("grade histogram:\n");
   const auto& h = summary.grade_histogram;
   for (std::size_t b = 0; b < h.size(); ++b)

@@ -51,4 +51,8 @@ int run_quality(const std::string& contacts_file);
 /// Parses "x,y,z" (the --pick/--viewpoint syntax); throws graspmap::Error naming the option.
 Eigen::Vector3d parse_vector3(const std::string& text, const std::string& option);
 
+/// Parses the --support syntax (auto, none, z=H, plane=a,b,c,d) into `support`'s mode, height or
+/// plane; throws graspmap::Error naming the option.
+void parse_support(const std::string& text, SupportParams& support);
+
 }  // namespace graspmap::cli

@@ -15,8 +15,12 @@ namespace {
 
 constexpr double kDegree = 3.14159265358979323846 / 180.0;
 
-void add_compute(CLI::App& app, graspmap::cli::ComputeOptions& o, std::string& frame, std::string& method,
-                 std::string& pick, std::string& viewpoint, double& cone_deg) {
+struct ComputeText {  // compute options parsed after CLI11
+  std::string frame, method, pick, viewpoint, support = "auto", up;
+  double cone_deg = 75.0;
+};
+
+void add_compute(CLI::App& app, graspmap::cli::ComputeOptions& o, ComputeText& t) {
   auto* c = app.add_subcommand("compute", "Build a graspability map from a point cloud or mesh");
   c->add_option("INPUT", o.input, "Object cloud (.pcd .ply .xyz .txt) or mesh (.obj .stl .ply .off), metres")
       ->required();
@@ -24,7 +28,7 @@ void add_compute(CLI::App& app, graspmap::cli::ComputeOptions& o, std::string& f
                 "Gripper YAML, or the name of a shipped one (robotiq-2f85, franka-hand, radial-3f)")
       ->default_val("robotiq-2f85");
   c->add_option("--output,-o", o.output, "Map file to write (HDF5)")->default_val("map.h5");
-  c->add_option("--method", method, "Cell generator: surface (fast) or volume (exhaustive)")
+  c->add_option("--method", t.method, "Cell generator: surface (fast) or volume (exhaustive)")
       ->check(CLI::IsMember({"surface", "volume"}))
       ->default_val("surface");
   c->add_option("--resolution", o.map.resolution, "Voxel size (m)")
@@ -37,7 +41,7 @@ void add_compute(CLI::App& app, graspmap::cli::ComputeOptions& o, std::string& f
   c->add_option("--threads", o.map.threads, "Worker threads (0 = all cores)")
       ->default_val(0)
       ->check(CLI::Range(0, 4096));
-  c->add_option("--frame", frame, "Object frame axes: input or pca")
+  c->add_option("--frame", t.frame, "Object frame axes: input or pca")
       ->check(CLI::IsMember({"input", "pca"}))
       ->default_val("input");
   c->add_option("--reference", o.reference,
@@ -55,9 +59,18 @@ void add_compute(CLI::App& app, graspmap::cli::ComputeOptions& o, std::string& f
   c->add_option("--downsample", o.object.downsample, "Voxel-downsample the cloud to this spacing (m)")
       ->check(CLI::NonNegativeNumber);
   c->add_flag("--segment", o.object.segment, "Remove the dominant plane and keep one cluster");
-  c->add_option("--pick", pick, "With --segment: keep the cluster nearest x,y,z");
-  c->add_option("--viewpoint", viewpoint, "Sensor position x,y,z (orients estimated normals)");
+  c->add_option("--pick", t.pick, "With --segment: keep the cluster nearest x,y,z");
+  c->add_option("--viewpoint", t.viewpoint, "Sensor position x,y,z (orients estimated normals)");
   c->add_flag("--estimate-normals", o.object.recompute_normals, "Ignore normals stored in the file");
+  c->add_option("--support", t.support,
+                "Plane the object rests on: auto (a --segment scene's table, else the lowest point along "
+                "--up), none, z=H (along --up) or plane=a,b,c,d (input frame, normal toward the object)")
+      ->default_val("auto");
+  c->add_option("--up", t.up, "Up direction x,y,z of the input frame (default 0,0,1)");
+  c->add_option("--approach-clearance", o.map.simulation.approach_clearance,
+                "Length of the approach corridor behind the gripper that must be free (m; 0 = none)")
+      ->default_val(0.05)
+      ->check(CLI::Range(0.0, 1.0));
   c->add_option("--friction", o.map.measures.friction, "Friction coefficient mu")
       ->default_val(0.5)
       ->check(CLI::NonNegativeNumber);
@@ -82,7 +95,7 @@ void add_compute(CLI::App& app, graspmap::cli::ComputeOptions& o, std::string& f
   c->add_flag(
       "--accept-single-view", o.map.acceptance.single_view,
       "Apply --min-support, --max-centroid-distance and the friction-cone test to single-view clouds too");
-  c->add_option("--normal-cone", cone_deg, "Surface scan: finger/normal cone half-angle (degrees)")
+  c->add_option("--normal-cone", t.cone_deg, "Surface scan: finger/normal cone half-angle (degrees)")
       ->default_val(75.0)
       ->check(CLI::Range(0.0, 90.0));
   c->add_option("--sample-spacing", o.map.surface.sample_spacing,
@@ -118,9 +131,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string(graspmap::version()));
 
   graspmap::cli::ComputeOptions compute;
-  std::string frame, method, pick, viewpoint;
-  double cone_deg = 50.0;
-  add_compute(app, compute, frame, method, pick, viewpoint, cone_deg);
+  ComputeText compute_text;
+  add_compute(app, compute, compute_text);
   graspmap::cli::ViewOptions info, best, compare;
   add_view(app, "info", "Summarise a map: counts, grade histogram, best poses, timings", info, true, false);
   info.k = 5;
@@ -181,12 +193,16 @@ int main(int argc, char** argv) {
   try {
     const std::string sub = app.get_subcommands().front()->get_name();
     if (sub == "compute") {
-      compute.map.method = method == "volume" ? graspmap::ScanMethod::Volume : graspmap::ScanMethod::Surface;
-      compute.object.object.frame = frame == "pca" ? graspmap::FrameMode::PCA : graspmap::FrameMode::Input;
-      compute.map.surface.normal_cone = cone_deg * kDegree;
-      if (!pick.empty()) compute.object.segmentation.pick = graspmap::cli::parse_vector3(pick, "--pick");
-      if (!viewpoint.empty())
-        compute.object.viewpoint = graspmap::cli::parse_vector3(viewpoint, "--viewpoint");
+      const ComputeText& t = compute_text;
+      compute.map.method =
+          t.method == "volume" ? graspmap::ScanMethod::Volume : graspmap::ScanMethod::Surface;
+      compute.object.object.frame = t.frame == "pca" ? graspmap::FrameMode::PCA : graspmap::FrameMode::Input;
+      compute.map.surface.normal_cone = t.cone_deg * kDegree;
+      if (!t.pick.empty()) compute.object.segmentation.pick = graspmap::cli::parse_vector3(t.pick, "--pick");
+      if (!t.viewpoint.empty())
+        compute.object.viewpoint = graspmap::cli::parse_vector3(t.viewpoint, "--viewpoint");
+      graspmap::cli::parse_support(t.support, compute.object.support);
+      if (!t.up.empty()) compute.object.support.up = graspmap::cli::parse_vector3(t.up, "--up");
       return graspmap::cli::run_compute(compute);
     }
     if (sub == "scan") {

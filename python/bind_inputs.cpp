@@ -250,9 +250,20 @@ void bind_inputs(py::module_& m) {
       py::arg("cloud"), py::arg_v("params", NormalParams{}, "NormalParams()"),
       "Estimates and orients unit normals IN PLACE (replaces cloud.normals): toward params.viewpoint\n"
       "or cloud.viewpoint when given, else outward. Raises graspmap.Error for < 3 points.");
-  m.def("segment_object", &segment_object, py::arg("scene"),
-        py::arg_v("params", SegmentParams{}, "SegmentParams()"),
-        "Removes the dominant plane and returns the chosen cluster as a new Cloud.");
+  m.def(
+      "segment_object",
+      [](const Cloud& scene, const SegmentParams& params) {
+        SupportPlane table;
+        Cloud object = segment_object(scene, params, &table);
+        return py::make_tuple(object, table);
+      },
+      py::arg("scene"), py::arg_v("params", SegmentParams{}, "SegmentParams()"),
+      "Removes the dominant plane and returns (the chosen cluster as a new Cloud, the plane as a\n"
+      "SupportPlane with its normal toward the cluster).");
+  m.def("choose_support", &choose_support, py::arg("cloud"),
+        py::arg_v("params", SupportParams{}, "SupportParams()"), py::arg("table") = py::none(),
+        "The plane `cloud` rests on (input frame) under `params`, or None; `table` is a segmented\n"
+        "scene's plane (Auto prefers it). Raises graspmap.Error for bad planes or an object below it.");
 
   // ---- the object model
   py::class_<ObjectModel, std::shared_ptr<ObjectModel>>(
@@ -286,6 +297,9 @@ void bind_inputs(py::module_& m) {
       .def_property_readonly(
           "viewpoint", [](const ObjectModel& o) { return o.viewpoint(); },
           "sensor viewpoint in the object frame (single views), or None")
+      .def_property_readonly(
+          "support", [](const ObjectModel& o) { return o.support(); },
+          "SupportPlane the object rests on, object frame, or None")
       .def(
           "nearest",
           [](const ObjectModel& o, const DoubleArray& q, int k) {

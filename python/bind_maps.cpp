@@ -228,6 +228,9 @@ void bind_maps(py::module_& m) {
       .def_property_readonly(
           "viewpoint", [](const GraspMap& map) { return map.viewpoint; },
           "sensor position in the object frame (single views), or None")
+      .def_property_readonly(
+          "support", [](const GraspMap& map) { return map.support; },
+          "SupportPlane every cell clears (object frame), or None")
       .def("__repr__",
            [](const GraspMap& map) {
              return "GraspMap(" + std::to_string(map.cells.size()) + " cells, " + to_string(map.method) +

@@ -107,6 +107,12 @@ void bind_params(py::module_& m) {
   py::enum_<FrameMode>(m, "FrameMode", "Axes of the object frame (docs/conventions.md).")
       .value("Input", FrameMode::Input, "the input file's axes (default)")
       .value("PCA", FrameMode::PCA, "the points' principal axes");
+  py::enum_<SupportMode>(m, "SupportMode", "How the support plane is chosen (SupportParams.mode).")
+      .value("Auto", SupportMode::Auto,
+             "a segmented scene's table, else the lowest point along `up` (none for a camera-frame view)")
+      .value("NoSupport", SupportMode::None, "no support: grasps from every side")
+      .value("Height", SupportMode::Height, "the plane up . p = height (input frame)")
+      .value("Plane", SupportMode::Plane, "the plane a x + b y + c z + d = 0 (input frame)");
   py::enum_<Closing>(m, "Closing", "How a gripper's fingers close.")
       .value("Symmetric", Closing::Symmetric,
              "jaws close together, centring on the object (parallel grippers)")
@@ -246,6 +252,23 @@ void bind_params(py::module_& m) {
       .value("viewpoint", &NormalParams::viewpoint,
              "orient toward this point (single views); None: the cloud's viewpoint, else outward")
       .finish();
+  StructBinder<SupportPlane>(m, "SupportPlane",
+                             "A plane normal . p + offset = 0; the unit normal points from the support into\n"
+                             "free space, the object lies where height(p) >= 0.")
+      .value("normal", &SupportPlane::normal, "unit normal (3,), toward free space")
+      .field("offset", &SupportPlane::offset, "m")
+      .finish()
+      .def(
+          "height",
+          [](const SupportPlane& s, const DoubleArray& p) { return s.height(to_vector3(p, "height")); },
+          py::arg("point"), "Signed height of `point` above the plane (m).");
+  StructBinder<SupportParams>(
+      m, "SupportParams", "How the plane the object rests on is chosen (choose_support; compute --support).")
+      .field("mode", &SupportParams::mode, "SupportMode (default Auto)")
+      .value("up", &SupportParams::up, "the input frame's up direction (default +z)")
+      .field("height", &SupportParams::height, "Height: the plane's height along up (m)")
+      .value("plane", &SupportParams::plane, "Plane: (a, b, c, d), (a, b, c) toward free space")
+      .finish();
   StructBinder<ObjectParams>(m, "ObjectParams", "How the object model and its frame are built.")
       .field("frame", &ObjectParams::frame,
              "FrameMode.Input (input axes, default) or FrameMode.PCA (principal axes)")
@@ -253,11 +276,14 @@ void bind_params(py::module_& m) {
       .value("input_from_object", &ObjectParams::input_from_object,
              "a given object frame as a 4x4 rigid matrix (p_input = T @ p_object), e.g. another map's\n"
              "input_from_object; None: the centroid frame. `frame` is then ignored.")
+      .value("support", &ObjectParams::support,
+             "SupportPlane the object rests on (input frame), or None; the object frame's z is then its\n"
+             "normal unless the frame is given")
       .finish();
   StructBinder<ObjectInputParams>(
       m, "ObjectInputParams",
       "The cloud -> object-model steps (prepare_object, load_object), applied in this order:\n"
-      "viewpoint override, segmentation, downsampling, normals, ObjectModel.")
+      "viewpoint override, segmentation, downsampling, normals, support, ObjectModel.")
       .field("sampling", &ObjectInputParams::sampling, "SamplingParams, for meshes")
       .field("downsample", &ObjectInputParams::downsample, "voxel spacing (m); 0 = keep every point")
       .field("segment", &ObjectInputParams::segment, "remove the dominant plane, keep one cluster")
@@ -267,6 +293,7 @@ void bind_params(py::module_& m) {
       .field("recompute_normals", &ObjectInputParams::recompute_normals,
              "ignore the cloud's normals and estimate them")
       .field("normals", &ObjectInputParams::normals, "NormalParams")
+      .field("support", &ObjectInputParams::support, "SupportParams (ignored when object.support is set)")
       .field("object", &ObjectInputParams::object, "ObjectParams")
       .finish();
 
@@ -279,6 +306,8 @@ void bind_params(py::module_& m) {
       .field("compliance", &SimulationParams::compliance, "pad compliance depth (m)")
       .field("noise_band", &SimulationParams::noise_band,
              "the patch band adds this many times the surface noise")
+      .field("approach_clearance", &SimulationParams::approach_clearance,
+             "the open gripper swept back along -approach by this must be free and clear the support (m)")
       .finish();
   StructBinder<MeasureParams>(m, "MeasureParams", "Quality measures (docs/measures.md).")
       .field("friction", &MeasureParams::friction, "mu, for the friction-cone test and the wrench measures")

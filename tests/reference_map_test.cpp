@@ -158,7 +158,9 @@ TEST(ReferenceMapCli, ComputeOnAReferenceMap) {
   const Cloud full_cloud = moved_box();
   const std::string full = write_xyz(dir, "full.xyz", full_cloud);
   const std::string gripper = std::string(GRASPMAP_SOURCE_DIR) + "/grippers/robotiq-2f85.yaml";
-  const std::string common = " --gripper " + gripper + " -q";
+  // No support: a moved box resting on a corner would leave few cells (the support is tested in
+  // SupportCli; here the frame and the grid are).
+  const std::string common = " --gripper " + gripper + " -q --support none";
   CliRun r =
       run_cli("compute " + full + common + " --frame pca --resolution 0.01 -o " + dir.file("ref.h5"), dir);
   ASSERT_EQ(r.code, 0) << r.err;
@@ -209,6 +211,70 @@ TEST(ReferenceMapCli, ComputeOnAReferenceMap) {
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("full.xyz"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir.file("x.h5")));
+}
+
+// ------------------------------------------------------------------------------------------
+// The CLI: --support, --up, and the support in info and in --reference maps
+// ------------------------------------------------------------------------------------------
+
+TEST(SupportCli, ComputeRestsTheObjectOnItsSupportAndInfoShowsIt) {
+  TempDir dir;
+  // A 40 x 60 x 80 mm box standing on z = 0 (x = y = 0 at its centre, as YCB meshes are).
+  const std::string box =
+      write_xyz(dir, "box.xyz", test::box_cloud({0.04, 0.06, 0.08}, 0.003, Eigen::Vector3d(0, 0, 0.04)));
+  const std::string gripper =
+      " --gripper " + std::string(GRASPMAP_SOURCE_DIR) + "/grippers/robotiq-2f85.yaml -q";
+  const std::string common = gripper + " --resolution 0.01 --orientations 72";
+  CliRun r = run_cli("compute " + box + common + " -o " + dir.file("table.h5"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("support: plane n = [+0.0000 +0.0000 +1.0000], offset +0.0400 m"), std::string::npos)
+      << r.out;
+  r = run_cli("info " + dir.file("table.h5") + " --json", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto info = nlohmann::json::parse(r.out);
+  EXPECT_EQ(info["support"]["normal"], nlohmann::json({0.0, 0.0, 1.0}));
+  EXPECT_NEAR(info["support"]["offset"].get<double>(), 0.04, 1e-12);  // the centroid is 4 cm up
+  r = run_cli("info " + dir.file("table.h5"), dir);
+  EXPECT_NE(r.out.find("support: plane"), std::string::npos) << r.out;
+
+  r = run_cli("compute " + box + common + " --support none -o " + dir.file("free.h5"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("support: none"), std::string::npos) << r.out;
+  r = run_cli("info " + dir.file("free.h5") + " --json", dir);
+  EXPECT_TRUE(nlohmann::json::parse(r.out)["support"].is_null()) << r.out;
+  r = run_cli("compare " + dir.file("table.h5") + " " + dir.file("free.h5") + " --json", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto cmp = nlohmann::json::parse(r.out);
+  EXPECT_LT(cmp["a_graspable"].get<long>(), cmp["b_graspable"].get<long>());  // the table takes cells
+  EXPECT_EQ(cmp["shared"], cmp["a_graspable"]);                               // ... and adds none
+
+  // Lying on its side (+x up): another plane, the same map as the box turned over would give.
+  r = run_cli("compute " + box + common + " --up 1,0,0 -o " + dir.file("side.h5"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("support: plane n = [+0.0000 +0.0000 +1.0000], offset +0.0200 m"), std::string::npos)
+      << r.out;
+
+  // A map on another's grid and frame takes its support too: the same cells.
+  r = run_cli(
+      "compute " + box + gripper + " --reference " + dir.file("table.h5") + " -o " + dir.file("ref.h5"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = run_cli("compare " + dir.file("ref.h5") + " " + dir.file("table.h5") + " --json", dir);
+  EXPECT_TRUE(nlohmann::json::parse(r.out)["shared_identical"].get<bool>()) << r.out;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["a_graspable"], nlohmann::json::parse(r.out)["b_graspable"]);
+
+  // Bad values: one line naming the option, exit 1, nothing written.
+  for (const auto& [option, message] : std::vector<std::pair<std::string, std::string>>{
+           {"--support plane=0,0,1", "--support: expected auto, none, z=H or plane=a,b,c,d"},
+           {"--support z=abc", "--support: expected"},
+           {"--support sideways", "--support: expected"},
+           {"--support plane=0,0,0,1", "--support plane=a,b,c,d: must be a finite non-zero vector"},
+           {"--support z=0.07", "centroid lies 0.03 m below the support plane"},
+           {"--up 0,0,0", "--up: must be a finite non-zero vector"}}) {
+    r = run_cli("compute " + box + common + " " + option + " -o " + dir.file("bad.h5"), dir);
+    EXPECT_EQ(r.code, 1) << option;
+    EXPECT_NE(r.err.find(message), std::string::npos) << option << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir.file("bad.h5"))) << option;
+  }
 }
 
 }  // namespace

@@ -72,10 +72,18 @@ TEST(YcbMaps, EveryScanIsGraspableByEveryShippedGripperThatFitsIt) {
   // The master chef can (10.2 cm across) is wider than both parallel grippers' apertures (85 and
   // 80 mm): no grasp. The bowl's only grasps are on its rim, at the object's radius from its
   // centroid: rejected by max_centroid_distance (its weight would turn it in the pads; in the
-  // MuJoCo trials of docs/validation.md its rim grasps fail too).
-  const std::set<std::string> expected = {
-      "franka-hand 002_master_chef_can_converted.ply", "robotiq-2f85 002_master_chef_can_converted.ply",
-      "franka-hand bowl_visual.obj", "robotiq-2f85 bowl_visual.obj", "radial-3f bowl_visual.obj"};
+  // MuJoCo trials of docs/validation.md its rim grasps fail too). On their table (the meshes stand
+  // on z = 0) the radial hand's pads only graze the flat banana (min_support), and what it can
+  // reach of the cracker box and the drill without touching the table lies far above their
+  // centroids (max_centroid_distance; issue 9's stability test is to judge these).
+  const std::set<std::string> expected = {"franka-hand 002_master_chef_can_converted.ply",
+                                          "robotiq-2f85 002_master_chef_can_converted.ply",
+                                          "franka-hand bowl_visual.obj",
+                                          "robotiq-2f85 bowl_visual.obj",
+                                          "radial-3f bowl_visual.obj",
+                                          "radial-3f banana_visual.obj",
+                                          "radial-3f cracker_box_visual.obj",
+                                          "radial-3f power_drill_visual.obj"};
   EXPECT_EQ(empty_maps, expected);
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // Step 4: contact simulation of one wrist pose. The open gripper is placed; the pose is
-// infeasible when the palm or an open finger holds cloud points; each finger then closes along
+// infeasible when the palm or an open finger holds cloud points or meets the object's support,
+// or when the way in (the approach corridor) does; each finger then closes along
 // its path until its pad meets the cloud, and its contact patch is the set of points within the
 // pad's compliance depth of that first contact (docs/simulation.md).
 #include <Eigen/Geometry>
@@ -59,11 +60,16 @@ class GraspSimulator {
   GraspSimulator(const ObjectModel& object, const GripperModel& gripper, const SimulationParams& params = {});
   ~GraspSimulator();
 
-  /// Simulates the grasp with the wrist at `object_from_wrist` (object frame). Deterministic;
-  /// safe to call concurrently with distinct workspaces.
+  /// Simulates the grasp with the wrist at `object_from_wrist` (object frame). Status Collision:
+  /// the open gripper or its approach corridor holds cloud points or comes within the collision
+  /// margin of the object's support, or a closing pad would. Deterministic; safe to call
+  /// concurrently with distinct workspaces.
   void simulate(const Eigen::Isometry3d& object_from_wrist, SimulationWorkspace& workspace,
                 GraspResult& result) const;
 
+  /// True when the open gripper and its approach corridor are free of cloud points and clear
+  /// the support (the first test of simulate).
+  bool open_gripper_fits(const Eigen::Isometry3d& object_from_wrist) const;
   /// Depth of the contact patch behind the first contact: compliance + noise_band x noise (m).
   double contact_band() const { return contact_band_; }
   /// No cloud point farther than this from the wrist origin can influence a grasp (m).

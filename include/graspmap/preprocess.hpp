@@ -6,6 +6,7 @@
 
 #include "graspmap/cloud.hpp"
 #include "graspmap/object_model.hpp"
+#include "graspmap/support.hpp"
 
 namespace graspmap {
 
@@ -35,15 +36,19 @@ struct SegmentParams {
 };
 
 /// Scene segmentation: removes the dominant plane (RANSAC) and clusters the rest (Euclidean
-/// clustering), returning the chosen cluster (viewpoint and normals kept).
+/// clustering), returning the chosen cluster (viewpoint and normals kept). When `table` is given,
+/// it receives the removed plane with its normal toward the chosen cluster (the support).
 /// Throws graspmap::Error when nothing is left.
-Cloud segment_object(const Cloud& scene, const SegmentParams& params);
+Cloud segment_object(const Cloud& scene, const SegmentParams& params, SupportPlane* table = nullptr);
 
 struct ObjectInputParams {
   SamplingParams sampling;  ///< for meshes
   double downsample = 0;    ///< voxel spacing (m); 0 = keep every point
   bool segment = false;     ///< remove the dominant plane, keep one cluster
   SegmentParams segmentation;
+  /// The plane the object rests on (choose_support, given the segmented table); ignored when
+  /// object.support is set already.
+  SupportParams support;
   std::optional<Eigen::Vector3d> viewpoint;  ///< overrides the file's VIEWPOINT
   bool recompute_normals = false;            ///< ignore the file's normals
   NormalParams normals;
@@ -52,7 +57,7 @@ struct ObjectInputParams {
 
 /// The cloud -> object-model part of the pipeline, in this order: viewpoint override,
 /// segmentation, downsampling, normals (estimated when missing or when recompute_normals),
-/// ObjectModel. Throws graspmap::Error, prefixed with cloud.source when it is set.
+/// support (choose_support), ObjectModel. Throws graspmap::Error, prefixed with cloud.source when it is set.
 ObjectModel prepare_object(Cloud cloud, const ObjectInputParams& params);
 
 }  // namespace graspmap

@@ -32,7 +32,7 @@ struct SupportParams {
   SupportMode mode = SupportMode::Auto;
   /// The input frame's up direction (normalised here): the support normal of Auto and Height.
   Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
-  double height = 0;                                 ///< Height: the plane's height along up (m)
+  double height = 0;                                    ///< Height: the plane's height along up (m)
   Eigen::Vector4d plane = Eigen::Vector4d(0, 0, 1, 0);  ///< Plane: (a, b, c, d), scaled to a unit normal
 };
 

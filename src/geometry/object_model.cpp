@@ -1,4 +1,5 @@
-// ObjectModel: the cloud moved to the object frame (centroid origin; input or principal axes).
+// ObjectModel: the cloud moved to the object frame (centroid origin; input or principal axes, z up
+// when the object rests on a support).
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
@@ -13,23 +14,48 @@
 namespace graspmap {
 namespace {
 
-/// Principal axes as a right-handed rotation with a deterministic sign: x and y point to the
-/// side where the points' third moment (skew) along them is positive (or, for a symmetric
-/// cloud, where the axis's largest component is positive); z = x cross y.
+/// `axis` or its opposite, deterministically: the side where the points' third moment (skew)
+/// along it is positive, or, for a symmetric cloud, where the axis's largest component is.
+Eigen::Vector3d oriented_axis(const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d& centroid,
+                              const Eigen::Vector3d& axis, double variance) {
+  double m3 = 0;
+  for (const auto& p : pts) m3 += std::pow((p - centroid).dot(axis), 3);
+  m3 /= double(pts.size());
+  const double sigma = std::sqrt(std::max(variance, 0.0));
+  const bool skewed = sigma > 0 && std::fabs(m3) > 1e-6 * sigma * sigma * sigma;
+  int big = 0;
+  axis.cwiseAbs().maxCoeff(&big);
+  return (skewed ? m3 < 0 : axis[big] < 0) ? Eigen::Vector3d(-axis) : axis;
+}
+
+/// Principal axes as a right-handed rotation with a deterministic sign (oriented_axis for x and
+/// y); z = x cross y.
 Eigen::Matrix3d principal_frame(const std::vector<Eigen::Vector3d>& pts, const PointStats& s) {
   Eigen::Matrix3d R = s.axes;
-  for (int a = 0; a < 2; ++a) {
-    const Eigen::Vector3d axis = R.col(a);
-    double m3 = 0;
-    for (const auto& p : pts) m3 += std::pow((p - s.centroid).dot(axis), 3);
-    m3 /= double(pts.size());
-    const double sigma = std::sqrt(std::max(s.variances[a], 0.0));
-    const bool skewed = sigma > 0 && std::fabs(m3) > 1e-6 * sigma * sigma * sigma;
-    int big = 0;
-    axis.cwiseAbs().maxCoeff(&big);
-    if (skewed ? m3 < 0 : axis[big] < 0) R.col(a) = -axis;
-  }
+  for (int a = 0; a < 2; ++a) R.col(a) = oriented_axis(pts, s.centroid, s.axes.col(a), s.variances[a]);
   R.col(2) = R.col(0).cross(R.col(1)).normalized();
+  return R;
+}
+
+/// The points' major principal axis within the plane normal to the unit `up` (oriented_axis).
+Eigen::Vector3d major_axis_across(const std::vector<Eigen::Vector3d>& pts, const PointStats& s,
+                                  const Eigen::Vector3d& up) {
+  const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - up * up.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(P * s.covariance * P);
+  return oriented_axis(pts, s.centroid, eig.eigenvectors().col(2), eig.eigenvalues()[2]);
+}
+
+/// A right-handed rotation whose z is the unit `up` and whose x is `hint` projected onto the
+/// plane normal to it (the next input axis when `hint` is nearly parallel to up). For up = +z
+/// and hint = +x it is exactly the identity, so an upright input keeps its axes bit for bit.
+Eigen::Matrix3d upright_frame(const Eigen::Vector3d& up, const Eigen::Vector3d& hint) {
+  Eigen::Vector3d x = hint - hint.dot(up) * up;
+  if (x.norm() < 1e-6) x = Eigen::Vector3d::UnitY() - up.y() * up;
+  if (x.norm() < 1e-6) x = Eigen::Vector3d::UnitX() - up.x() * up;
+  Eigen::Matrix3d R;
+  R.col(0) = x.normalized();
+  R.col(2) = up;
+  R.col(1) = up.cross(R.col(0));
   return R;
 }
 
@@ -97,6 +123,9 @@ ObjectModel::ObjectModel(const Cloud& cloud, const ObjectParams& params) {
       detail::fail(cloud.source, "normal " + std::to_string(i) + " is not a finite non-zero vector");
   }
 
+  if (params.support && (!params.support->normal.allFinite() || !std::isfinite(params.support->offset) ||
+                         std::abs(params.support->normal.norm() - 1) > 1e-9))
+    detail::fail(cloud.source, "the support plane must have a finite unit normal and a finite offset");
   Eigen::Matrix3d R;
   Eigen::Vector3d origin;
   if (params.input_from_object) {
@@ -112,7 +141,13 @@ ObjectModel::ObjectModel(const Cloud& cloud, const ObjectParams& params) {
       detail::fail(cloud.source, "the given object frame (input_from_object) is not a rigid transform");
   } else {
     const PointStats stats = point_stats(cloud.points);
-    R = params.frame == FrameMode::PCA ? principal_frame(cloud.points, stats) : Eigen::Matrix3d::Identity();
+    if (params.support) {
+      const Eigen::Vector3d& up = params.support->normal;
+      R = upright_frame(up, params.frame == FrameMode::PCA ? major_axis_across(cloud.points, stats, up)
+                                                           : Eigen::Vector3d::UnitX());
+    } else {
+      R = params.frame == FrameMode::PCA ? principal_frame(cloud.points, stats) : Eigen::Matrix3d::Identity();
+    }
     origin = stats.centroid;
   }
   input_from_object_.linear() = R;
@@ -128,6 +163,7 @@ ObjectModel::ObjectModel(const Cloud& cloud, const ObjectParams& params) {
     bounds_.extend(points_.back());
   }
   if (cloud.viewpoint) viewpoint_ = R.transpose() * (*cloud.viewpoint - origin);
+  if (params.support) support_ = params.support->transformed(input_from_object_.inverse(Eigen::Isometry));
   index_ = std::make_unique<PointIndex>(points_);
   spacing_ = median_neighbour_distance(points_, *index_);
   noise_ = median_plane_residual(points_, *index_);

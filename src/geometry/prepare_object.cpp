@@ -5,15 +5,18 @@ namespace graspmap {
 
 ObjectModel prepare_object(Cloud cloud, const ObjectInputParams& params) {
   if (params.viewpoint) cloud.viewpoint = params.viewpoint;
-  if (params.segment) cloud = segment_object(cloud, params.segmentation);
+  std::optional<SupportPlane> table;
+  if (params.segment) cloud = segment_object(cloud, params.segmentation, &table.emplace());
   if (params.downsample > 0) cloud = downsample(cloud, params.downsample);
   if (cloud.normals.size() != cloud.points.size() || params.recompute_normals) {
     NormalParams normal_params = params.normals;
     if (!normal_params.viewpoint) normal_params.viewpoint = cloud.viewpoint;
     estimate_normals(cloud, normal_params);
   }
+  ObjectParams object = params.object;
+  if (!object.support) object.support = choose_support(cloud, params.support, table);
   try {
-    return ObjectModel(cloud, params.object);
+    return ObjectModel(cloud, object);
   } catch (const Error& e) {
     if (cloud.source.empty()) throw;
     throw Error(cloud.source + ": " + e.what());

@@ -54,7 +54,7 @@ Plane ransac_plane(const std::vector<Eigen::Vector3d>& pts, const SegmentParams&
 
 }  // namespace
 
-Cloud segment_object(const Cloud& scene, const SegmentParams& params) {
+Cloud segment_object(const Cloud& scene, const SegmentParams& params, SupportPlane* table) {
   const auto& pts = scene.points;
   if (pts.size() < 3) detail::fail(scene.source, "segmentation needs at least 3 points");
   if (!(params.plane_distance >= 0) || !(params.cluster_distance > 0))
@@ -118,9 +118,15 @@ Cloud segment_object(const Cloud& scene, const SegmentParams& params) {
   out.from_mesh = scene.from_mesh;
   out.source = scene.source;
   const bool normals = scene.normals.size() == pts.size();
+  double mean_height = 0;
   for (int i : ids) {
     out.points.push_back(pts[std::size_t(i)]);
     if (normals) out.normals.push_back(scene.normals[std::size_t(i)]);
+    mean_height += plane.normal.dot(pts[std::size_t(i)]) + plane.offset;
+  }
+  if (table) {
+    const double sign = mean_height < 0 ? -1.0 : 1.0;  // the object is above its support
+    *table = SupportPlane{sign * plane.normal, sign * plane.offset};
   }
   return out;
 }

@@ -47,6 +47,22 @@ bool any_point_inside(const PointGrid& points, const Frame& frame, const LocalBo
                            [&](int, const Eigen::Vector3d& p) { return !box.contains(p, margin); });
 }
 
+// The lowest height above `plane` of `box` (in the local frame `frame`) swept along the local
+// displacement `sweep`: the box's centre height less its half sides projected on the normal,
+// lowered by the sweep's descent.
+double lowest_height(const SupportPlane& plane, const Frame& frame, const LocalBox& box,
+                     const Eigen::Vector3d& sweep) {
+  const Eigen::Vector3d n = frame.rotation.transpose() * plane.normal;
+  const double centre = plane.height(frame.rotation * box.center() + frame.origin);
+  return centre - (0.5 * (box.hi - box.lo)).cwiseProduct(n).cwiseAbs().sum() + std::min(0.0, sweep.dot(n));
+}
+
+// The box extended back along local -z (wrist -z, the reverse approach) by `length`.
+LocalBox extended_back(LocalBox box, double length) {
+  box.lo.z() -= length;
+  return box;
+}
+
 // Sweeps one finger along its path: fills `contact` with its first contact and patch. The path
 // is searched in slabs about as long as the pad is wide, nearest first, and the search stops
 // once the slabs beyond the first contact plus the compliance depth are reached.
@@ -104,29 +120,60 @@ void centre_symmetric_jaws(double travel_limit, GraspResult& result) {
 
 }  // namespace
 
+bool GraspSimulator::open_gripper_fits(const Eigen::Isometry3d& object_from_wrist) const {
+  const GripperGeometry& geometry = *geometry_;
+  const PointGrid& points = *points_;
+  const double margin = params_.collision_margin, back = params_.approach_clearance;
+  const Eigen::Vector3d corridor(0, 0, -back);  // wrist z = each finger's local z
+  const Frame wrist = frame_of(object_from_wrist, Eigen::Isometry3d::Identity());
+  const auto& support = object_.support();
+  // The support first: a few dot products per box, against point queries below.
+  if (support) {
+    if (lowest_height(*support, wrist, geometry.palm, corridor) <= margin) return false;
+    for (const FingerGeometry& finger : geometry.fingers)
+      if (lowest_height(*support, frame_of(object_from_wrist, finger.wrist_from_local), finger.body_box(),
+                        corridor) <= margin)
+        return false;
+  }
+  for (const FingerGeometry& finger : geometry.fingers) {
+    const Frame frame = frame_of(object_from_wrist, finger.wrist_from_local);
+    if (any_point_inside(points, frame, finger.pad, margin)) return false;
+    if (finger.link.hi.z() > finger.link.lo.z() && any_point_inside(points, frame, finger.link, margin))
+      return false;
+  }
+  if (any_point_inside(points, wrist, geometry.palm, margin)) return false;
+  if (back <= 0) return true;
+  // The approach corridor: the open gripper on its way in from `back` behind the pose.
+  for (const FingerGeometry& finger : geometry.fingers)
+    if (any_point_inside(points, frame_of(object_from_wrist, finger.wrist_from_local),
+                         extended_back(finger.body_box(), back), margin))
+      return false;
+  return !any_point_inside(points, wrist, extended_back(geometry.palm, back), margin);
+}
+
 void GraspSimulator::simulate(const Eigen::Isometry3d& object_from_wrist, SimulationWorkspace& workspace,
                               GraspResult& result) const {
   const GripperGeometry& geometry = *geometry_;
-  const PointGrid& points = *points_;
   result.fingers.resize(geometry.fingers.size());
   result.centring_shift = 0;
   result.status = GraspStatus::Collision;
-  for (const FingerGeometry& finger : geometry.fingers) {
-    const Frame frame = frame_of(object_from_wrist, finger.wrist_from_local);
-    if (any_point_inside(points, frame, finger.pad, params_.collision_margin)) return;
-    if (finger.link.hi.z() > finger.link.lo.z() &&
-        any_point_inside(points, frame, finger.link, params_.collision_margin))
-      return;
-  }
-  if (any_point_inside(points, frame_of(object_from_wrist, Eigen::Isometry3d::Identity()), geometry.palm,
-                       params_.collision_margin))
-    return;
+  if (!open_gripper_fits(object_from_wrist)) return;
   for (std::size_t f = 0; f < geometry.fingers.size(); ++f) {
     const FingerGeometry& finger = geometry.fingers[f];
-    sweep_finger(points, frame_of(object_from_wrist, finger.wrist_from_local), finger, params_, contact_band_,
-                 workspace, result.fingers[f]);
+    sweep_finger(*points_, frame_of(object_from_wrist, finger.wrist_from_local), finger, params_,
+                 contact_band_, workspace, result.fingers[f]);
   }
   if (geometry.symmetric) centre_symmetric_jaws(geometry.fingers[0].travel, result);
+  // Closing pads that would meet the support before their travel ends.
+  if (const auto& support = object_.support()) {
+    for (std::size_t f = 0; f < geometry.fingers.size(); ++f) {
+      const FingerGeometry& finger = geometry.fingers[f];
+      const Eigen::Vector3d closing(result.fingers[f].travel, 0, 0);
+      if (lowest_height(*support, frame_of(object_from_wrist, finger.wrist_from_local), finger.pad,
+                        closing) <= params_.collision_margin)
+        return;
+    }
+  }
   result.status = result.touching_fingers() >= 2 ? GraspStatus::Grasp : GraspStatus::TooFewContacts;
 }
 

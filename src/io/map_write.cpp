@@ -190,6 +190,9 @@ std::vector<const MapCell*> checked_cells(const GraspMap& map, const std::string
   }
   if (map.viewpoint && !map.viewpoint->allFinite())
     throw Error(path + ": cannot write: the viewpoint is not finite");
+  if (map.support && (!map.support->normal.allFinite() || !std::isfinite(map.support->offset) ||
+                      std::abs(map.support->normal.norm() - 1) > 1e-9))
+    throw Error(path + ": cannot write: the support plane needs a finite unit normal and a finite offset");
   return cells;
 }
 
@@ -219,6 +222,11 @@ void write_contents(hid_t file, const GraspMap& map, const std::vector<const Map
     if (map.viewpoint)
       put_vector(r, "viewpoint", F64, NF64,
                  std::vector<double>{map.viewpoint->x(), map.viewpoint->y(), map.viewpoint->z()});
+    if (map.support) {
+      const SupportPlane& s = *map.support;
+      put_vector(r, "support_plane", F64, NF64,
+                 std::vector<double>{s.normal.x(), s.normal.y(), s.normal.z(), s.offset});
+    }
   }
   {
     const Handle grid = create_group(file, "/grid");

@@ -112,6 +112,9 @@ void check_map_params(const MapParams& p) {
                     "finite and >= 0", compliance);
   require_parameter(std::isfinite(p.simulation.noise_band) && p.simulation.noise_band >= 0,
                     "SimulationParams", "noise_band", "finite and >= 0", p.simulation.noise_band);
+  const double clearance = p.simulation.approach_clearance;
+  require_parameter(std::isfinite(clearance) && clearance >= 0 && clearance <= 1, "SimulationParams",
+                    "approach_clearance", "finite and within [0, 1] m", clearance);
   const AcceptanceParams& a = p.acceptance;
   require_parameter(a.min_support >= 0 && a.min_support <= 1, "AcceptanceParams", "min_support",
                     "within [0, 1]", a.min_support);
@@ -163,6 +166,7 @@ GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const
   map.object_radius = object.radius();
   map.weights = params.weights;
   map.finger_count = int(gripper.fingers.size());
+  map.support = object.support();
   map.counts.cells_in_grid = map.grid.cell_count();
   const CellEvaluator evaluator(object, gripper, map.grid, params);
   if (const ObservationModel* obs = evaluator.observation()) {
@@ -203,6 +207,7 @@ GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const
   map.parameters["collision_margin"] = params.simulation.collision_margin;
   map.parameters["compliance"] = params.simulation.compliance;
   map.parameters["noise_band"] = params.simulation.noise_band;
+  map.parameters["approach_clearance"] = params.simulation.approach_clearance;
   map.parameters["surface_noise"] = object.noise();
   map.parameters["contact_band"] = evaluator.simulator().contact_band();
   map.parameters["normal_cone"] = params.surface.normal_cone;

@@ -429,8 +429,8 @@ def test_evaluate_pose_outcomes(obj, gripper, grasp_map):
     # The palm at the centroid: the open gripper holds object points.
     outcome, cell = ev.evaluate_pose([0, 0, 0], [1, 0, 0, 0])
     assert outcome == gm.PoseOutcome.Collision and cell is None
-    # Far away: nothing to touch.
-    outcome, cell = ev.evaluate_pose([1.0, 0, 0], [1, 0, 0, 0])
+    # Far away (and high above the support, which the corridor must clear): nothing to touch.
+    outcome, cell = ev.evaluate_pose([1.0, 0, 0.5], [1, 0, 0, 0])
     assert outcome == gm.PoseOutcome.TooFewContacts and cell is None
     # A grasp the acceptance tests turn down (the map with min_support 0 keeps it).
     loose = small_params()
@@ -528,3 +528,43 @@ def test_quickstart_example_runs(tmp_path):
     assert "between cells:" in out.stdout
     m = gm.read_map(str(tmp_path / "map.h5"))
     assert len(m) > 0 and m.input_hash == gm.file_hash(str(EXAMPLE))
+
+
+def test_support_plane(tmp_path, cloud, gripper, obj, grasp_map):
+    # The example mesh stands on z = 0: auto support, object frame z up, every cell above it.
+    assert obj.support is not None
+    assert np.array_equal(obj.support.normal, [0.0, 0.0, 1.0])
+    low = obj.points[:, 2].min()
+    assert obj.support.offset == pytest.approx(-low, abs=1e-12)
+    assert obj.support.height(obj.points[np.argmin(obj.points[:, 2])]) == pytest.approx(0.0, abs=1e-12)
+    assert grasp_map.support is not None and grasp_map.support.offset == obj.support.offset
+    assert grasp_map.parameters["approach_clearance"] == 0.05
+    assert np.all(grasp_map.positions[:, 2] > -obj.support.offset)
+    path = tmp_path / "m.h5"
+    gm.write_map(grasp_map, str(path))
+    assert gm.read_map(str(path)).support.offset == grasp_map.support.offset
+    # No support: more cells, and none is lost.
+    free = gm.prepare_object(cloud.points, cloud.normals,
+                             params=gm.ObjectInputParams(support=gm.SupportParams(mode=gm.SupportMode.NoSupport)))
+    assert free.support is None
+    free_map = gm.build_map(free, gripper, small_params())
+    assert free_map.support is None and len(free_map) > len(grasp_map)
+    assert set(grasp_map.cell_id) <= set(free_map.cell_id)
+    # choose_support directly, and its errors.
+    plane = gm.choose_support(cloud, gm.SupportParams(mode=gm.SupportMode.Height, height=-0.01))
+    assert plane.height([0, 0, -0.01]) == pytest.approx(0.0)
+    assert gm.choose_support(cloud, gm.SupportParams(mode=gm.SupportMode.NoSupport)) is None
+    with pytest.raises(gm.Error, match="SupportParams::up"):
+        gm.choose_support(cloud, gm.SupportParams(up=[0.0, 0.0, 0.0]))
+
+
+def test_segment_object_returns_the_table(cloud):
+    # The example object on a 0.3 m table at z = 0, seen from above.
+    g = np.linspace(-0.15, 0.15, 61)
+    table = np.array([[x, y, 0.0] for x in g for y in g])
+    above = cloud.points[cloud.points[:, 2] > 0.006]
+    scene = gm.Cloud(np.vstack([table, above]), viewpoint=[0.0, -0.3, 0.8])
+    object_cloud, plane = gm.segment_object(scene)
+    assert len(object_cloud) == len(above)
+    assert np.allclose(plane.normal, [0, 0, 1], atol=1e-6)
+    assert plane.height([0.1, 0.1, 0.0]) == pytest.approx(0.0, abs=1e-6)
