@@ -90,6 +90,10 @@ void add_compute(CLI::App& app, graspmap::cli::ComputeOptions& o, ComputeText& t
        "Keep grasps whose contacts' centroid is within this many object radii of its centroid (>= 1: all)")
       ->default_val(0.5)
       ->check(CLI::NonNegativeNumber);
+  c->add_option("--max-push", o.map.acceptance.max_push,
+                "Keep grasps whose coupled jaws push the object at most this far before both touch (m; >= 1: all)")
+      ->default_val(0.01)
+      ->check(CLI::NonNegativeNumber);
   c->add_flag("--keep-outside-friction-cone{false}", o.map.acceptance.friction_cone,
               "Keep grasps that fail the friction-cone test too");
   c->add_flag(

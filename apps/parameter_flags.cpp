@@ -21,6 +21,7 @@ constexpr std::pair<std::string_view, std::string_view> kOptions[] = {
     {"SupportParams::plane", "--support plane=a,b,c,d"},
     {"AcceptanceParams::min_support", "--min-support"},
     {"AcceptanceParams::max_centroid_distance", "--max-centroid-distance"},
+    {"AcceptanceParams::max_push", "--max-push"},
     {"SurfaceScanParams::sample_spacing", "--sample-spacing"},
     {"SurfaceScanParams::margin_factor", "--margin-factor"},
     {"SurfaceScanParams::normal_cone", "--normal-cone"},

@@ -332,6 +332,8 @@ void bind_params(py::module_& m) {
       .field("friction_cone", &AcceptanceParams::friction_cone, "the friction-cone test must pass")
       .field("max_centroid_distance", &AcceptanceParams::max_centroid_distance,
              "contacts' centroid within this many object radii of the object's (>= 1 = off)")
+      .field("max_push", &AcceptanceParams::max_push,
+             "coupled jaws push the object at most this far before both touch (m; >= 1 = off)")
       .field("single_view", &AcceptanceParams::single_view, "apply these tests to single-view clouds too")
       .finish();
   StructBinder<ObservationParams>(m, "ObservationParams",

@@ -21,6 +21,7 @@ AcceptanceParams keep_everything() {
   a.min_support = 0;
   a.friction_cone = false;
   a.max_centroid_distance = 1;
+  a.max_push = 1;
   return a;
 }
 
@@ -86,21 +87,24 @@ TEST_F(AcceptanceBox, KeptCellsAreExactlyTheTouchingCellsThatPassEveryTest) {
 }
 
 TEST_F(AcceptanceBox, EachTestRejectsCellsTheOthersKeep) {
-  // Each test rejects touching cells; the friction-cone and centroid tests some that pass the
-  // other two. (On this clean box every grazing pad also fails the friction-cone test.)
-  int fails_support = 0, only_cone = 0, only_centroid = 0;
+  // Each test rejects touching cells; the friction-cone, centroid and push tests some that pass
+  // the others. (On this clean box every grazing pad also fails the friction-cone test.)
+  int fails_support = 0, only_cone = 0, only_centroid = 0, only_push = 0;
   const AcceptanceParams d;
   for (const MapCell& c : all_->cells) {
     const bool support = c.measures[kSupport] >= d.min_support;
     const bool cone = c.measures[kFrictionCone] == 1.0;
     const bool centroid = c.measures[kCentroidDistance] <= d.max_centroid_distance;
+    const bool push = c.measures[kPush] <= d.max_push;
     fails_support += !support;
-    only_cone += support && !cone && centroid;
-    only_centroid += support && cone && !centroid;
+    only_cone += support && !cone && centroid && push;
+    only_centroid += support && cone && !centroid && push;
+    only_push += support && cone && centroid && !push;
   }
   EXPECT_GT(fails_support, 0);
   EXPECT_GT(only_cone, 0);
   EXPECT_GT(only_centroid, 0);
+  EXPECT_GT(only_push, 0);
   // accepted() follows each field.
   MeasureValues m{};
   m[kSupport] = 0.5;
@@ -121,6 +125,40 @@ TEST_F(AcceptanceBox, EachTestRejectsCellsTheOthersKeep) {
   loose.max_centroid_distance = 1;  // >= 1: off, even past the radius
   m[kCentroidDistance] = 1.3;
   EXPECT_TRUE(accepted(m, loose));
+  m[kPush] = 0.0101;  // past the 10 mm default
+  EXPECT_FALSE(accepted(m, loose));
+  m[kPush] = 0.01;
+  EXPECT_TRUE(accepted(m, loose));
+  m[kPush] = 0.5;
+  loose.max_push = 1;  // >= 1: off
+  EXPECT_TRUE(accepted(m, loose));
+}
+
+TEST_F(AcceptanceBox, CentredAndOffCentreGraspsDifferByThePush) {
+  // Coupled jaws 5 mm off the box's centre: the first jaw pushes it 5 mm; the grade is lower by
+  // w(push) x 0.25 of the weights' sum, the other measures equal (the pads end on the same faces).
+  const CellEvaluator ev(*object_, *gripper_, all_->grid, box_params(AcceptanceParams{}));
+  EvaluationWorkspace ws;
+  MapCell centred, off;
+  ASSERT_EQ(ev.evaluate_pose(test::top_down_pose({0, 0, 0.07}), ws, centred), PoseOutcome::Graspable);
+  ASSERT_EQ(ev.evaluate_pose(test::top_down_pose({0.005, 0, 0.07}), ws, off), PoseOutcome::Graspable);
+  EXPECT_EQ(centred.measures[kPush], 0.0);
+  EXPECT_NEAR(off.measures[kPush], 0.005, 1e-9);
+  EXPECT_LT(off.measures[kGrade], centred.measures[kGrade]);
+  MeasureValues unpushed = off.measures;
+  unpushed[kPush] = 0;
+  EXPECT_NEAR(combine_grade(unpushed, GradeWeights::defaults()), centred.measures[kGrade], 1e-9);
+  // 12 mm off: past max_push (10 mm), rejected; kept when the test is off.
+  MapCell far;
+  EXPECT_EQ(ev.evaluate_pose(test::top_down_pose({0.012, 0, 0.07}), ws, far), PoseOutcome::Rejected);
+  EXPECT_NEAR(far.measures[kPush], 0.012, 1e-9);
+  const CellEvaluator loose(*object_, *gripper_, all_->grid, box_params(keep_everything()));
+  EXPECT_EQ(loose.evaluate_pose(test::top_down_pose({0.012, 0, 0.07}), ws, far), PoseOutcome::Graspable);
+  // Independent fingers do not push.
+  const GripperModel free_fingers = test::parallel_gripper(0.085, Closing::Independent);
+  const CellEvaluator independent(*object_, free_fingers, all_->grid, box_params(AcceptanceParams{}));
+  ASSERT_EQ(independent.evaluate_pose(test::top_down_pose({0.005, 0, 0.07}), ws, off), PoseOutcome::Graspable);
+  EXPECT_EQ(off.measures[kPush], 0.0);
 }
 
 TEST_F(AcceptanceBox, SingleViewCloudsAreExemptUnlessAsked) {

@@ -60,6 +60,7 @@ TEST(MeasuresNames, AreTheStoredNamesInEnumOrder) {
   EXPECT_EQ(n[kSupport], "support");
   EXPECT_EQ(n[kEpsilonLinf], "epsilon_linf");
   EXPECT_EQ(n[kIsotropy], "isotropy");
+  EXPECT_EQ(n[kPush], "push");
 }
 
 TEST(MeasuresAlignment, IsOneForAnAntipodalBoxGraspAndLowerWhenTilted) {
@@ -222,6 +223,7 @@ TEST(MeasuresGrade, InUnitRangeAndMonotoneInAlignment) {
   for (int k = 1; k < kMeasureCount; ++k) best[k] = 1;
   best[kCentroidDistance] = 0;
   best[kEpsilonL1] = 10;
+  best[kPush] = 0;
   EXPECT_NEAR(combine_grade(best, w), 1.0, 1e-12);
   MeasureValues worst{};
   worst[kCentroidDistance] = 5;
@@ -232,12 +234,20 @@ TEST(MeasuresGrade, InUnitRangeAndMonotoneInAlignment) {
   slipping[kAlignmentMin] = 0;
   EXPECT_EQ(combine_grade(slipping, w), 0.0);
   slipping[kAlignmentMin] = 0.5;
-  EXPECT_NEAR(combine_grade(slipping, w), 0.5 * (1 - 0.15 * 0.5), 1e-12);  // w(alignment_min) = 0.15
+  // The default weights sum to 1.1; w(alignment_min) = 0.15.
+  EXPECT_NEAR(combine_grade(slipping, w), 0.5 * (1 - 0.15 * 0.5 / 1.1), 1e-12);
   // So does the contacts' distance from the centroid: at d = 0.4 rho the gate is 0.6 and the
-  // weighted mean loses w(centroid_distance) * 0.4 = 0.16; at d >= rho the grade is 0.
+  // weighted mean loses w(centroid_distance) * 0.4 = 0.16 of 1.1; at d >= rho the grade is 0.
   MeasureValues off_centre = best;
   off_centre[kCentroidDistance] = 0.4;
-  EXPECT_NEAR(combine_grade(off_centre, w), 0.6 * (1 - 0.40 * 0.4), 1e-12);
+  EXPECT_NEAR(combine_grade(off_centre, w), 0.6 * (1 - 0.40 * 0.4 / 1.1), 1e-12);
+  // A push costs w(push) = 0.10 of the mean at 20 mm, linearly: a quarter of it at 5 mm.
+  MeasureValues pushed = best;
+  pushed[kPush] = 0.005;
+  EXPECT_NEAR(combine_grade(pushed, w), 1 - 0.10 * 0.25 / 1.1, 1e-12);
+  pushed[kPush] = 0.05;
+  EXPECT_NEAR(combine_grade(pushed, w), 1 - 0.10 / 1.1, 1e-12);
+  EXPECT_EQ(normalised_measure(kPush, 0.005), 0.75);
   off_centre[kCentroidDistance] = 1.2;
   EXPECT_EQ(combine_grade(off_centre, w), 0.0);
   EXPECT_EQ(normalised_measure(kCentroidDistance, 0.25), 0.75);

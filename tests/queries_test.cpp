@@ -70,6 +70,18 @@ TEST(Queries, BestCellsOrderAndTies) {
   EXPECT_EQ(best_cells(m, 1)[0], &m.cells[0]);
 }
 
+TEST(Queries, TiesGoToTheMoreCentredGrasp) {
+  // Equal grades: the smaller push first (a NaN push, from an older map, counts as 0), then the
+  // lower cell id.
+  GraspMap m = make_map({{1, 0.9}, {2, 0.9}, {3, 0.9}, {4, 0.9}, {5, 0.95}});
+  m.cells[0].measures[kPush] = 0.008;
+  m.cells[1].measures[kPush] = 0.002;
+  m.cells[2].measures[kPush] = std::numeric_limits<double>::quiet_NaN();
+  m.cells[3].measures[kPush] = 0.002;
+  m.cells[4].measures[kPush] = 0.02;  // a better grade wins whatever its push
+  EXPECT_EQ(ids(best_cells(m, 5)), (std::vector<std::int64_t>{5, 3, 2, 4, 1}));
+}
+
 TEST(Queries, FindCell) {
   const GraspMap m = make_map({{5, 0.5}, {1, 0.9}, {9, 0.9}});
   ASSERT_NE(find_cell(m, 9), nullptr);

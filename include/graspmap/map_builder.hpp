@@ -42,6 +42,9 @@ struct AcceptanceParams {
   /// The centroid_distance measure (contacts' centroid from the object's, over its radius) must
   /// not exceed this: farther out, the object's weight turns it in the pads (>= 1 = off).
   double max_centroid_distance = 0.5;
+  /// The push measure (how far coupled jaws push the object before both touch) must not exceed
+  /// this (m; >= 1 = off): a far off-centre grasp shoves the object across its support.
+  double max_push = 0.01;
   /// Apply these tests to single-view clouds (objects with a viewpoint) too. Off by default: the
   /// far side is missing and the silhouette points a pad rests on are sparse, so support and the
   /// friction-cone test cannot certify such grasps; their unobserved flags carry the doubt.

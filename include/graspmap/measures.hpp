@@ -28,6 +28,9 @@ enum Measure : int {
   kGwsVolumeL1,       ///< "gws_volume_l1"
   kMinSingularValue,  ///< "min_singular_value"
   kIsotropy,          ///< "isotropy"
+  /// "push": how far coupled jaws push the object along the closing axis before the second jaw
+  /// touches (m; 0 for independent fingers and outside a simulated grasp)
+  kPush,
   kMeasureCount
 };
 using MeasureValues = std::array<double, kMeasureCount>;
@@ -75,7 +78,8 @@ struct GradeWeights {
 /// Bounded contact set of a patch for the wrench measures (docs/measures.md: "patch reduction").
 std::vector<Contact> reduce_patch(const FingerPatch& patch, int max_contacts);
 
-/// Every measure of a grasp with >= 2 patches, grade included. Deterministic.
+/// Every measure of a grasp with >= 2 patches, grade included (push 0: set it from the simulated
+/// grasp and recombine the grade, as CellEvaluator does). Deterministic.
 MeasureValues evaluate_measures(const std::vector<FingerPatch>& patches, const ObjectContext& object,
                                 const MeasureParams& params, const GradeWeights& weights);
 /// The same with the caller's scratch memory for the wrench measures (the form for hot loops).

@@ -99,7 +99,8 @@ const std::array<std::string_view, kMeasureCount>& measure_names() {
                                                                     "epsilon_linf",
                                                                     "gws_volume_l1",
                                                                     "min_singular_value",
-                                                                    "isotropy"};
+                                                                    "isotropy",
+                                                                    "push"};
   return names;
 }
 

@@ -22,6 +22,8 @@ double normalised_measure(Measure m, double x) {
       return std::clamp(std::cbrt(std::sqrt(std::max(0.0, x))), 0.0, 1.0);  // V^(1/6)
     case kMinSingularValue:
       return x > 0 ? x / (1.0 + x) : 0.0;
+    case kPush:
+      return 1.0 - std::clamp(x / 0.02, 0.0, 1.0);  // 0 at a 20 mm push
     default:
       return std::clamp(x, 0.0, 1.0);  // already in [0,1]
   }
@@ -36,6 +38,7 @@ GradeWeights GradeWeights::defaults() {
   g.weights[kPolygonArea] = 0.20;
   g.weights[kPolygonShape] = 0.10;
   g.weights[kSupport] = 0.10;
+  g.weights[kPush] = 0.10;
   return g;
 }
 

@@ -372,12 +372,16 @@ GraspMap read_contents(const std::string& path, hid_t file) {
   if (names.size() != mdims[1])
     r.fail("attribute 'names' on '/cells/measures' has " + std::to_string(names.size()) + " names for " +
            std::to_string(mdims[1]) + " columns");
+  // A measure added since the format's first version (push) reads as NaN from older maps.
+  constexpr std::size_t kAbsent = std::numeric_limits<std::size_t>::max();
+  const auto added_later = [](int k) { return k == kPush; };
   std::array<std::size_t, kMeasureCount> column{};
   for (int k = 0; k < kMeasureCount; ++k) {
     const std::string_view want = measure_names()[std::size_t(k)];
     const auto it = std::find(names.begin(), names.end(), want);
-    if (it == names.end()) r.fail("dataset '/cells/measures' lacks measure '" + std::string(want) + "'");
-    column[std::size_t(k)] = std::size_t(it - names.begin());
+    if (it == names.end() && !added_later(k))
+      r.fail("dataset '/cells/measures' lacks measure '" + std::string(want) + "'");
+    column[std::size_t(k)] = it == names.end() ? kAbsent : std::size_t(it - names.begin());
   }
 
   const std::int64_t oc = g.orientation_count, voxels = g.voxel_count();
@@ -395,7 +399,8 @@ GraspMap read_contents(const std::string& path, hid_t file) {
     c.position = Eigen::Vector3d(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
     c.rotation = Eigen::Quaterniond(quat[4 * i], quat[4 * i + 1], quat[4 * i + 2], quat[4 * i + 3]);
     for (int k = 0; k < kMeasureCount; ++k)
-      c.measures[std::size_t(k)] = meas[i * mc + column[std::size_t(k)]];
+      c.measures[std::size_t(k)] = column[std::size_t(k)] == kAbsent ? std::numeric_limits<double>::quiet_NaN()
+                                                                    : meas[i * mc + column[std::size_t(k)]];
     c.finger_support.assign(support.begin() + std::ptrdiff_t(i * std::size_t(f)),
                             support.begin() + std::ptrdiff_t((i + 1) * std::size_t(f)));
     c.finger_travel.assign(travel.begin() + std::ptrdiff_t(i * std::size_t(f)),
@@ -421,6 +426,7 @@ GraspMap read_contents(const std::string& path, hid_t file) {
     for (int k = 0; k < kMeasureCount; ++k) {
       const std::string_view want = measure_names()[std::size_t(k)];
       const auto it = std::find(wnames.begin(), wnames.end(), want);
+      if (it == wnames.end() && column[std::size_t(k)] == kAbsent) continue;  // weight 0
       if (it == wnames.end()) r.fail("dataset '/metadata/weights' lacks measure '" + std::string(want) + "'");
       map.weights.weights[std::size_t(k)] = w[std::size_t(it - wnames.begin())];
     }

@@ -58,7 +58,8 @@ CellEvaluator::~CellEvaluator() = default;
 
 bool accepted(const MeasureValues& m, const AcceptanceParams& a) {
   return m[kSupport] >= a.min_support && (!a.friction_cone || m[kFrictionCone] == 1.0) &&
-         (a.max_centroid_distance >= 1 || m[kCentroidDistance] <= a.max_centroid_distance);
+         (a.max_centroid_distance >= 1 || m[kCentroidDistance] <= a.max_centroid_distance) &&
+         (a.max_push >= 1 || m[kPush] <= a.max_push);
 }
 
 bool CellEvaluator::evaluate(std::int64_t cell_id, EvaluationWorkspace& workspace, MapCell& cell,
@@ -136,6 +137,8 @@ PoseOutcome CellEvaluator::evaluate_at(const Eigen::Isometry3d& object_from_wris
   context.spacing = object_.spacing();
   cell.position = object_from_wrist.translation();
   cell.measures = evaluate_measures(patches, context, params_.measures, params_.weights, workspace.wrench);
+  cell.measures[kPush] = grasp.centring_shift;
+  cell.measures[kGrade] = combine_grade(cell.measures, params_.weights);
   if (check_acceptance_ && !accepted(cell.measures, params_.acceptance)) return PoseOutcome::Rejected;
   cell.unobserved = 0;
   if (observation_) {

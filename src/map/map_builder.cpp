@@ -120,6 +120,8 @@ void check_map_params(const MapParams& p) {
                     "within [0, 1]", a.min_support);
   require_parameter(a.max_centroid_distance >= 0 && !std::isnan(a.max_centroid_distance), "AcceptanceParams",
                     "max_centroid_distance", ">= 0", a.max_centroid_distance);
+  require_parameter(a.max_push >= 0 && !std::isnan(a.max_push), "AcceptanceParams", "max_push", ">= 0",
+                    a.max_push);
 }
 
 }  // namespace
@@ -215,6 +217,7 @@ GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const
   map.parameters["min_support"] = params.acceptance.min_support;
   map.parameters["require_friction_cone"] = params.acceptance.friction_cone ? 1.0 : 0.0;
   map.parameters["max_centroid_distance"] = params.acceptance.max_centroid_distance;
+  map.parameters["max_push"] = params.acceptance.max_push;
   map.parameters["acceptance_applied"] = evaluator.applies_acceptance() ? 1.0 : 0.0;
   if (const ObservationModel* obs = evaluator.observation()) {
     map.parameters["observation_tolerance"] = obs->tolerance();

@@ -17,10 +17,14 @@ double rank_grade(const MapCell& c) {
   return std::isnan(g) ? -std::numeric_limits<double>::infinity() : g;
 }
 
-/// Strict weak order: higher grade first, then lower cell_id.
+/// Strict weak order: higher grade first, then the more centred grasp (smaller push; NaN, from
+/// maps written before the measure, as 0), then lower cell_id.
 bool better(const MapCell* a, const MapCell* b) {
   const double ga = rank_grade(*a), gb = rank_grade(*b);
   if (ga != gb) return ga > gb;
+  const double pa = std::isnan(a->measures[kPush]) ? 0 : a->measures[kPush];
+  const double pb = std::isnan(b->measures[kPush]) ? 0 : b->measures[kPush];
+  if (pa != pb) return pa < pb;
   return a->cell_id < b->cell_id;
 }
 

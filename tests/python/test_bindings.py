@@ -568,3 +568,24 @@ def test_segment_object_returns_the_table(cloud):
     assert len(object_cloud) == len(above)
     assert np.allclose(plane.normal, [0, 0, 1], atol=1e-6)
     assert plane.height([0.1, 0.1, 0.0]) == pytest.approx(0.0, abs=1e-6)
+
+
+def test_maps_written_before_push_read_it_as_nan(tmp_path, grasp_map):
+    h5py = pytest.importorskip("h5py")
+    path = tmp_path / "new.h5"
+    gm.write_map(grasp_map, str(path))
+    push = gm.measure_index("push")
+    assert np.all(grasp_map.measures[:, push] >= 0) and np.all(grasp_map.measures[:, push] <= 0.01)
+    # Drop the push column and its weight, as a map of the first format version has them.
+    with h5py.File(path, "r+") as f:
+        for name in ("cells/measures", "metadata/weights"):
+            data, names = f[name][...], [n.decode() if isinstance(n, bytes) else n for n in f[name].attrs["names"]]
+            keep = [i for i, n in enumerate(names) if n != "push"]
+            del f[name]
+            f[name] = data[:, keep] if data.ndim == 2 else data[keep]
+            f[name].attrs["names"] = np.array([names[i] for i in keep], dtype=h5py.string_dtype())
+    old = gm.read_map(str(path))
+    assert np.all(np.isnan(old.measures[:, push]))
+    assert old.weights.weights[push] == 0.0
+    other = [i for i in range(gm.MEASURE_COUNT) if i != push]
+    assert np.array_equal(old.measures[:, other], grasp_map.measures[:, other], equal_nan=True)

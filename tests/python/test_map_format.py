@@ -25,11 +25,12 @@ COMPUTE_ARGS = ["compute", "{object}", "--gripper", "{gripper}", "--output", "{o
                 "--resolution", "0.01", "--orientations", "72", "--points", "2000", "--quiet"]
 OBJECT_SUFFIXES = (".pcd", ".ply", ".xyz", ".txt", ".pts", ".obj", ".stl", ".off")
 
-# docs/map-format.md, "/cells": the measure columns of format_version 1, in order.
+# docs/map-format.md, "/cells": the measure columns of format_version 1, in order ("push" since
+# the support plane; older maps lack it).
 MEASURE_NAMES = [
     "grade", "alignment_mean", "alignment_min", "friction_cone", "centroid_distance",
     "polygon_area", "polygon_shape", "support", "force_closure", "epsilon_l1", "epsilon_linf",
-    "gws_volume_l1", "min_singular_value", "isotropy",
+    "gws_volume_l1", "min_singular_value", "isotropy", "push",
 ]
 ROOT_STRINGS = ["format", "version", "method", "gripper_name", "input_file", "input_hash", "quaternion_order"]
 ROOT_NUMBERS = {"format_version": np.integer, "finger_count": np.integer, "object_points": np.integer,
@@ -246,3 +247,18 @@ def test_observation_flags(f):
         assert "observation_tolerance" in f["metadata/parameters"].attrs
     else:
         assert np.all(flags == 0), "flags are only computed for single views"
+
+
+def test_support_plane(f):
+    # docs/map-format.md: the optional root attribute support_plane = (nx, ny, nz, offset), object
+    # frame, unit normal toward free space; every cell's wrist origin lies above the plane.
+    if "support_plane" not in f.attrs:
+        assert os.environ.get("GRASPMAP_TEST_MAP"), "the example stands on z = 0: compute gives it a support"
+        pytest.skip("the given map has no support plane")
+    s = np.asarray(f.attrs["support_plane"], dtype=np.float64)
+    assert s.shape == (4,) and np.all(np.isfinite(s))
+    assert abs(np.linalg.norm(s[:3]) - 1) < 1e-9
+    assert "approach_clearance" in f["metadata/parameters"].attrs
+    c, n = _cells(f)
+    if n:
+        assert np.all(c["position"][...] @ s[:3] + s[3] > 0)
