@@ -36,13 +36,26 @@ CLI::App* add_validate_command(CLI::App& app, ValidateOptions& o) {
                 "Gripper YAML or shipped name (default: the gripper stored in the map; warns if it differs)");
   auto* collision_option = c->add_option(
       "--collision", o.collision,
-      "Folder of convex collision hulls (*.obj/*.stl, input frame); default: spheres on the points");
+      "Folder of convex collision hulls (*.obj/*.stl, input frame); default: a model of the points "
+      "(--cloud-model)");
   c->add_flag("--collision-hull-of-object", o.object_hull,
               "One convex hull of the object mesh's vertices (exact for convex objects: cans, boxes)")
       ->excludes(collision_option);
-  c->add_option("--sphere-radius", o.sphere_radius, "Without --collision: sphere radius and spacing (m)")
+  c->add_option("--cloud-model", o.cloud_model,
+                "Without --collision: 'patches' (convex surface patches, the default) or 'spheres'")
+      ->default_val("patches")
+      ->check(CLI::IsMember({"patches", "spheres"}));
+  c->add_option("--patch-spacing", o.patch_spacing, "Surface patches: seed spacing (m; patch radius 1.5 x this)")
+      ->default_val(0.006)
+      ->check(CLI::PositiveNumber);
+  c->add_option("--patch-thickness", o.patch_thickness, "Surface patches: thickness inward (m)")
+      ->default_val(0.003)
+      ->check(CLI::PositiveNumber);
+  c->add_option("--sphere-radius", o.sphere_radius, "Spheres (--cloud-model spheres): radius and spacing (m)")
       ->default_val(0.004)
       ->check(CLI::PositiveNumber);
+  c->add_flag("--no-table", o.no_table,
+              "Free-floating object, no table (default: the object rests on the map's support plane)");
   c->add_flag("--segment", o.segment,
               "Without --collision: remove the table plane, keep the largest cluster");
   c->add_option("--output,-o", o.output, "Output folder")->default_val("validation");
@@ -66,6 +79,9 @@ CLI::App* add_validate_command(CLI::App& app, ValidateOptions& o) {
   constexpr std::pair<const char*, const char*> kPhysicsOptions[] = {
       {"--mass", "object_mass"},
       {"--force", "finger_force"},
+      {"--close-speed", "close_speed"},
+      {"--table-friction", "table_friction"},
+      {"--settle-time", "settle_time"},
       {"--timestep", "timestep"},
       {"--lift", "lift_height"},
       {"--lift-time", "lift_time"},
@@ -107,15 +123,16 @@ Eigen::Isometry3d isometry(const Eigen::Matrix4d& m) {
   return t;
 }
 
-// Spheres on the object's surface points, in the map's object frame, moved inward by the radius
-// along the outward normals (spheres_from_points with normals), so that the spheres' outer
-// surface lies on the scanned surface instead of inflating the object by one radius.
-ObjectGeometry sphere_geometry(const std::string& object_file, const Eigen::Isometry3d& object_from_input,
-                               double radius, bool segment) {
-  SamplingParams sampling;
-  sampling.spacing = 0.5 * radius;  // meshes: denser than the sphere spacing, thinned by spheres_from_points
+// A model of the object's surface points with their outward normals, in the map's object frame:
+// convex surface patches (surface_patches_from_points), or spheres moved inward by the radius
+// (spheres_from_points with normals), so that their outer surface lies on the scanned surface.
+ObjectGeometry cloud_geometry(const std::string& object_file, const Eigen::Isometry3d& object_from_input,
+                              const ValidateOptions& o) {
+  const bool spheres = o.cloud_model == "spheres";
+  SamplingParams sampling;  // meshes: sampled denser than the model's spacing
+  sampling.spacing = spheres ? 0.5 * o.sphere_radius : 0.25 * o.patch_spacing;
   Cloud cloud = read_object_file(object_file, sampling);
-  if (segment) cloud = segment_object(cloud, SegmentParams{});
+  if (o.segment) cloud = segment_object(cloud, SegmentParams{});
   if (cloud.normals.size() != cloud.points.size()) {
     NormalParams np;
     np.viewpoint = cloud.viewpoint;
@@ -128,9 +145,15 @@ ObjectGeometry sphere_geometry(const std::string& object_file, const Eigen::Isom
     points.push_back(object_from_input * cloud.points[i]);
     normals.push_back(object_from_input.linear() * cloud.normals[i]);
   }
-  ObjectGeometry g = spheres_from_points(points, normals, radius);
-  g.source = fmt::format("spheres: {} of radius {} m on the points of {}", g.sphere_centers.size(), radius,
-                         object_file);
+  if (!spheres) {
+    ObjectGeometry g = surface_patches_from_points(points, normals, o.patch_spacing, o.patch_thickness);
+    g.source = fmt::format("surface patches: {} convex pieces, seeds {} m apart, {} m thick, on the points of {}",
+                           g.hulls.size(), o.patch_spacing, o.patch_thickness, object_file);
+    return g;
+  }
+  ObjectGeometry g = spheres_from_points(points, normals, o.sphere_radius);
+  g.source = fmt::format("spheres: {} of radius {} m on the points of {}", g.sphere_centers.size(),
+                         o.sphere_radius, object_file);
   return g;
 }
 
@@ -194,8 +217,8 @@ int run_validate(ValidateOptions options) {
     geometry.source = fmt::format("convex hull of the mesh {} (1 piece, {} vertices)", options.object,
                                   geometry.hulls.front().size());
   } else {
-    geometry = sphere_geometry(options.object, object_from_input, options.sphere_radius, options.segment);
-    options.params.physics.sphere_radius = options.sphere_radius;
+    geometry = cloud_geometry(options.object, object_from_input, options);
+    if (options.cloud_model == "spheres") options.params.physics.sphere_radius = options.sphere_radius;
   }
   info.geometry = geometry.source;
 
@@ -217,7 +240,28 @@ int run_validate(ValidateOptions options) {
     throw Error(fmt::format("{}: cannot create the output folder (-o): {}", options.output,
                             ec ? ec.message() : "exists and is not a folder"));
 
-  const PhysicsTrial trial(geometry, gripper, physics);
+  // The table: the map's support plane (object frame) unless --no-table.
+  TableInfo& table = info.table;
+  if (options.no_table) {
+    table.note = "--no-table";
+  } else if (!map.support) {
+    table.note = "the map has no support plane";  // printed and stored, not a warning
+  } else {
+    table.used = true;
+    table.note = "the map's support plane";
+    table.plane = map.support;
+  }
+  const PhysicsTrial trial(geometry, gripper, physics, table.plane);
+  physics = trial.params();  // the drive resolved from the gripper: stored as used
+  if (table.used) {
+    const Eigen::Isometry3d& settled = trial.settled_pose();
+    table.settle_shift = settled.translation().norm();
+    table.settle_rotation = Eigen::AngleAxisd(settled.linear()).angle();
+    if (table.settle_shift > 0.005 || table.settle_rotation > 0.05)
+      warn(fmt::format("the object does not rest where the map has it: it moved {:.1f} mm and turned {:.1f} deg "
+                       "while settling on the table",
+                       1000 * table.settle_shift, table.settle_rotation * 180 / M_PI));
+  }
   ValidationRun run;
   {
     ProgressBar bar("graspmap validate", !options.quiet);
@@ -236,6 +280,8 @@ int run_validate(ValidateOptions options) {
   fmt::print("graspmap validate: {} trials on {} ({} cells), gripper {}, mu {}\n", s.all.trials, options.map,
              map.cells.size(), gripper.name, physics.friction);
   fmt::print("object {}; {}\n", options.object, geometry.source);
+  fmt::print("table: {}; drive {} N per finger at {} m/s\n", table_text(table), physics.finger_force,
+             physics.close_speed);
   fmt::print("feasible {}, successes {}: success rate {} of all trials, {} of feasible\n", s.all.feasible,
              s.all.successes, s.all.rate() ? fmt::format("{:.3f}", *s.all.rate()) : "n/a",
              s.all.feasible_rate() ? fmt::format("{:.3f}", *s.all.feasible_rate()) : "n/a");

@@ -14,10 +14,14 @@ struct ValidateOptions {
   std::string map;
   std::string object;        ///< default: the map's input file
   std::string gripper;       ///< default: the gripper YAML stored in the map
-  std::string collision;     ///< folder of convex hull meshes; empty = spheres from the points
+  std::string collision;     ///< folder of convex hull meshes; empty = a model of the points
   bool object_hull = false;  ///< one convex hull of the object mesh's vertices instead
   std::string output = "validation";
-  double sphere_radius = 0.004;  ///< m, the sphere approximation without --collision
+  std::string cloud_model = "patches";  ///< without --collision: "patches" or "spheres"
+  double patch_spacing = 0.006;         ///< m, surface patches: seed spacing (radius 1.5 x)
+  double patch_thickness = 0.003;       ///< m, surface patches: inward thickness
+  double sphere_radius = 0.004;         ///< m, the sphere approximation (--cloud-model spheres)
+  bool no_table = false;                ///< free-floating trials even when the map has a support
   bool segment = false;          ///< segment a scene cloud before building spheres
   double friction = -1;          ///< < 0: the map's friction parameter
   ValidationParams params;

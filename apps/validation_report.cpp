@@ -123,6 +123,17 @@ json trial_json(const ValidationTrial& t) {
           {"sim_time", num(t.result.sim_time)}};
 }
 
+json table_json(const TableInfo& t) {
+  json j = {{"used", t.used}, {"note", t.note}, {"normal", nullptr}, {"offset", nullptr}};
+  if (t.plane) {
+    j["normal"] = {num(t.plane->normal.x()), num(t.plane->normal.y()), num(t.plane->normal.z())};
+    j["offset"] = num(t.plane->offset);
+    j["settle_shift"] = num(t.settle_shift);
+    j["settle_rotation"] = num(t.settle_rotation);
+  }
+  return j;
+}
+
 json summary_json(const GraspMap& map, const ValidationRun& run, const ValidationParams& params,
                   const ValidationInfo& info) {
   const ValidationSummary& s = run.summary;
@@ -132,6 +143,7 @@ json summary_json(const GraspMap& map, const ValidationRun& run, const Validatio
   j["object_hash"] = info.object_hash;
   j["map_input_hash"] = map.input_hash;
   j["geometry"] = info.geometry;
+  j["table"] = table_json(info.table);
   j["gripper"] = info.gripper_name;
   j["map_cells"] = map.cells.size();
   j["trials"] = s.all.trials;
@@ -188,6 +200,19 @@ json summary_json(const GraspMap& map, const ValidationRun& run, const Validatio
   j["quaternion_order"] = "wxyz";
   return j;
 }
+
+}  // namespace
+
+std::string table_text(const TableInfo& t) {
+  if (!t.used || !t.plane) return "none: " + t.note + " (free-floating trials)";
+  const SupportPlane& p = *t.plane;
+  return fmt::format("{:.4f} x + {:.4f} y + {:.4f} z + {:.4f} = 0 ({}); the object settled on it by {:.2f} mm, "
+                     "{:.2f} deg",
+                     p.normal.x(), p.normal.y(), p.normal.z(), p.offset, t.note, 1000 * t.settle_shift,
+                     t.settle_rotation * 180 / M_PI);
+}
+
+namespace {
 
 // ---- report.html: inline SVG only.
 
@@ -246,7 +271,7 @@ std::string roc_svg(const ValidationRun& run) {
   std::vector<bool> success;
   std::vector<const ValidationTrial*> feasible;
   for (const ValidationTrial& t : run.trials)
-    if (t.result.outcome != TrialOutcome::Infeasible) {
+    if (t.result.feasible()) {
       feasible.push_back(&t);
       success.push_back(t.result.success());
     }
@@ -323,6 +348,7 @@ std::string report_html(const GraspMap& map, const ValidationRun& run, const Val
   row("map", fmt::format("{} ({} cells)", info.map_file, map.cells.size()));
   row("object", info.object_file);
   row("collision geometry", info.geometry);
+  row("table", table_text(info.table));
   row("gripper", info.gripper_name);
   row("trials",
       fmt::format("{} ({} stratified by grade decile, {} top-k, {} sampled from the top 10 %), seed {}",

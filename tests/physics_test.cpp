@@ -630,8 +630,8 @@ TEST(PhysicsParamsTable, EveryFieldIsCheckedUnderItsName) {
       EXPECT_THROW(check(nan), Error) << f.name;
     }
   }
-  // The struct's 24 doubles and 2 ints (shake_cycles, min_pads), each listed.
-  EXPECT_EQ(names.size(), 26u);
+  // The struct's 26 doubles and 2 ints (shake_cycles, min_pads), each listed.
+  EXPECT_EQ(names.size(), 28u);
 }
 
 }  // namespace

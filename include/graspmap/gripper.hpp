@@ -4,6 +4,7 @@
 // of finger 1. Every gripper kind (parallel, radial, custom) is turned into the same list of
 // fingers, so the contact simulation knows one model only.
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,9 @@ class GripperModel {
   std::vector<Finger> fingers;
   Box palm;               ///< palm box in the wrist frame (occupies z <= 0 at the palm face)
   double tcp_offset = 0;  ///< tool centre point along +z (m)
+  /// The real gripper's drive, from its data sheet (docs/gripper.md); optional in the YAML.
+  std::optional<double> force;        ///< grip force: normal force of each pad on a held object (N)
+  std::optional<double> close_speed;  ///< free closing speed of each finger (m/s)
   std::string yaml_text;  ///< the file's text, stored in maps
 
   /// Largest distance from the wrist origin to any point of the palm or an open finger's swept

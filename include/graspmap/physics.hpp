@@ -2,15 +2,18 @@
 // Physics validation, step 1: one grasp trial in MuJoCo 2.2.2 (docs/validation.md).
 // The constant part (PhysicsTrial: the generated mjModel) is shared by all threads; each thread
 // owns a TrialWorkspace (its mjData), the Model/Data split used across the library.
-// World frame = the map's object frame, gravity along -z of that frame.
+// World frame = the map's object frame; gravity along -z of that frame, or along -normal of the
+// table (the map's support plane) when the object rests on one.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "graspmap/gripper.hpp"
 #include "graspmap/parameters.hpp"
+#include "graspmap/support.hpp"
 
 namespace graspmap {
 
@@ -20,15 +23,19 @@ namespace graspmap {
 struct PhysicsParams {
   double friction = 0.5;                 ///< Coulomb mu (tangential), the same as the measures use
   double torsional_friction = 0.002;     ///< torsional coefficient (m): spin torque <= this x normal force
-  double finger_force = 20.0;            ///< squeeze force limit per finger (N)
-  double close_speed = 0.1;              ///< free closing speed of each pad (m/s; sets the finger damping)
+  double finger_force = 0;               ///< squeeze force per finger (N); 0 = the gripper's `force`
+                                         ///< (GripperModel::force), kDefaultFingerForce without one
+  double close_speed = 0;                ///< free closing speed of each pad (m/s; sets the finger damping);
+                                         ///< 0 = the gripper's `close_speed`, kDefaultCloseSpeed without one
   double finger_mass = 0.05;             ///< kg, each finger (pad + link)
   double finger_inertia = 1.0;           ///< kg, reflected drive inertia along the closing direction
                                          ///< (MuJoCo joint armature; raised to 2 x timestep x damping)
   double object_mass = 0.2;              ///< kg; inertia from the collision geometry, uniform density
   double hull_tolerance = 0.0005;        ///< m; collision hulls simplified to within this (0: exact)
   double timestep = 0.002;               ///< s
-  double gravity = 9.81;                 ///< m/s^2, along -z of the object frame
+  double gravity = 9.81;                 ///< m/s^2, along -z of the object frame (-normal of a table)
+  double table_friction = 0.5;           ///< Coulomb mu of the table against the object and the gripper
+  double settle_time = 0.5;              ///< s; with a table, the object settles on it this long first
   double close_time_max = 1.0;           ///< s; the fingers must stall before this
   double stall_speed = 0.002;            ///< m/s; fingers stalled when every finger is slower than this
   double stall_time = 0.02;              ///< s; ... for this long without interruption
@@ -49,6 +56,14 @@ struct PhysicsParams {
                              ///< (read by the caller that builds the spheres, not by PhysicsTrial)
 };
 
+/// The drive used when neither PhysicsParams nor the gripper gives one.
+constexpr double kDefaultFingerForce = 20.0;  // N
+constexpr double kDefaultCloseSpeed = 0.1;    // m/s
+
+/// `params` with finger_force and close_speed resolved: a value > 0 in `params` wins (a CLI
+/// flag), else the gripper's `force` / `close_speed`, else the defaults above.
+PhysicsParams resolve_drive(PhysicsParams params, const GripperModel& gripper);
+
 /// The field table of PhysicsParams (parameters.hpp), in declaration order.
 const std::vector<ParamField<PhysicsParams>>& physics_param_fields();
 
@@ -64,6 +79,9 @@ struct ObjectGeometry {
   /// Or, without a decomposition: one sphere per downsampled surface point.
   std::vector<Eigen::Vector3d> sphere_centers;
   double sphere_radius = 0;
+  /// The hulls are a thin surface shell (surface_patches_from_points), not a solid: the inertia
+  /// is that of the solid convex hull of all their vertices.
+  bool shell = false;
   std::string source;  ///< what it was built from, for messages and outputs
 };
 
@@ -86,6 +104,16 @@ ObjectGeometry spheres_from_points(const std::vector<Eigen::Vector3d>& points, d
 ObjectGeometry spheres_from_points(const std::vector<Eigen::Vector3d>& points,
                                    const std::vector<Eigen::Vector3d>& normals, double radius);
 
+/// The default collision model of a cloud (docs/validation.md, "The surface-patch model"): a
+/// shell of small convex pieces. Seeds are the points thinned to `spacing`; each piece is the
+/// convex hull of the points within 1.5 x `spacing` of its seed together with the same points moved
+/// `thickness` inward along their outward unit normals, so neighbouring pieces overlap and every
+/// piece has volume. Throws graspmap::Error for no points, mismatched or non-unit normals, or a
+/// spacing / thickness that is not > 0 and finite.
+ObjectGeometry surface_patches_from_points(const std::vector<Eigen::Vector3d>& points,
+                                           const std::vector<Eigen::Vector3d>& normals, double spacing,
+                                           double thickness);
+
 enum class TrialOutcome {
   Success,
   Infeasible,    ///< the open gripper already penetrates the object
@@ -94,13 +122,19 @@ enum class TrialOutcome {
   DroppedHold,   ///< lost during the hold
   DroppedShake,  ///< lost during the shake
   Slipped,       ///< still held, but moved more than max_slip relative to the wrist
+  TableCollision,  ///< the open gripper already penetrates the table
 };
-/// "success", "infeasible", "no_grasp", "dropped_lift", "dropped_hold", "dropped_shake", "slipped"
+/// "success", "infeasible", "no_grasp", "dropped_lift", "dropped_hold", "dropped_shake", "slipped",
+/// "table_collision"
 const char* to_string(TrialOutcome outcome);
 
 struct TrialResult {
   TrialOutcome outcome = TrialOutcome::Infeasible;
   bool success() const { return outcome == TrialOutcome::Success; }
+  /// The open gripper could be placed (neither infeasible nor table_collision): a grasp was tried.
+  bool feasible() const {
+    return outcome != TrialOutcome::Infeasible && outcome != TrialOutcome::TableCollision;
+  }
   double slip = 0;          ///< object displacement relative to the wrist at the end (m)
   int pads_in_contact = 0;  ///< pads touching the object at the end
   double sim_time = 0;      ///< simulated seconds
@@ -133,9 +167,13 @@ class TrialWorkspace {
 
 /// The constant part: the MJCF generated in memory (mjVFS) from the object geometry and the
 /// gripper model, compiled once. Throws graspmap::Error with MuJoCo's message when compiling fails.
+/// With a `table` (a plane in the object frame, e.g. GraspMap::support) the object rests on it
+/// under gravity: it is settled once here, without the gripper, for settle_time, and every trial
+/// starts from that state; the table collides with the object and the gripper.
 class PhysicsTrial {
  public:
-  PhysicsTrial(const ObjectGeometry& object, const GripperModel& gripper, const PhysicsParams& params);
+  PhysicsTrial(const ObjectGeometry& object, const GripperModel& gripper, const PhysicsParams& params,
+               const std::optional<SupportPlane>& table = std::nullopt);
   ~PhysicsTrial();
 
   /// Runs the protocol with the open gripper's wrist at `object_from_wrist`. Deterministic;
@@ -144,10 +182,15 @@ class PhysicsTrial {
                   TrialRecord* record = nullptr) const;
 
   const std::string& mjcf() const;  ///< the generated model, for inspection
+  /// The parameters as used: finger_force and close_speed resolved (resolve_drive).
   const PhysicsParams& params() const { return params_; }
+  const std::optional<SupportPlane>& table() const { return table_; }
+  /// With a table: the object's pose after settling (object frame), else the identity.
+  const Eigen::Isometry3d& settled_pose() const;
 
  private:
   PhysicsParams params_;
+  std::optional<SupportPlane> table_;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

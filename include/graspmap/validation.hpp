@@ -155,7 +155,8 @@ struct ValidationSummary {
 };
 
 /// The statistics of executed trials (over the map they came from). AUCs use the feasible
-/// trials only (outcome != infeasible), success = the positive class.
+/// trials only (TrialResult::feasible: neither infeasible nor table_collision), success = the
+/// positive class.
 ValidationSummary summarize_validation(const GraspMap& map, const std::vector<ValidationTrial>& trials);
 
 // ---------------------------------------------------------------------------------------------
@@ -170,8 +171,18 @@ struct ValidationParams {
   int record_stride = 10;
 };
 
+/// Whether the trials had a table (the map's support plane) and how the object settled on it.
+struct TableInfo {
+  bool used = false;
+  std::string note;                   ///< why (not): "the map's support plane", "--no-table", ...
+  std::optional<SupportPlane> plane;  ///< the table in the map's object frame, when used
+  double settle_shift = 0;            ///< m: the object's origin moved this much while settling
+  double settle_rotation = 0;         ///< rad: and turned this much
+};
+
 /// Provenance, printed and stored in summary.json.
 struct ValidationInfo {
+  TableInfo table;
   std::string map_file;
   std::string object_file;
   std::string object_hash;  ///< FNV-1a of the object file ("" when not read)

@@ -379,7 +379,23 @@ FingerShape read_finger_shape(const Reporter& rep, const Fields& f) {
   return shape;
 }
 
-const std::vector<std::string_view> kCommonKeys = {"name", "kind", "tcp_offset", "palm"};
+const std::vector<std::string_view> kCommonKeys = {"name", "kind", "tcp_offset", "palm", "force", "close_speed"};
+
+constexpr double kMaxForce = 10000.0;  // N: more is a unit mix-up (e.g. grams-force)
+constexpr double kMaxSpeed = 2.0;      // m/s: more is a unit mix-up (mm/s for m/s)
+
+/// An optional drive quantity (`force` in N, `close_speed` in m/s): finite, > 0, at most `max`.
+std::optional<double> read_drive(const Reporter& rep, const Fields& top, const std::string& key, double max,
+                                 const char* unit) {
+  const auto v = top.optional_number(key);
+  if (!v) return std::nullopt;
+  if (!(*v > 0)) rep.field(key, "must be > 0, got " + format_number(*v), top.required(key));
+  if (*v > max)
+    rep.field(key,
+              "must be <= " + format_number(max) + " " + unit + " (SI units), got " + format_number(*v),
+              top.required(key));
+  return v;
+}
 const std::vector<std::string_view> kParallelKeys = {"max_aperture",  "min_aperture", "pad",
                                                      "finger_length", "link_width",   "closing"};
 const std::vector<std::string_view> kRadialKeys = {"finger_count",  "angles", "open_radius",
@@ -595,6 +611,8 @@ GripperModel parse_gripper(const std::string& yaml_text, const std::string& sour
     for (const Finger& f : g.fingers) z += f.pad_center.z();
     g.tcp_offset = z / static_cast<double>(g.fingers.size());
   }
+  g.force = read_drive(rep, top, "force", kMaxForce, "N");
+  g.close_speed = read_drive(rep, top, "close_speed", kMaxSpeed, "m/s");
   g.yaml_text = yaml_text;
   return g;
 }

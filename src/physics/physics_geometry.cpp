@@ -1,5 +1,5 @@
-// Object collision geometry for the physics trial: convex hull pieces read from a folder, or a
-// sphere set over surface points (include/graspmap/physics.hpp, docs/validation.md).
+// Object collision geometry for the physics trial: convex hull pieces read from a folder, a shell
+// of convex surface patches or a sphere set over surface points (include/graspmap/physics.hpp, docs/validation.md).
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -25,15 +25,16 @@ std::string lower_extension(const std::filesystem::path& p) {
 
 /// Greedy thinning in input order: a point is kept unless a kept point lies nearer than
 /// `spacing` (hash grid of cell `spacing`). Returns the kept indices.
+struct KeyHash {
+  std::size_t operator()(const Eigen::Vector3i& k) const {
+    return std::size_t(k.x()) * 73856093u ^ std::size_t(k.y()) * 19349663u ^ std::size_t(k.z()) * 83492791u;
+  }
+};
+struct KeyEq {
+  bool operator()(const Eigen::Vector3i& a, const Eigen::Vector3i& b) const { return a == b; }
+};
+
 std::vector<std::size_t> thin_points(const std::vector<Eigen::Vector3d>& points, double spacing) {
-  struct KeyHash {
-    std::size_t operator()(const Eigen::Vector3i& k) const {
-      return std::size_t(k.x()) * 73856093u ^ std::size_t(k.y()) * 19349663u ^ std::size_t(k.z()) * 83492791u;
-    }
-  };
-  struct KeyEq {
-    bool operator()(const Eigen::Vector3i& a, const Eigen::Vector3i& b) const { return a == b; }
-  };
   std::unordered_map<Eigen::Vector3i, std::vector<std::size_t>, KeyHash, KeyEq> grid;
   std::vector<std::size_t> kept;
   const double s2 = spacing * spacing;
@@ -149,6 +150,57 @@ ObjectGeometry spheres_from_points(const std::vector<Eigen::Vector3d>& points,
   return geometry;
 }
 
+ObjectGeometry surface_patches_from_points(const std::vector<Eigen::Vector3d>& points,
+                                           const std::vector<Eigen::Vector3d>& normals, double spacing,
+                                           double thickness) {
+  const char* what = "surface_patches_from_points";
+  require_parameter(spacing > 0 && std::isfinite(spacing), what, "spacing", "> 0 and finite", spacing);
+  require_parameter(thickness > 0 && std::isfinite(thickness), what, "thickness", "> 0 and finite", thickness);
+  if (points.empty()) throw Error(std::string(what) + ": no points");
+  if (normals.size() != points.size())
+    throw Error(std::string(what) + ": " + std::to_string(normals.size()) + " normals for " +
+                std::to_string(points.size()) + " points");
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!points[i].allFinite()) throw Error(std::string(what) + ": point " + std::to_string(i) + " is not finite");
+    const double n = normals[i].norm();
+    if (!(n > 0.5 && n < 2.0))
+      throw Error(std::string(what) + ": normal " + std::to_string(i) + " is not a unit vector");
+  }
+  // Every point within 1.5 x spacing of its seed, found through a hash grid of that cell size. Every
+  // point lies within `spacing` of a seed (thin_points), so neighbouring patches overlap by at
+  // least spacing / 2 and leave no gaps where the points are denser than that.
+  const double radius = 1.5 * spacing;
+  std::unordered_map<Eigen::Vector3i, std::vector<std::size_t>, KeyHash, KeyEq> grid;
+  const auto key = [&](const Eigen::Vector3d& p) { return Eigen::Vector3i((p / radius).array().floor().cast<int>()); };
+  for (std::size_t i = 0; i < points.size(); ++i) grid[key(points[i])].push_back(i);
+  ObjectGeometry geometry;
+  geometry.shell = true;
+  const double r2 = radius * radius;
+  for (std::size_t seed : thin_points(points, spacing)) {
+    std::vector<Eigen::Vector3d> patch;
+    const Eigen::Vector3i k = key(points[seed]);
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = grid.find(k + Eigen::Vector3i(dx, dy, dz));
+          if (it == grid.end()) continue;
+          for (std::size_t j : it->second)
+            if ((points[j] - points[seed]).squaredNorm() <= r2) {
+              patch.push_back(points[j]);
+              patch.push_back(points[j] - thickness * normals[j].normalized());
+            }
+        }
+    physics::ConvexSolid solid;
+    if (physics::convex_solid(patch, solid)) geometry.hulls.push_back(std::move(solid.vertices));
+  }
+  if (geometry.hulls.empty())
+    throw Error(std::string(what) + ": no patch has a solid hull (" + std::to_string(points.size()) +
+                " points: too few, or collinear)");
+  geometry.source = std::to_string(geometry.hulls.size()) + " surface patches of " + format_parameter(spacing) +
+                    " m, " + format_parameter(thickness) + " m thick";
+  return geometry;
+}
+
 const char* to_string(TrialOutcome outcome) {
   switch (outcome) {
     case TrialOutcome::Success:
@@ -165,6 +217,8 @@ const char* to_string(TrialOutcome outcome) {
       return "dropped_shake";
     case TrialOutcome::Slipped:
       return "slipped";
+    case TrialOutcome::TableCollision:
+      return "table_collision";
   }
   return "unknown";
 }

@@ -31,7 +31,7 @@ std::string box_geom(const char* indent, const std::string& name, const Eigen::I
 }  // namespace
 
 std::string make_mjcf(const ObjectBody& object, const GripperModel& gripper, bool symmetric,
-                      const PhysicsParams& params) {
+                      const PhysicsParams& params, const std::optional<SupportPlane>& table) {
   const GripperGeometry geometry(gripper);
   const double timeconst = std::max(kContactTimeConstant, 2 * params.timestep);
   const std::string friction = num(params.friction) + " " + num(params.torsional_friction) + " 0";
@@ -41,7 +41,8 @@ std::string make_mjcf(const ObjectBody& object, const GripperModel& gripper, boo
 
   // Contact list and constraint rows: the gripper's few geoms against every object geom near it.
   const std::size_t object_geoms = object.hulls.size() + object.sphere_centers.size();
-  const std::size_t nconmax = std::min<std::size_t>(4000, 200 + 2 * object_geoms);
+  // A table adds up to a few contacts per object geom that rests on it.
+  const std::size_t nconmax = std::min<std::size_t>(4000, 200 + (table ? 6 : 2) * object_geoms);
   const std::size_t njmax = std::min<std::size_t>(2000, 4 * nconmax);
 
   std::string x;
@@ -73,6 +74,27 @@ std::string make_mjcf(const ObjectBody& object, const GripperModel& gripper, boo
   }
 
   x += "  <worldbody>\n";
+  if (table) {
+    // The table: two planes, each with its z along the normal and the higher priority, so that
+    // its friction (and condim 3: no torsional friction) is used in its contacts. The object
+    // meets the plane itself (contype 2 against its conaffinity 2); the gripper meets it
+    // penetration_tolerance lower (contype 1 against its conaffinity 1), the tolerance of the
+    // placement test: a gripper within it is not jammed against the table by its prescribed
+    // wrist, as a gripper within it is not against the object.
+    const Eigen::Vector3d n = table->normal.normalized();
+    const Eigen::Matrix3d r = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), n).toRotationMatrix();
+    const auto plane = [&](const char* name, int contype, double depth) {
+      const Eigen::Vector3d pos = (-(table->offset + depth) * n).array() + 0.0;  // + 0.0: no "-0"
+      return fmt::format(
+          "    <geom name=\"{}\" type=\"plane\" size=\"0 0 1\" pos=\"{}\" quat=\"{}\" contype=\"{}\" "
+          "conaffinity=\"0\" priority=\"1\" condim=\"3\" friction=\"{} 0 0\" margin=\"{}\" gap=\"{}\" "
+          "solref=\"{} 1\" solimp=\"0.95 0.99 0.001\"/>\n",
+          name, vec(pos), quat(r), contype, num(params.table_friction),
+          num(params.touch_distance), num(params.touch_distance), num(timeconst));
+    };
+    x += plane(kTableGeom, 2, 0.0);
+    x += plane(kGripperTableGeom, 1, params.penetration_tolerance);
+  }
   // The object: a free body at the origin of the map's object frame.
   const MassProperties& mp = object.mass;
   x += fmt::format("    <body name=\"{}\">\n      <freejoint name=\"{}\"/>\n", kObjectBody, kObjectBody);

@@ -13,6 +13,8 @@ namespace graspmap::physics {
 // Element names shared by the generator and the trial (fingers count from 1, like in prose).
 inline const char* kObjectBody = "object";
 inline const char* kWristBody = "wrist";
+inline const char* kTableGeom = "table";                  // the object's table
+inline const char* kGripperTableGeom = "table_gripper";  // the gripper's, penetration_tolerance lower
 inline std::string finger_name(std::size_t i) { return "finger_" + std::to_string(i + 1); }
 inline std::string pad_name(std::size_t i) { return "pad_" + std::to_string(i + 1); }
 inline std::string link_name(std::size_t i) { return "link_" + std::to_string(i + 1); }
@@ -35,7 +37,9 @@ struct ObjectBody {
 };
 
 /// The whole model as an MJCF document. `symmetric`: couple fingers 1 and 2 by an equality.
+/// `params` has its drive resolved (resolve_drive). With a `table`, plane geoms with
+/// table_friction that collide with the object and (penetration_tolerance lower) the gripper.
 std::string make_mjcf(const ObjectBody& object, const GripperModel& gripper, bool symmetric,
-                      const PhysicsParams& params);
+                      const PhysicsParams& params, const std::optional<SupportPlane>& table);
 
 }  // namespace graspmap::physics

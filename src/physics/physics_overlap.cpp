@@ -84,4 +84,11 @@ double penetration_depth(const OrientedBox& box, const Eigen::Vector3d& center, 
   return radius - (outside + inside);
 }
 
+double penetration_depth(const OrientedBox& box, const SupportPlane& plane) {
+  const double reach = box.half.x() * std::abs(plane.normal.dot(box.axes.col(0))) +
+                       box.half.y() * std::abs(plane.normal.dot(box.axes.col(1))) +
+                       box.half.z() * std::abs(plane.normal.dot(box.axes.col(2)));
+  return reach - plane.height(box.center);
+}
+
 }  // namespace graspmap::physics

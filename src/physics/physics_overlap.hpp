@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 #include <vector>
 
+#include "graspmap/support.hpp"
 #include "physics/physics_hull.hpp"
 
 namespace graspmap::physics {
@@ -39,5 +40,8 @@ double penetration_depth(const OrientedBox& box, const ConvexPolytope& poly);
 /// Penetration depth of `box` into the solid sphere (centre, radius): radius minus the signed
 /// distance from the centre to the box (negative inside).
 double penetration_depth(const OrientedBox& box, const Eigen::Vector3d& center, double radius);
+
+/// Depth of `box` below `plane` (m): minus the height of its lowest corner (<= 0: above it).
+double penetration_depth(const OrientedBox& box, const SupportPlane& plane);
 
 }  // namespace graspmap::physics

@@ -14,8 +14,10 @@ const std::vector<ParamField<PhysicsParams>>& physics_param_fields() {
       {"friction", &P::friction, R::Positive, "", "Coulomb friction mu (tangential)"},
       {"torsional_friction", &P::torsional_friction, R::NonNegative, "m",
        "Torsional friction: spin torque <= this x normal force"},
-      {"finger_force", &P::finger_force, R::Positive, "N", "Squeeze force per finger"},
-      {"close_speed", &P::close_speed, R::Positive, "m/s", "Free closing speed of each pad"},
+      {"finger_force", &P::finger_force, R::NonNegative, "N",
+       "Squeeze force per finger (0 = the gripper's force, else 20 N)"},
+      {"close_speed", &P::close_speed, R::NonNegative, "m/s",
+       "Free closing speed of each pad (0 = the gripper's close_speed, else 0.1 m/s)"},
       {"finger_mass", &P::finger_mass, R::Positive, "kg", "Mass of each finger (pad + link)"},
       {"finger_inertia", &P::finger_inertia, R::NonNegative, "kg",
        "Reflected drive inertia along the closing direction"},
@@ -23,7 +25,9 @@ const std::vector<ParamField<PhysicsParams>>& physics_param_fields() {
       {"hull_tolerance", &P::hull_tolerance, R::NonNegative, "m",
        "Collision hulls simplified to within this (0: exact)"},
       {"timestep", &P::timestep, R::Positive, "s", "Simulation time step"},
-      {"gravity", &P::gravity, R::NonNegative, "m/s^2", "Gravity along -z of the object frame"},
+      {"gravity", &P::gravity, R::NonNegative, "m/s^2", "Gravity along -z of the object frame (-normal of a table)"},
+      {"table_friction", &P::table_friction, R::NonNegative, "", "Coulomb friction mu of the table"},
+      {"settle_time", &P::settle_time, R::NonNegative, "s", "With a table: the object settles on it this long first"},
       {"close_time_max", &P::close_time_max, R::Positive, "s", "The fingers must stall before this"},
       {"stall_speed", &P::stall_speed, R::Positive, "m/s", "Fingers stalled when all are slower than this"},
       {"stall_time", &P::stall_time, R::NonNegative, "s", "... for this long"},
@@ -48,6 +52,12 @@ const std::vector<ParamField<PhysicsParams>>& physics_param_fields() {
        "Cloud approximation: sphere radius (0 = the point spacing)"},
   };
   return fields;
+}
+
+PhysicsParams resolve_drive(PhysicsParams params, const GripperModel& gripper) {
+  if (!(params.finger_force > 0)) params.finger_force = gripper.force.value_or(kDefaultFingerForce);
+  if (!(params.close_speed > 0)) params.close_speed = gripper.close_speed.value_or(kDefaultCloseSpeed);
+  return params;
 }
 
 void check(const PhysicsParams& p) {

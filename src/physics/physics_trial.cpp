@@ -16,6 +16,8 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <tuple>
+#include <utility>
 
 #include "common/parameter_check.hpp"
 #include "graspmap/error.hpp"
@@ -132,6 +134,13 @@ struct TrialModel {
     std::string label;
   };
   std::vector<GripperBox> gripper_boxes;  // palm, then each finger's pad and link, open
+  // The table (object frame, unit normal) and "up": its normal, or +z without a table.
+  std::optional<SupportPlane> table;
+  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  // The object's state at the start of every trial: at rest at the origin, or settled on the table.
+  std::array<mjtNum, 7> object_qpos0 = {0, 0, 0, 1, 0, 0, 0};
+  std::array<mjtNum, 6> object_qvel0 = {0, 0, 0, 0, 0, 0};
+  Eigen::Isometry3d settled = Eigen::Isometry3d::Identity();
 };
 
 }  // namespace
@@ -155,11 +164,22 @@ TrialWorkspace& TrialWorkspace::operator=(TrialWorkspace&&) noexcept = default;
 
 PhysicsTrial::~PhysicsTrial() = default;
 const std::string& PhysicsTrial::mjcf() const { return impl_->mjcf; }
+const Eigen::Isometry3d& PhysicsTrial::settled_pose() const { return impl_->settled; }
+
+namespace {
+void settle_on_table(TrialModel& model, const PhysicsParams& params);
+}
 
 PhysicsTrial::PhysicsTrial(const ObjectGeometry& object, const GripperModel& gripper,
-                           const PhysicsParams& params)
-    : params_(params), impl_(std::make_unique<Impl>()) {
-  check(params);
+                           const PhysicsParams& params, const std::optional<SupportPlane>& table)
+    : params_(resolve_drive(params, gripper)), impl_(std::make_unique<Impl>()) {
+  check(params_);
+  if (table) {
+    const double n = table->normal.norm();
+    if (!(n > 0.5 && n < 2.0) || !table->normal.allFinite() || !std::isfinite(table->offset))
+      throw Error("physics trial: the table plane needs a finite unit normal and offset");
+    table_ = SupportPlane{table->normal / n, table->offset / n};
+  }
   const std::string what = object.source.empty() ? std::string("object") : "'" + object.source + "'";
   if (object.hulls.empty() && object.sphere_centers.empty())
     throw Error("physics trial for " + what + ": the object geometry has no hulls and no spheres");
@@ -167,9 +187,9 @@ PhysicsTrial::PhysicsTrial(const ObjectGeometry& object, const GripperModel& gri
     require_parameter(object.sphere_radius > 0 && std::isfinite(object.sphere_radius), "ObjectGeometry",
                       "sphere_radius", "> 0 when there are spheres", object.sphere_radius);
   if (gripper.fingers.empty()) throw Error("physics trial: gripper '" + gripper.name + "' has no fingers");
-  if (std::size_t(params.min_pads) > gripper.fingers.size())
+  if (std::size_t(params_.min_pads) > gripper.fingers.size())
     throw Error("PhysicsParams::min_pads: must be <= the " + std::to_string(gripper.fingers.size()) +
-                " fingers of gripper '" + gripper.name + "', got " + std::to_string(params.min_pads));
+                " fingers of gripper '" + gripper.name + "', got " + std::to_string(params_.min_pads));
 
   // Convex pieces (hull vertices only) and the object's inertia: uniform density over the
   // pieces; for a sphere set, over the convex hull of the centres (equal point masses when flat).
@@ -178,7 +198,7 @@ PhysicsTrial::PhysicsTrial(const ObjectGeometry& object, const GripperModel& gri
   for (std::size_t h = 0; h < object.hulls.size(); ++h) {
     physics::ConvexSolid solid, simplified;
     if (!physics::convex_solid(object.hulls[h], solid) ||
-        !physics::convex_solid(object.hulls[h], simplified, params.hull_tolerance))
+        !physics::convex_solid(object.hulls[h], simplified, params_.hull_tolerance))
       throw Error("physics trial for " + what + ": hull " + std::to_string(h) + " is flat or degenerate (" +
                   std::to_string(object.hulls[h].size()) + " vertices)");
     impl_->polytopes.push_back(physics::make_polytope(simplified));
@@ -187,14 +207,21 @@ PhysicsTrial::PhysicsTrial(const ObjectGeometry& object, const GripperModel& gri
   }
   body.sphere_centers = object.sphere_centers;
   body.sphere_radius = object.sphere_radius;
-  if (!solids.empty()) {
-    body.mass = physics::uniform_mass(solids, params.object_mass);
+  if (object.shell) {  // a surface shell: the solid hull of all its vertices
+    std::vector<Eigen::Vector3d> all;
+    for (const auto& h : object.hulls) all.insert(all.end(), h.begin(), h.end());
+    physics::ConvexSolid solid;
+    if (!physics::convex_solid(all, solid))
+      throw Error("physics trial for " + what + ": the surface shell is flat (no solid hull)");
+    body.mass = physics::uniform_mass({solid}, params_.object_mass);
+  } else if (!solids.empty()) {
+    body.mass = physics::uniform_mass(solids, params_.object_mass);
   } else {
     physics::ConvexSolid solid;
     body.mass =
         physics::convex_solid(object.sphere_centers, solid)
-            ? physics::uniform_mass({solid}, params.object_mass)
-            : physics::sphere_set_mass(object.sphere_centers, object.sphere_radius, params.object_mass);
+            ? physics::uniform_mass({solid}, params_.object_mass)
+            : physics::sphere_set_mass(object.sphere_centers, object.sphere_radius, params_.object_mass);
   }
   impl_->mass = body.mass;
 
@@ -214,7 +241,9 @@ PhysicsTrial::PhysicsTrial(const ObjectGeometry& object, const GripperModel& gri
     add_box(geometry.fingers[i].wrist_from_local, geometry.fingers[i].pad, "pad " + std::to_string(i + 1));
     add_box(geometry.fingers[i].wrist_from_local, geometry.fingers[i].link, "link " + std::to_string(i + 1));
   }
-  impl_->mjcf = physics::make_mjcf(body, gripper, geometry.symmetric, params);
+  impl_->table = table_;
+  if (table_) impl_->up = table_->normal;
+  impl_->mjcf = physics::make_mjcf(body, gripper, geometry.symmetric, params_, table_);
   impl_->fingers = gripper.fingers;
   impl_->tcp_offset = gripper.tcp_offset;
 
@@ -269,6 +298,7 @@ PhysicsTrial::PhysicsTrial(const ObjectGeometry& object, const GripperModel& gri
       I.finger_of[std::size_t(link)] = int(i);
     }
   }
+  if (table_) settle_on_table(I, params_);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -282,6 +312,9 @@ class TrialRun {
       : I_(trial), p_(params), m_(trial.model.get()), d_(d), record_(record) {}
 
   TrialResult run(const Eigen::Isometry3d& object_from_wrist);
+  /// The object alone on the table (the gripper far above it) for settle_time, from rest at the
+  /// origin: returns its final state (qpos, qvel).
+  std::pair<std::array<mjtNum, 7>, std::array<mjtNum, 6>> settle();
 
  private:
   struct Contacts {
@@ -291,6 +324,13 @@ class TrialRun {
   };
 
   void set_wrist(const WristState& w);
+  void apply_weight() {
+    const Eigen::Vector3d weight = -I_.mass.mass * p_.gravity * I_.up;
+    for (int k = 0; k < 3; ++k) d_->xfrc_applied[6 * I_.object_body + k] = weight[k];
+  }
+  /// The placement test: the detail of the open gripper penetrating the table or the object
+  /// deeper than penetration_tolerance (empty when it does not), and which.
+  std::string placement(const Eigen::Isometry3d& object_from_wrist, TrialOutcome* outcome) const;
   Eigen::Isometry3d body_pose(int qpos) const;
   Contacts contacts() const;
   Eigen::Isometry3d object_in_wrist() const {
@@ -401,34 +441,81 @@ bool TrialRun::move(Phase phase, double duration, Motion motion) {
   return true;
 }
 
+std::string TrialRun::placement(const Eigen::Isometry3d& object_from_wrist, TrialOutcome* outcome) const {
+  std::vector<physics::OrientedBox> boxes;  // in the world (= map object) frame
+  for (const TrialModel::GripperBox& b : I_.gripper_boxes) {
+    const Eigen::Isometry3d pose = object_from_wrist * b.wrist_from_box;
+    physics::OrientedBox box;
+    box.center = pose.translation();
+    box.axes = pose.linear();
+    box.half = b.half;
+    boxes.push_back(box);
+  }
+  const auto deepest = [&](const auto& depth_of) {
+    std::pair<double, std::size_t> d{-std::numeric_limits<double>::infinity(), 0};
+    for (std::size_t i = 0; i < boxes.size(); ++i)
+      if (const double depth = depth_of(boxes[i]); depth > d.first) d = {depth, i};  // the first deepest
+    return d;
+  };
+  if (I_.table) {
+    const auto [depth, i] = deepest([&](const physics::OrientedBox& b) { return physics::penetration_depth(b, *I_.table); });
+    if (depth > p_.penetration_tolerance) {
+      *outcome = TrialOutcome::TableCollision;
+      return "the open gripper's " + I_.gripper_boxes[i].label + " is " + mm(depth) +
+             " below the table (penetration_tolerance " + mm(p_.penetration_tolerance) + ")";
+    }
+  }
+  // The object's collision geometry is in its body frame, which has settled on a table.
+  const Eigen::Isometry3d body_from_world = I_.settled.inverse();
+  const auto [depth, i] = deepest([&](physics::OrientedBox b) {
+    b.center = body_from_world * b.center;
+    b.axes = body_from_world.linear() * b.axes;
+    double d = -std::numeric_limits<double>::infinity();
+    for (const physics::ConvexPolytope& poly : I_.polytopes) d = std::max(d, physics::penetration_depth(b, poly));
+    for (const Eigen::Vector3d& c : I_.sphere_centers)
+      d = std::max(d, physics::penetration_depth(b, c, I_.sphere_radius));
+    return d;
+  });
+  if (depth > p_.penetration_tolerance) {
+    *outcome = TrialOutcome::Infeasible;
+    return "the open gripper's " + I_.gripper_boxes[i].label + " penetrates the object by " + mm(depth) +
+           " (penetration_tolerance " + mm(p_.penetration_tolerance) + ")";
+  }
+  return {};
+}
+
+std::pair<std::array<mjtNum, 7>, std::array<mjtNum, 6>> TrialRun::settle() {
+  mj_resetData(m_, d_);
+  WristState away;  // far above the table, so that the gripper touches nothing
+  away.pose.translation() = 100 * I_.up;
+  apply_weight();
+  const long long n = std::llround(p_.settle_time / p_.timestep);
+  for (long long k = 0; k < n; ++k) {
+    set_wrist(away);
+    mj_step(m_, d_);
+  }
+  std::pair<std::array<mjtNum, 7>, std::array<mjtNum, 6>> state;
+  std::copy_n(d_->qpos + I_.object_qpos, 7, state.first.begin());
+  std::copy_n(d_->qvel + m_->jnt_dofadr[m_->body_jntadr[I_.object_body]], 6, state.second.begin());
+  return state;
+}
+
 TrialResult TrialRun::run(const Eigen::Isometry3d& object_from_wrist) {
   mj_resetData(m_, d_);
+  std::copy(I_.object_qpos0.begin(), I_.object_qpos0.end(), d_->qpos + I_.object_qpos);
+  std::copy(I_.object_qvel0.begin(), I_.object_qvel0.end(),
+            d_->qvel + m_->jnt_dofadr[m_->body_jntadr[I_.object_body]]);
   WristState start;
   start.pose = object_from_wrist;
   set_wrist(start);
   mj_forward(m_, d_);
 
-  // Placement: the open gripper must not penetrate the object deeper than the tolerance,
-  // measured exactly on the collision geometry (MuJoCo's MPR depth overestimates it).
-  double deepest = -std::numeric_limits<double>::infinity();
-  const std::string* deepest_label = nullptr;
-  for (const TrialModel::GripperBox& b : I_.gripper_boxes) {
-    physics::OrientedBox box;
-    const Eigen::Isometry3d pose = object_from_wrist * b.wrist_from_box;
-    box.center = pose.translation();
-    box.axes = pose.linear();
-    box.half = b.half;
-    double depth = -std::numeric_limits<double>::infinity();
-    for (const physics::ConvexPolytope& poly : I_.polytopes)
-      depth = std::max(depth, physics::penetration_depth(box, poly));
-    for (const Eigen::Vector3d& c : I_.sphere_centers)
-      depth = std::max(depth, physics::penetration_depth(box, c, I_.sphere_radius));
-    if (depth > deepest) deepest = depth, deepest_label = &b.label;
-  }
-  if (deepest > p_.penetration_tolerance)
-    return finish(TrialOutcome::Infeasible,
-                  "the open gripper's " + *deepest_label + " penetrates the object by " + mm(deepest) +
-                      " (penetration_tolerance " + mm(p_.penetration_tolerance) + ")");
+  // Placement: the open gripper must not penetrate the table or the object deeper than the
+  // tolerance, measured exactly on the collision geometry (MuJoCo's MPR depth overestimates it).
+  TrialOutcome placed = TrialOutcome::Success;
+  const std::string why = placement(object_from_wrist, &placed);
+  if (!why.empty()) return finish(placed, why);
+  if (I_.table) apply_weight();  // the object keeps resting on the table while the fingers close
 
   // Close: every finger pushes with finger_force until all are stalled for stall_time.
   for (int a = 0; a < m_->nu; ++a) d_->ctrl[a] = p_.finger_force;
@@ -454,8 +541,8 @@ TrialResult TrialRun::run(const Eigen::Isometry3d& object_from_wrist) {
                       " pads touch the object after closing (min_pads " + std::to_string(p_.min_pads) + ")" +
                       (stalled ? "" : ", fingers still moving at close_time_max"));
 
-  // Gravity on: the object's weight as an external force at its centre of mass.
-  d_->xfrc_applied[6 * I_.object_body + 2] = -I_.mass.mass * p_.gravity;
+  // Gravity on (without a table): the object's weight as an external force at its centre of mass.
+  apply_weight();
 
   const auto lost = [&](Phase phase) {
     const bool unstable = d_->warning[mjWARN_BADQACC].number > 0;
@@ -475,13 +562,13 @@ TrialResult TrialRun::run(const Eigen::Isometry3d& object_from_wrist) {
   };
   std::string detail;
 
-  // Lift along +z with a minimum-jerk profile.
+  // Lift up (+z, or the table's normal) with a minimum-jerk profile.
   const double h = p_.lift_height, T = p_.lift_time;
   const auto lift = [&](double t) {
     WristState w;
     const double tau = std::clamp(t / T, 0.0, 1.0);
-    w.pose = Eigen::Translation3d(0, 0, h * min_jerk(tau)) * object_from_wrist;
-    w.linear = Eigen::Vector3d(0, 0, h / T * min_jerk_rate(tau));
+    w.pose = Eigen::Translation3d(h * min_jerk(tau) * I_.up) * object_from_wrist;
+    w.linear = h / T * min_jerk_rate(tau) * I_.up;
     return w;
   };
   if (h > 0 && !move(Phase::Lift, T, lift)) return lost(Phase::Lift);
@@ -490,7 +577,7 @@ TrialResult TrialRun::run(const Eigen::Isometry3d& object_from_wrist) {
 
   // Hold still.
   WristState lifted;
-  lifted.pose = Eigen::Translation3d(0, 0, h) * object_from_wrist;
+  lifted.pose = Eigen::Translation3d(h * I_.up) * object_from_wrist;
   if (!move(Phase::Hold, p_.hold_time, [&](double) { return lifted; })) return lost(Phase::Hold);
   mj_forward(m_, d_);
   if (!held_after(Phase::Hold, &detail)) return finish(TrialOutcome::DroppedHold, detail);
@@ -532,6 +619,17 @@ TrialResult TrialRun::run(const Eigen::Isometry3d& object_from_wrist) {
     return finish(TrialOutcome::Slipped,
                   "the object moved " + cm(s) + " relative to the wrist (max_slip " + cm(p_.max_slip) + ")");
   return finish(TrialOutcome::Success, "");
+}
+
+void settle_on_table(TrialModel& model, const PhysicsParams& params) {
+  mjData* d = mj_makeData(model.model.get());
+  if (!d) throw Error("physics trial: MuJoCo cannot allocate its data (mj_makeData failed)");
+  TrialRun run(model, params, d, nullptr);
+  std::tie(model.object_qpos0, model.object_qvel0) = run.settle();
+  mj_deleteData(d);
+  const auto& q = model.object_qpos0;
+  model.settled.translation() = Eigen::Vector3d(q[0], q[1], q[2]);
+  model.settled.linear() = Eigen::Quaterniond(q[3], q[4], q[5], q[6]).normalized().toRotationMatrix();
 }
 
 }  // namespace

@@ -87,7 +87,7 @@ std::optional<double> RateStats::feasible_rate() const {
 namespace {
 void add(RateStats& s, const TrialResult& r) {
   ++s.trials;
-  s.feasible += r.outcome != TrialOutcome::Infeasible;
+  s.feasible += r.feasible();
   s.successes += r.success();
 }
 }  // namespace
@@ -104,7 +104,8 @@ ValidationSummary summarize_validation(const GraspMap& map, const std::vector<Va
   RateStats census;  // top-k trials among the top 10 %
 
   for (const char* name :
-       {"success", "infeasible", "no_grasp", "dropped_lift", "dropped_hold", "dropped_shake", "slipped"})
+       {"success", "infeasible", "no_grasp", "dropped_lift", "dropped_hold", "dropped_shake", "slipped",
+        "table_collision"})
     sum.outcomes[name] = 0;
   for (const ValidationTrial& t : trials) {
     add(sum.all, t.result);
@@ -139,7 +140,7 @@ ValidationSummary summarize_validation(const GraspMap& map, const std::vector<Va
   std::vector<bool> success;
   std::vector<const ValidationTrial*> feasible;
   for (const ValidationTrial& t : trials)
-    if (t.result.outcome != TrialOutcome::Infeasible) {
+    if (t.result.feasible()) {
       feasible.push_back(&t);
       success.push_back(t.result.success());
     }
