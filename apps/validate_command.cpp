@@ -46,10 +46,11 @@ CLI::App* add_validate_command(CLI::App& app, ValidateOptions& o) {
       ->default_val("patches")
       ->check(CLI::IsMember({"patches", "spheres"}));
   c->add_option("--patch-spacing", o.patch_spacing, "Surface patches: seed spacing (m; patch radius 1.5 x this)")
-      ->default_val(0.006)
+      ->default_val(0.01)
       ->check(CLI::PositiveNumber);
-  c->add_option("--patch-thickness", o.patch_thickness, "Surface patches: thickness inward (m)")
-      ->default_val(0.003)
+  c->add_option("--patch-thickness", o.patch_thickness,
+                "Surface patches: inward depth (m; at most half the local wall thickness)")
+      ->default_val(0.03)
       ->check(CLI::PositiveNumber);
   c->add_option("--sphere-radius", o.sphere_radius, "Spheres (--cloud-model spheres): radius and spacing (m)")
       ->default_val(0.004)

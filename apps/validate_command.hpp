@@ -18,8 +18,8 @@ struct ValidateOptions {
   bool object_hull = false;  ///< one convex hull of the object mesh's vertices instead
   std::string output = "validation";
   std::string cloud_model = "patches";  ///< without --collision: "patches" or "spheres"
-  double patch_spacing = 0.006;         ///< m, surface patches: seed spacing (radius 1.5 x)
-  double patch_thickness = 0.003;       ///< m, surface patches: inward thickness
+  double patch_spacing = 0.01;          ///< m, surface patches: seed spacing (radius 1.5 x)
+  double patch_thickness = 0.03;        ///< m, surface patches: inward depth (at most)
   double sphere_radius = 0.004;         ///< m, the sphere approximation (--cloud-model spheres)
   bool no_table = false;                ///< free-floating trials even when the map has a support
   bool segment = false;          ///< segment a scene cloud before building spheres

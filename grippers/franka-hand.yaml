@@ -20,6 +20,9 @@
 #  - tcp_offset 0.0374: Franka's documented TCP at 0.1034 m from the flange, minus 0.066
 #    (it coincides with the pad centre, 0.0463 - 0.018/2 = 0.0373).
 #  - closing symmetric: the XML couples finger_joint1 = finger_joint2.
+#  - force 70: Franka Hand data sheet, continuous grasping force 70 N (maximum 140 N, short).
+#  - close_speed 0.05: the data sheet's maximum gripper speed, about 0.1 m/s of aperture,
+#    i.e. 0.05 m/s per finger.
 name: franka-hand
 kind: parallel
 tcp_offset: 0.0374
@@ -30,3 +33,5 @@ finger_length: 0.0463
 link_width: 0.021
 closing: symmetric
 pad: {width: 0.018, height: 0.018, thickness: 0.011}
+force: 70
+close_speed: 0.05

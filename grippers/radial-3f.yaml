@@ -22,6 +22,9 @@
 #  - link_width 0.022: finger_proximal.stl is 23 mm wide.
 #  - tcp_offset 0.072: the XML's "pinchsite" at z = -0.193, minus the palm face -0.1209.
 #  - angles: default, equally spaced 0, 2pi/3, 4pi/3.
+#  - force 40, close_speed 0.05: estimates of the same order as the Kinova 3-finger hands'
+#    published grip force (tens of newtons) and closing time (about a second for the stroke);
+#    not data-sheet values of this idealised model.
 name: radial-3f
 kind: radial
 tcp_offset: 0.072
@@ -32,3 +35,5 @@ closed_radius: 0.012
 finger_length: 0.075
 link_width: 0.022
 pad: {width: 0.02, height: 0.044, thickness: 0.01}
+force: 40
+close_speed: 0.05

@@ -20,6 +20,10 @@
 #  - link_width 0.022: follower.stl is 15 mm wide, coupler.stl 27 mm; the pad width is used.
 #  - tcp_offset 0.055: the XML's "pinch" site at base z = 0.145, minus the palm face 0.090.
 #  - closing symmetric: the two 4-bar linkages are coupled (equality joint1 = joint2).
+#  - force 235: Robotiq 2F-85 data sheet, grip force 20-235 N (adjustable); the maximum, which
+#    the gripper holds for as long as it grips.
+#  - close_speed 0.15: the data sheet's closing speed 20-150 mm/s (adjustable), the maximum,
+#    read as the speed of each finger.
 name: robotiq-2f85
 kind: parallel
 tcp_offset: 0.055
@@ -30,3 +34,5 @@ finger_length: 0.0594
 link_width: 0.022
 closing: symmetric
 pad: {width: 0.022, height: 0.0375, thickness: 0.008}
+force: 235
+close_speed: 0.15

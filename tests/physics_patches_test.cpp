@@ -17,7 +17,7 @@
 namespace graspmap {
 namespace {
 
-constexpr double kSpacing = 0.006, kThickness = 0.003;
+constexpr double kSpacing = 0.01, kThickness = 0.03;  // validate's defaults
 
 /// Outward face planes (n, d: n . x <= d inside) of one convex piece.
 std::vector<std::pair<Eigen::Vector3d, double>> planes_of(const std::vector<Eigen::Vector3d>& piece) {
@@ -82,12 +82,28 @@ TEST(SurfacePatches, CylinderModelLiesOnItsSurface) {
   expect_faithful(test::cylinder_cloud(r, height, 0.0015), test::cylinder_cloud(r, height, 0.0011), 2e-5, sd);
 }
 
+TEST(SurfacePatches, PiecesOfAThinWallStayInsideIt) {
+  // A plate 4 mm thick: the pieces reach half the wall (2 mm) inward from each face, not the
+  // 3 cm of kThickness, so none pokes out of the other face.
+  const Eigen::Vector3d size(0.004, 0.06, 0.05), h = 0.5 * size;
+  const auto sd = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector3d q = p.cwiseAbs() - h;
+    return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
+  };
+  expect_faithful(test::box_cloud(size, 0.0015), test::box_cloud(size, 0.0011), 1e-5, sd);
+  const Cloud plate = test::box_cloud(size, 0.0015);
+  const ObjectGeometry g = surface_patches_from_points(plate.points, plate.normals, kSpacing, kThickness);
+  for (const auto& piece : g.hulls)
+    for (const Eigen::Vector3d& v : piece) ASSERT_LE(std::abs(v.x()), h.x() + 1e-9);
+}
+
 TEST(SurfacePatches, PiecesAreFewAndOverlap) {
   const Cloud box = test::box_cloud({0.04, 0.06, 0.05}, 0.0015);
   const ObjectGeometry g = surface_patches_from_points(box.points, box.normals, kSpacing, kThickness);
-  // Seeds at least 6 mm apart on 0.0148 m^2 of surface: at most area / (pi (3 mm)^2) of them.
-  EXPECT_LE(g.hulls.size(), std::size_t(0.0148 / (M_PI * 0.003 * 0.003)));
-  EXPECT_GE(g.hulls.size(), std::size_t(0.0148 / (M_PI * 0.009 * 0.009)));
+  // Seeds at least 1 cm apart on 0.0148 m^2 of surface, every point within 1 cm of one: at most
+  // area / (pi (5 mm)^2) of them, at least area / (pi (1 cm)^2).
+  EXPECT_LE(g.hulls.size(), std::size_t(0.0148 / (M_PI * 0.005 * 0.005)));
+  EXPECT_GE(g.hulls.size(), std::size_t(0.0148 / (M_PI * 0.01 * 0.01)));
   EXPECT_NE(g.source.find("surface patches"), std::string::npos) << g.source;
 }
 

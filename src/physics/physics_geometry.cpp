@@ -1,6 +1,7 @@
 // Object collision geometry for the physics trial: convex hull pieces read from a folder, a shell
 // of convex surface patches or a sphere set over surface points (include/graspmap/physics.hpp, docs/validation.md).
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -66,6 +67,51 @@ void check_sphere_input(const std::vector<Eigen::Vector3d>& points, double radiu
   for (std::size_t i = 0; i < points.size(); ++i)
     if (!points[i].allFinite())
       throw Error("spheres_from_points: point " + std::to_string(i) + " is not finite");
+}
+
+/// How far each point is moved inward: `thickness`, or half the distance to where the inward ray
+/// leaves the object when that is nearer (a point not facing the same way, within 2 x thickness
+/// along -normal and within `lateral` of that line; the points thinned to lateral / 2 per normal
+/// direction stand for the surface), so that the
+/// pieces of a thin wall stay inside it and those of a thick part reach deep into it.
+std::vector<double> inward_depths(const std::vector<Eigen::Vector3d>& points,
+                                  const std::vector<Eigen::Vector3d>& normals, double thickness, double lateral) {
+  const double reach = 2 * thickness;
+  std::unordered_map<Eigen::Vector3i, std::vector<std::size_t>, KeyHash, KeyEq> grid;
+  const auto key = [&](const Eigen::Vector3d& p) { return Eigen::Vector3i((p / reach).array().floor().cast<int>()); };
+  // Candidates: the points thinned to lateral / 2 within each of six normal-direction groups
+  // (the dominant axis and its sign), so that the two faces of a thin wall both stay.
+  std::array<std::vector<std::size_t>, 6> groups;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    int axis = 0;
+    normals[i].cwiseAbs().maxCoeff(&axis);
+    groups[std::size_t(2 * axis + (normals[i][axis] < 0))].push_back(i);
+  }
+  for (const std::vector<std::size_t>& group : groups) {
+    std::vector<Eigen::Vector3d> members;
+    for (std::size_t i : group) members.push_back(points[i]);
+    for (std::size_t m : thin_points(members, 0.5 * lateral)) grid[key(points[group[m]])].push_back(group[m]);
+  }
+  std::vector<double> depth(points.size(), thickness);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3d in = -normals[i].normalized();
+    const Eigen::Vector3i k = key(points[i]);
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = grid.find(k + Eigen::Vector3i(dx, dy, dz));
+          if (it == grid.end()) continue;
+          for (std::size_t j : it->second) {
+            // The same surface (facing the same way) does not bound the depth; every other does.
+            if (normals[j].dot(in) < -0.25 * normals[j].norm()) continue;
+            const Eigen::Vector3d d = points[j] - points[i];
+            const double along = d.dot(in);
+            if (along <= 0 || along >= 2 * depth[i] || (d - along * in).squaredNorm() > lateral * lateral) continue;
+            depth[i] = 0.5 * along;
+          }
+        }
+  }
+  return depth;
 }
 
 }  // namespace
@@ -173,6 +219,7 @@ ObjectGeometry surface_patches_from_points(const std::vector<Eigen::Vector3d>& p
   std::unordered_map<Eigen::Vector3i, std::vector<std::size_t>, KeyHash, KeyEq> grid;
   const auto key = [&](const Eigen::Vector3d& p) { return Eigen::Vector3i((p / radius).array().floor().cast<int>()); };
   for (std::size_t i = 0; i < points.size(); ++i) grid[key(points[i])].push_back(i);
+  const std::vector<double> depth = inward_depths(points, normals, thickness, spacing);
   ObjectGeometry geometry;
   geometry.shell = true;
   const double r2 = radius * radius;
@@ -187,7 +234,7 @@ ObjectGeometry surface_patches_from_points(const std::vector<Eigen::Vector3d>& p
           for (std::size_t j : it->second)
             if ((points[j] - points[seed]).squaredNorm() <= r2) {
               patch.push_back(points[j]);
-              patch.push_back(points[j] - thickness * normals[j].normalized());
+              patch.push_back(points[j] - depth[j] * normals[j].normalized());
             }
         }
     physics::ConvexSolid solid;
