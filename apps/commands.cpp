@@ -247,7 +247,8 @@ int run_compute(const ComputeOptions& options) {
     if (map.cells.empty() && map.counts.cells_collision_free > 0)
       fmt::print(
           "no grasp passed the acceptance tests (docs/map-builder.md); --min-support 0 "
-          "--max-centroid-distance 1 --max-push 1 --keep-outside-friction-cone keeps every touching cell\n");
+          "--max-centroid-distance 1 --max-push 1 --max-friction-load inf --keep-outside-friction-cone keeps "
+          "every touching cell\n");
     fmt::print("map written to {}\n", options.output);
   }
   return 0;

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <limits>
 
 #include "commands.hpp"
 #include "graspmap/error.hpp"
@@ -88,12 +89,33 @@ void add_compute(CLI::App& app, graspmap::cli::ComputeOptions& o, ComputeText& t
   c->add_option(
        "--max-centroid-distance", o.map.acceptance.max_centroid_distance,
        "Keep grasps whose contacts' centroid is within this many object radii of its centroid (>= 1: all)")
+      ->default_val(1.0)
+      ->check(CLI::NonNegativeNumber);
+  c->add_option(
+       "--max-push", o.map.acceptance.max_push,
+       "Keep grasps whose coupled jaws push the object at most this far before both touch (m; >= 1: all)")
+      ->default_val(0.02)
+      ->check(CLI::NonNegativeNumber);
+  c->add_option(
+       "--max-friction-load", o.map.acceptance.max_friction_load,
+       "Keep grasps whose pads need at most this share of their friction to hold the weight (inf: all)")
       ->default_val(0.5)
-      ->check(CLI::NonNegativeNumber);
-  c->add_option("--max-push", o.map.acceptance.max_push,
-                "Keep grasps whose coupled jaws push the object at most this far before both touch (m; >= 1: all)")
-      ->default_val(0.01)
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(1e-12, std::numeric_limits<double>::infinity()).description("positive, or inf"));
+  c->add_option("--mass", o.map.measures.object_mass,
+                "Object mass for the weight the pads must hold (kg; 0 = --density x the points' hull volume)")
+      ->default_val(0.0)
+      ->check(CLI::Range(0.0, 1e4));
+  c->add_option("--density", o.map.measures.density, "Density for the mass estimate (kg/m^3)")
+      ->default_val(500.0)
+      ->check(CLI::Range(1e-6, 1e5));
+  c->add_option("--torsional-friction", o.map.measures.torsional_friction,
+                "Largest torsional friction coefficient of a pad (m): spin torque <= this x normal force")
+      ->default_val(0.002)
+      ->check(CLI::Range(0.0, 1.0));
+  c->add_option("--grip-force", o.map.measures.grip_force,
+                "Normal force of each pad (N; 0 = the gripper file's force, else 20)")
+      ->default_val(0.0)
+      ->check(CLI::Range(0.0, 1e4));
   c->add_flag("--keep-outside-friction-cone{false}", o.map.acceptance.friction_cone,
               "Keep grasps that fail the friction-cone test too");
   c->add_flag(

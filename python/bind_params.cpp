@@ -316,6 +316,13 @@ void bind_params(py::module_& m) {
       .field("wrench", &MeasureParams::wrench,
              "compute the classical wrench measures (ms per cell; NaN when off)")
       .field("linf", &MeasureParams::linf, "with wrench: also epsilon_linf (costly; 0 when off)")
+      .field("grip_force", &MeasureParams::grip_force,
+             "normal force of each pad for friction_load (N; 0 = the gripper's force, else 20 N)")
+      .field("object_mass", &MeasureParams::object_mass,
+             "object mass for friction_load (kg; 0 = density x the points' hull volume)")
+      .field("density", &MeasureParams::density, "kg/m^3, for object_mass 0")
+      .field("torsional_friction", &MeasureParams::torsional_friction,
+             "largest torsional friction coefficient of a pad (m; spin torque <= this x normal force)")
       .finish();
   StructBinder<SurfaceScanParams>(m, "SurfaceScanParams",
                                   "The surface scan's candidate generation (docs/map-builder.md).")
@@ -332,6 +339,8 @@ void bind_params(py::module_& m) {
       .field("friction_cone", &AcceptanceParams::friction_cone, "the friction-cone test must pass")
       .field("max_centroid_distance", &AcceptanceParams::max_centroid_distance,
              "contacts' centroid within this many object radii of the object's (>= 1 = off)")
+      .field("max_friction_load", &AcceptanceParams::max_friction_load,
+             "pads need at most this share of their friction to hold the weight (inf = off)")
       .field("max_push", &AcceptanceParams::max_push,
              "coupled jaws push the object at most this far before both touch (m; >= 1 = off)")
       .field("single_view", &AcceptanceParams::single_view, "apply these tests to single-view clouds too")

@@ -18,9 +18,9 @@ graspmap_component(core
   common/messages.cpp
   geometry/point_index.cpp geometry/point_grid.cpp geometry/downsample.cpp geometry/normals.cpp
   geometry/make_cloud.cpp geometry/segmentation.cpp geometry/mesh_sampling.cpp geometry/object_model.cpp
-  geometry/prepare_object.cpp geometry/support.cpp
+  geometry/prepare_object.cpp geometry/support.cpp geometry/convex_solid.cpp
   gripper/gripper.cpp gripper/gripper_geometry.cpp
-  grasp/grasp_simulation.cpp grasp/wrench.cpp grasp/geometric_measures.cpp grasp/grade.cpp
+  grasp/grasp_simulation.cpp grasp/wrench.cpp grasp/geometric_measures.cpp grasp/grade.cpp grasp/stability.cpp
   map/grid.cpp map/so3_grid.cpp map/observation.cpp map/cell_evaluator.cpp map/surface_scan.cpp
   map/map_builder.cpp map/queries.cpp)
 target_include_directories(graspmap_core PRIVATE ${NANOFLANN_INCLUDE_DIR})
@@ -44,7 +44,7 @@ target_link_libraries(graspmap_sensor PUBLIC graspmap_core graspmap_io PRIVATE e
 
 # physics: MuJoCo grasp trials, trial selection, running and statistics (graspmap validate).
 graspmap_component(physics
-  physics/physics_hull.cpp physics/physics_overlap.cpp physics/physics_geometry.cpp
+  physics/physics_overlap.cpp physics/physics_geometry.cpp
   physics/physics_params.cpp physics/physics_mjcf.cpp physics/physics_trial.cpp
   validation/validation_select.cpp validation/validation_physics.cpp validation/validation_run.cpp
   validation/validation_stats.cpp)

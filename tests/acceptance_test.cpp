@@ -22,6 +22,7 @@ AcceptanceParams keep_everything() {
   a.friction_cone = false;
   a.max_centroid_distance = 1;
   a.max_push = 1;
+  a.max_friction_load = INFINITY;
   return a;
 }
 
@@ -82,29 +83,38 @@ TEST_F(AcceptanceBox, KeptCellsAreExactlyTheTouchingCellsThatPassEveryTest) {
   EXPECT_EQ(kept.counts.cells_collision_free, all_->counts.cells_collision_free);
   EXPECT_EQ(kept.parameters.at("min_support"), 0.1);
   EXPECT_EQ(kept.parameters.at("require_friction_cone"), 1.0);
-  EXPECT_EQ(kept.parameters.at("max_centroid_distance"), 0.5);
+  EXPECT_EQ(kept.parameters.at("max_centroid_distance"), 1.0);
+  EXPECT_EQ(kept.parameters.at("max_push"), 0.02);
+  EXPECT_EQ(kept.parameters.at("max_friction_load"), 0.5);
   EXPECT_EQ(kept.parameters.at("acceptance_applied"), 1.0);
 }
 
 TEST_F(AcceptanceBox, EachTestRejectsCellsTheOthersKeep) {
-  // Each test rejects touching cells; the friction-cone, centroid and push tests some that pass
-  // the others. (On this clean box every grazing pad also fails the friction-cone test.)
-  int fails_support = 0, only_cone = 0, only_centroid = 0, only_push = 0;
-  const AcceptanceParams d;
+  // Each test rejects touching cells; the friction-cone, friction-load, push (at 10 mm: on the
+  // 1 cm grid this 4 cm box has no push between the default's 20 mm and the 22.5 mm most) and
+  // centroid (at 0.5, off by default) tests some that pass the others. (On this clean box every
+  // grazing pad also fails the friction-cone test.)
+  int fails_support = 0, only_cone = 0, only_load = 0, only_push = 0, only_centroid = 0;
+  AcceptanceParams d;
+  d.max_push = 0.01;
+  d.max_centroid_distance = 0.5;
   for (const MapCell& c : all_->cells) {
     const bool support = c.measures[kSupport] >= d.min_support;
     const bool cone = c.measures[kFrictionCone] == 1.0;
-    const bool centroid = c.measures[kCentroidDistance] <= d.max_centroid_distance;
+    const bool load = c.measures[kFrictionLoad] <= d.max_friction_load;
     const bool push = c.measures[kPush] <= d.max_push;
+    const bool centroid = c.measures[kCentroidDistance] <= d.max_centroid_distance;
     fails_support += !support;
-    only_cone += support && !cone && centroid && push;
-    only_centroid += support && cone && !centroid && push;
-    only_push += support && cone && centroid && !push;
+    only_cone += support && !cone && load && push && centroid;
+    only_load += support && cone && !load && push && centroid;
+    only_push += support && cone && load && !push && centroid;
+    only_centroid += support && cone && load && push && !centroid;
   }
   EXPECT_GT(fails_support, 0);
   EXPECT_GT(only_cone, 0);
-  EXPECT_GT(only_centroid, 0);
+  EXPECT_GT(only_load, 0);
   EXPECT_GT(only_push, 0);
+  EXPECT_GT(only_centroid, 0);
   // accepted() follows each field.
   MeasureValues m{};
   m[kSupport] = 0.5;
@@ -125,12 +135,19 @@ TEST_F(AcceptanceBox, EachTestRejectsCellsTheOthersKeep) {
   loose.max_centroid_distance = 1;  // >= 1: off, even past the radius
   m[kCentroidDistance] = 1.3;
   EXPECT_TRUE(accepted(m, loose));
-  m[kPush] = 0.0101;  // past the 10 mm default
+  m[kPush] = 0.0101;  // past the 10 mm set above
   EXPECT_FALSE(accepted(m, loose));
   m[kPush] = 0.01;
   EXPECT_TRUE(accepted(m, loose));
   m[kPush] = 0.5;
   loose.max_push = 1;  // >= 1: off
+  EXPECT_TRUE(accepted(m, loose));
+  m[kFrictionLoad] = 0.51;  // past the 0.5 default
+  EXPECT_FALSE(accepted(m, loose));
+  m[kFrictionLoad] = 0.5;
+  EXPECT_TRUE(accepted(m, loose));
+  m[kFrictionLoad] = INFINITY;
+  loose.max_friction_load = INFINITY;  // off
   EXPECT_TRUE(accepted(m, loose));
 }
 
@@ -148,16 +165,20 @@ TEST_F(AcceptanceBox, CentredAndOffCentreGraspsDifferByThePush) {
   MeasureValues unpushed = off.measures;
   unpushed[kPush] = 0;
   EXPECT_NEAR(combine_grade(unpushed, GradeWeights::defaults()), centred.measures[kGrade], 1e-9);
-  // 12 mm off: past max_push (10 mm), rejected; kept when the test is off.
+  // 12 mm off: past a max_push of 10 mm, rejected; kept when the test is off.
+  AcceptanceParams tight;
+  tight.max_push = 0.01;
+  const CellEvaluator strict(*object_, *gripper_, all_->grid, box_params(tight));
   MapCell far;
-  EXPECT_EQ(ev.evaluate_pose(test::top_down_pose({0.012, 0, 0.07}), ws, far), PoseOutcome::Rejected);
+  EXPECT_EQ(strict.evaluate_pose(test::top_down_pose({0.012, 0, 0.07}), ws, far), PoseOutcome::Rejected);
   EXPECT_NEAR(far.measures[kPush], 0.012, 1e-9);
   const CellEvaluator loose(*object_, *gripper_, all_->grid, box_params(keep_everything()));
   EXPECT_EQ(loose.evaluate_pose(test::top_down_pose({0.012, 0, 0.07}), ws, far), PoseOutcome::Graspable);
   // Independent fingers do not push.
   const GripperModel free_fingers = test::parallel_gripper(0.085, Closing::Independent);
   const CellEvaluator independent(*object_, free_fingers, all_->grid, box_params(AcceptanceParams{}));
-  ASSERT_EQ(independent.evaluate_pose(test::top_down_pose({0.005, 0, 0.07}), ws, off), PoseOutcome::Graspable);
+  ASSERT_EQ(independent.evaluate_pose(test::top_down_pose({0.005, 0, 0.07}), ws, off),
+            PoseOutcome::Graspable);
   EXPECT_EQ(off.measures[kPush], 0.0);
 }
 
@@ -210,9 +231,11 @@ TEST(Acceptance, NoisyScansKeepTheirGraspsThroughTheNoiseBand) {
   EXPECT_GT(noisy_model.noise(), 0.0012);  // RMS from a 10-point plane fit: about 0.8 sigma
   EXPECT_LT(noisy_model.noise(), 0.0022);
   const GripperModel gripper = test::parallel_gripper();
-  const std::size_t n_clean = build_map(clean_model, gripper, box_params(AcceptanceParams{})).cells.size();
-  const GraspMap with_band = build_map(noisy_model, gripper, box_params(AcceptanceParams{}));
-  MapParams no_band = box_params(AcceptanceParams{});
+  AcceptanceParams support_tests;  // the support and friction-cone tests the noise band is for
+  support_tests.max_friction_load = INFINITY;
+  const std::size_t n_clean = build_map(clean_model, gripper, box_params(support_tests)).cells.size();
+  const GraspMap with_band = build_map(noisy_model, gripper, box_params(support_tests));
+  MapParams no_band = box_params(support_tests);
   no_band.simulation.noise_band = 0;
   const std::size_t n_no_band = build_map(noisy_model, gripper, no_band).cells.size();
   ASSERT_GT(n_clean, 50u);

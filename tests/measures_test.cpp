@@ -61,6 +61,7 @@ TEST(MeasuresNames, AreTheStoredNamesInEnumOrder) {
   EXPECT_EQ(n[kEpsilonLinf], "epsilon_linf");
   EXPECT_EQ(n[kIsotropy], "isotropy");
   EXPECT_EQ(n[kPush], "push");
+  EXPECT_EQ(n[kFrictionLoad], "friction_load");
 }
 
 TEST(MeasuresAlignment, IsOneForAnAntipodalBoxGraspAndLowerWhenTilted) {
@@ -205,6 +206,74 @@ TEST(MeasuresReducePatch, ExtremesInThePadPlanePlusTheCentre) {
   for (std::size_t i = 0; i < c.size(); ++i) EXPECT_EQ(c[i].position, again[i].position);
 }
 
+// ------------------------------------------------------------------------------ friction_load
+
+MeasureParams grip(double force) {
+  MeasureParams p;
+  p.grip_force = force;
+  return p;
+}
+
+ObjectContext weighing(double mass) {
+  ObjectContext o = box_object();
+  o.mass = mass;
+  return o;
+}
+
+TEST(MeasuresFrictionLoad, AHorizontalPinchAtTheCentroidSharesTheWeight) {
+  // Each pad carries half the weight by friction: W / 2 of mu F.
+  const double W = 0.2 * 9.81;
+  EXPECT_NEAR(friction_load(box_grasp(), weighing(0.2), grip(20)), W / 2 / (0.5 * 20), 1e-12);
+  EXPECT_NEAR(friction_load(box_grasp(), weighing(0.4), grip(20)), W / (0.5 * 20), 1e-12);
+  EXPECT_NEAR(friction_load(box_grasp(), weighing(0.2), grip(40)), W / 4 / (0.5 * 20), 1e-12);
+  // Above the centroid on the same vertical line the object hangs from the pads: the same.
+  std::vector<FingerPatch> above = box_grasp();
+  for (FingerPatch& p : above)
+    for (auto& q : p.points) q.z() += 0.04;
+  EXPECT_NEAR(friction_load(above, weighing(0.2), grip(20)), W / 2 / (0.5 * 20), 1e-12);
+  // No weight, one pad, no grip, no friction.
+  EXPECT_EQ(friction_load(box_grasp(), weighing(0), grip(20)), 0.0);
+  EXPECT_EQ(friction_load({box_grasp()[0]}, weighing(0.2), grip(20)), INFINITY);
+  EXPECT_EQ(friction_load(box_grasp(), weighing(0.2), grip(0)), INFINITY);
+  MeasureParams slippery = grip(20);
+  slippery.friction = 0;
+  EXPECT_EQ(friction_load(box_grasp(), weighing(0.2), slippery), INFINITY);
+}
+
+TEST(MeasuresFrictionLoad, GrowsAsTheGraspMovesOffTheCentroid) {
+  // Beside the centroid (the grasp line 0, 2, 4 cm from it, across the closing axis): the weight
+  // turns the object about the closing axis, which only the pads' torsional friction resists.
+  double last = 0;
+  for (double offset : {0.0, 0.02, 0.04}) {
+    std::vector<FingerPatch> beside = box_grasp();
+    for (FingerPatch& p : beside)
+      for (auto& q : p.points) q.y() += offset;
+    const double load = friction_load(beside, weighing(0.2), grip(20));
+    EXPECT_GT(load, last) << offset;
+    last = load;
+  }
+  // 0.08 N m against the torsion of two 1 cm patches (mu x 2.8 mm mean arm x 20 N each): slips.
+  EXPECT_GT(last, 1.0);
+}
+
+TEST(MeasuresFrictionLoad, ARimPinchHoldsALightBowlAndNotAHeavyOne) {
+  // The 3 mm wall of a thin-walled cylinder (radius 8 cm, rim 5 cm above its centroid) pinched
+  // from inside and outside with 235 N: the weight's torque about the pinch (R W = 0.12 N m) is
+  // held by the friction couple over the wall (mu F t = 0.35 N m), up to a point.
+  const double h = 0.002, R = 0.08, t = 0.003, pad = (5 * h) * (5 * h);
+  const std::vector<FingerPatch> rim = {grid_patch(R - t / 2, 0.05, h, {1, 0, 0}, {1, 0, 0}, pad),
+                                        grid_patch(R + t / 2, 0.05, h, {-1, 0, 0}, {-1, 0, 0}, pad)};
+  ObjectContext bowl = weighing(0.15);
+  bowl.radius = std::hypot(R, 0.05);
+  const MeasureValues light = evaluate_measures(rim, bowl, grip(235), GradeWeights::defaults());
+  EXPECT_GT(light[kCentroidDistance], 0.8);  // the cut-off of max_centroid_distance rejects it
+  EXPECT_LT(light[kFrictionLoad], 0.5);      // the weight does not
+  bowl.mass = 3.0;
+  EXPECT_GT(friction_load(rim, bowl, grip(235)), 1.0);
+  bowl.mass = 0.15;
+  EXPECT_GT(friction_load(rim, bowl, grip(20)), 1.0);  // nor does a weak grip
+}
+
 TEST(MeasuresGrade, InUnitRangeAndMonotoneInAlignment) {
   const GradeWeights w = GradeWeights::defaults();
   MeasureValues v{};
@@ -224,6 +293,7 @@ TEST(MeasuresGrade, InUnitRangeAndMonotoneInAlignment) {
   best[kCentroidDistance] = 0;
   best[kEpsilonL1] = 10;
   best[kPush] = 0;
+  best[kFrictionLoad] = 0;
   EXPECT_NEAR(combine_grade(best, w), 1.0, 1e-12);
   MeasureValues worst{};
   worst[kCentroidDistance] = 5;
@@ -236,11 +306,20 @@ TEST(MeasuresGrade, InUnitRangeAndMonotoneInAlignment) {
   slipping[kAlignmentMin] = 0.5;
   // The default weights sum to 1.1; w(alignment_min) = 0.15.
   EXPECT_NEAR(combine_grade(slipping, w), 0.5 * (1 - 0.15 * 0.5 / 1.1), 1e-12);
-  // So does the contacts' distance from the centroid: at d = 0.4 rho the gate is 0.6 and the
-  // weighted mean loses w(centroid_distance) * 0.4 = 0.16 of 1.1; at d >= rho the grade is 0.
+  // So does the share of the friction the weight needs: at 0.4 the gate is 0.6; at >= 1 (or
+  // inf: it cannot be held) the grade is 0.
+  MeasureValues loaded = best;
+  loaded[kFrictionLoad] = 0.4;
+  EXPECT_NEAR(combine_grade(loaded, w), 0.6, 1e-12);
+  loaded[kFrictionLoad] = 1.5;
+  EXPECT_EQ(combine_grade(loaded, w), 0.0);
+  loaded[kFrictionLoad] = INFINITY;
+  EXPECT_EQ(combine_grade(loaded, w), 0.0);
+  // The contacts' distance from the centroid weighs in the mean: at d = 0.4 rho it loses
+  // w(centroid_distance) * 0.4 = 0.16 of 1.1; at d >= rho all of its 0.40.
   MeasureValues off_centre = best;
   off_centre[kCentroidDistance] = 0.4;
-  EXPECT_NEAR(combine_grade(off_centre, w), 0.6 * (1 - 0.40 * 0.4 / 1.1), 1e-12);
+  EXPECT_NEAR(combine_grade(off_centre, w), 1 - 0.40 * 0.4 / 1.1, 1e-12);
   // A push costs w(push) = 0.10 of the mean at 20 mm, linearly: a quarter of it at 5 mm.
   MeasureValues pushed = best;
   pushed[kPush] = 0.005;
@@ -249,7 +328,7 @@ TEST(MeasuresGrade, InUnitRangeAndMonotoneInAlignment) {
   EXPECT_NEAR(combine_grade(pushed, w), 1 - 0.10 / 1.1, 1e-12);
   EXPECT_EQ(normalised_measure(kPush, 0.005), 0.75);
   off_centre[kCentroidDistance] = 1.2;
-  EXPECT_EQ(combine_grade(off_centre, w), 0.0);
+  EXPECT_NEAR(combine_grade(off_centre, w), 1 - 0.40 / 1.1, 1e-12);
   EXPECT_EQ(normalised_measure(kCentroidDistance, 0.25), 0.75);
   EXPECT_EQ(normalised_measure(kEpsilonL1, 0.1), 0.5);
 }

@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "analytic_shapes.hpp"
+#include "geometry/convex_solid.hpp"
 #include "graspmap/error.hpp"
 #include "graspmap/physics.hpp"
-#include "physics/physics_hull.hpp"
 
 namespace graspmap {
 namespace {
@@ -21,8 +21,8 @@ constexpr double kSpacing = 0.01, kThickness = 0.03;  // validate's defaults
 
 /// Outward face planes (n, d: n . x <= d inside) of one convex piece.
 std::vector<std::pair<Eigen::Vector3d, double>> planes_of(const std::vector<Eigen::Vector3d>& piece) {
-  physics::ConvexSolid solid;
-  EXPECT_TRUE(physics::convex_solid(piece, solid));
+  ConvexSolid solid;
+  EXPECT_TRUE(convex_solid(piece, solid));
   std::vector<std::pair<Eigen::Vector3d, double>> planes;
   for (const auto& t : solid.triangles) {
     Eigen::Vector3d n = (t[1] - t[0]).cross(t[2] - t[0]).normalized();
@@ -43,7 +43,8 @@ void expect_faithful(const Cloud& cloud, const Cloud& probe, double depth,
   EXPECT_TRUE(g.sphere_centers.empty());
   double outside = -1, inside = 1;
   for (const auto& piece : g.hulls)
-    for (const Eigen::Vector3d& v : piece) outside = std::max(outside, sd(v)), inside = std::min(inside, sd(v));
+    for (const Eigen::Vector3d& v : piece)
+      outside = std::max(outside, sd(v)), inside = std::min(inside, sd(v));
   EXPECT_LE(outside, 1e-9) << "a piece pokes out of the solid";
   EXPECT_GE(inside, -kThickness - 1e-9) << "a piece reaches deeper than the thickness";
   std::vector<std::vector<std::pair<Eigen::Vector3d, double>>> planes;
@@ -57,7 +58,8 @@ void expect_faithful(const Cloud& cloud, const Cloud& probe, double depth,
     });
     uncovered += !covered;
   }
-  EXPECT_EQ(uncovered, 0u) << "of " << probe.points.size() << " probe points " << depth << " m under the surface";
+  EXPECT_EQ(uncovered, 0u) << "of " << probe.points.size() << " probe points " << depth
+                           << " m under the surface";
 }
 
 TEST(SurfacePatches, BoxModelLiesOnItsSurface) {
@@ -117,19 +119,24 @@ TEST(SurfacePatches, BadInputIsNamed) {
     }
     return std::string("no error");
   };
-  EXPECT_NE(message([&] { surface_patches_from_points(box.points, box.normals, 0, kThickness); }).find("spacing"),
-            std::string::npos);
-  EXPECT_NE(message([&] { surface_patches_from_points(box.points, box.normals, kSpacing, -1); }).find("thickness"),
-            std::string::npos);
+  EXPECT_NE(
+      message([&] { surface_patches_from_points(box.points, box.normals, 0, kThickness); }).find("spacing"),
+      std::string::npos);
+  EXPECT_NE(
+      message([&] { surface_patches_from_points(box.points, box.normals, kSpacing, -1); }).find("thickness"),
+      std::string::npos);
   EXPECT_NE(message([&] { surface_patches_from_points({}, {}, kSpacing, kThickness); }).find("no points"),
             std::string::npos);
   std::vector<Eigen::Vector3d> normals = box.normals;
   normals[3] = Eigen::Vector3d::Zero();
-  EXPECT_NE(message([&] { surface_patches_from_points(box.points, normals, kSpacing, kThickness); })
-                .find("normal 3 is not a unit vector"),
+  EXPECT_NE(message([&] {
+              surface_patches_from_points(box.points, normals, kSpacing, kThickness);
+            }).find("normal 3 is not a unit vector"),
             std::string::npos);
   normals.pop_back();
-  EXPECT_NE(message([&] { surface_patches_from_points(box.points, normals, kSpacing, kThickness); }).find("normals for"),
+  EXPECT_NE(message([&] {
+              surface_patches_from_points(box.points, normals, kSpacing, kThickness);
+            }).find("normals for"),
             std::string::npos);
 }
 

@@ -14,10 +14,10 @@
 #include <vector>
 
 #include "analytic_shapes.hpp"
+#include "geometry/convex_solid.hpp"
 #include "graspmap/gripper.hpp"
 #include "graspmap/gripper_io.hpp"
 #include "graspmap/physics.hpp"
-#include "physics/physics_hull.hpp"
 #include "physics/physics_overlap.hpp"
 #include "test_util.hpp"
 
@@ -452,19 +452,19 @@ TEST(PhysicsTrial, OutcomeNames) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Inertia helpers (src/physics/physics_hull.hpp)
+// Inertia helpers (src/geometry/convex_solid.hpp)
 
 TEST(PhysicsInertia, BoxHullHasTheExactVolumeCentroidAndInertia) {
   const Eigen::Vector3d size(0.02, 0.04, 0.1), center(0.3, -0.2, 0.1);
   std::vector<Eigen::Vector3d> pts = box_corners(size, center);
   pts.push_back(center);  // interior points do not change the solid
   pts.push_back(center + Eigen::Vector3d(0.005, 0.01, -0.02));
-  physics::ConvexSolid solid;
-  ASSERT_TRUE(physics::convex_solid(pts, solid));
+  ConvexSolid solid;
+  ASSERT_TRUE(convex_solid(pts, solid));
   EXPECT_EQ(solid.vertices.size(), 8u);
   EXPECT_NEAR(solid.volume, size.prod(), 1e-15);
   EXPECT_LT((solid.centroid - center).norm(), 1e-12);
-  const physics::MassProperties mp = physics::uniform_mass({solid}, 2.0);
+  const MassProperties mp = uniform_mass({solid}, 2.0);
   EXPECT_EQ(mp.mass, 2.0);
   EXPECT_LT((mp.com - center).norm(), 1e-12);
   const Eigen::Vector3d s2 = size.cwiseProduct(size);
@@ -475,10 +475,10 @@ TEST(PhysicsInertia, BoxHullHasTheExactVolumeCentroidAndInertia) {
 }
 
 TEST(PhysicsInertia, TwoPiecesShareTheMassByVolumeAndRotatedBoxesRotateTheTensor) {
-  physics::ConvexSolid a, b;
-  ASSERT_TRUE(physics::convex_solid(box_corners({0.01, 0.01, 0.01}, {-0.1, 0, 0}), a));
-  ASSERT_TRUE(physics::convex_solid(box_corners({0.02, 0.01, 0.01}, {0.1, 0, 0}), b));  // twice the volume
-  const physics::MassProperties mp = physics::uniform_mass({a, b}, 3.0);
+  ConvexSolid a, b;
+  ASSERT_TRUE(convex_solid(box_corners({0.01, 0.01, 0.01}, {-0.1, 0, 0}), a));
+  ASSERT_TRUE(convex_solid(box_corners({0.02, 0.01, 0.01}, {0.1, 0, 0}), b));  // twice the volume
+  const MassProperties mp = uniform_mass({a, b}, 3.0);
   EXPECT_NEAR(mp.com.x(), (1 * -0.1 + 2 * 0.1) / 3, 1e-12);
   // About y: each piece's own inertia plus its mass times its squared distance to the com.
   const double iy = 1.0 / 12 * (0.01 * 0.01 + 0.01 * 0.01) + 1.0 * std::pow(-0.1 - mp.com.x(), 2) +
@@ -488,9 +488,9 @@ TEST(PhysicsInertia, TwoPiecesShareTheMassByVolumeAndRotatedBoxesRotateTheTensor
   const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
   std::vector<Eigen::Vector3d> corners = box_corners({0.02, 0.04, 0.1});
   for (auto& c : corners) c = R * c;
-  physics::ConvexSolid rotated;
-  ASSERT_TRUE(physics::convex_solid(corners, rotated));
-  const physics::MassProperties rp = physics::uniform_mass({rotated}, 1.0);
+  ConvexSolid rotated;
+  ASSERT_TRUE(convex_solid(corners, rotated));
+  const MassProperties rp = uniform_mass({rotated}, 1.0);
   const Eigen::Matrix3d body =
       Eigen::Vector3d(1.0 / 12 * (0.0016 + 0.01), 1.0 / 12 * (0.0004 + 0.01), 1.0 / 12 * (0.0004 + 0.0016))
           .asDiagonal();
@@ -501,16 +501,16 @@ TEST(PhysicsInertia, SimplifiedHullStaysWithinTheTolerance) {
   // A finely sampled sphere: the simplified hull keeps far fewer vertices, all of them input
   // points, and loses little volume.
   const std::vector<Eigen::Vector3d> pts = test::sphere_cloud(0.05, 3000).points;
-  physics::ConvexSolid exact, simple;
-  ASSERT_TRUE(physics::convex_solid(pts, exact));
-  ASSERT_TRUE(physics::convex_solid(pts, simple, 0.0005));
+  ConvexSolid exact, simple;
+  ASSERT_TRUE(convex_solid(pts, exact));
+  ASSERT_TRUE(convex_solid(pts, simple, 0.0005));
   EXPECT_EQ(exact.vertices.size(), 3000u);
   EXPECT_LT(simple.vertices.size(), 600u);
   EXPECT_LT(simple.volume, exact.volume);
   // Points within 0.5 mm (plus Qhull's merging) of the simplified hull: the volume lost is at
   // most that shell.
   EXPECT_GT(simple.volume, exact.volume - 4 * M_PI * 0.05 * 0.05 * 0.0006);
-  EXPECT_FALSE(physics::convex_solid({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, simple));
+  EXPECT_FALSE(convex_solid({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, simple));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -545,8 +545,8 @@ TEST(PhysicsTrial, SoupCanHullsGiveARunningTrial) {
 // Placement test: exact penetration depth (src/physics/physics_overlap.hpp)
 
 physics::ConvexPolytope box_polytope(const Eigen::Vector3d& size) {
-  physics::ConvexSolid solid;
-  EXPECT_TRUE(physics::convex_solid(box_corners(size), solid));
+  ConvexSolid solid;
+  EXPECT_TRUE(convex_solid(box_corners(size), solid));
   return physics::make_polytope(solid);
 }
 

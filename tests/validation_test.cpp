@@ -299,7 +299,8 @@ TEST(ValidationAuc, CurveAreaEqualsAuc) {
 
 TEST(ValidationAuc, MeasureDirections) {
   for (int m = 0; m < kMeasureCount; ++m)
-    EXPECT_EQ(higher_is_better(Measure(m)), m != kCentroidDistance) << measure_names()[m];
+    EXPECT_EQ(higher_is_better(Measure(m)), m != kCentroidDistance && m != kPush && m != kFrictionLoad)
+        << measure_names()[m];
 }
 
 // ---- summary statistics

@@ -61,25 +61,28 @@ TEST(YcbMaps, EveryScanIsGraspableByEveryShippedGripperThatFitsIt) {
         continue;
       }
       const MapCell& best = *best_cells(map, 1).front();
-      // The best grasp's pads are well aligned with the surface (within about 45 degrees: the
-      // 72-rotation grid is up to ~56 degrees from any rotation, docs/so3-grid.md).
-      EXPECT_GT(best.measures[kAlignmentMin], 0.7);
+      // The best grasp is antipodal, holds the weight with margin, and its pads are aligned with
+      // the surface within the grid's spacing (the 72-rotation grid is up to ~56 degrees from
+      // any rotation, docs/so3-grid.md) -- but for the bowl, whose grasps pinch its rounded rim,
+      // where a patch's mean normal turns away from the pad.
+      EXPECT_EQ(best.measures[kFrictionCone], 1.0);
+      EXPECT_LE(best.measures[kFrictionLoad], 0.5);
+      const bool rim = mesh.filename() == "bowl_visual.obj";
+      EXPECT_GT(best.measures[kAlignmentMin], rim ? 0.3 : std::cos(56 * M_PI / 180));
       int touching = 0;
       for (int support : best.finger_support) touching += support > 0;
       EXPECT_GE(touching, 2);
     }
   }
   // The master chef can (10.2 cm across) is wider than both parallel grippers' apertures (85 and
-  // 80 mm): no grasp. The bowl's only grasps are on its rim, at the object's radius from its
-  // centroid: rejected by max_centroid_distance (its weight would turn it in the pads; in the
-  // MuJoCo trials of docs/validation.md its rim grasps fail too). On their table (the meshes stand
-  // on z = 0) the radial hand's pads only graze the flat banana (min_support), and what it can
-  // reach of the cracker box and the drill without touching the table lies far above their
-  // centroids (max_centroid_distance; issue 9's stability test is to judge these).
+  // 80 mm): no grasp. The bowl's only grasps pinch its rim, at the object's radius from its
+  // centroid: its weight's torque needs more than half the friction of the Franka hand's 70 N
+  // (max_friction_load), not of the 2F-85's 235 N. On their table (the meshes stand on z = 0)
+  // the radial hand's pads only graze the flat banana (min_support), and what it can reach of the
+  // cracker box and the drill without touching the table needs more friction than its 40 N give.
   const std::set<std::string> expected = {"franka-hand 002_master_chef_can_converted.ply",
                                           "robotiq-2f85 002_master_chef_can_converted.ply",
                                           "franka-hand bowl_visual.obj",
-                                          "robotiq-2f85 bowl_visual.obj",
                                           "radial-3f bowl_visual.obj",
                                           "radial-3f banana_visual.obj",
                                           "radial-3f cracker_box_visual.obj",

@@ -40,11 +40,16 @@ struct AcceptanceParams {
   /// The friction-cone test must pass (measure friction_cone = 1).
   bool friction_cone = true;
   /// The centroid_distance measure (contacts' centroid from the object's, over its radius) must
-  /// not exceed this: farther out, the object's weight turns it in the pads (>= 1 = off).
-  double max_centroid_distance = 0.5;
+  /// not exceed this (>= 1 = off, the default: max_friction_load judges the weight's torque
+  /// physically; docs/validation.md compares the two).
+  double max_centroid_distance = 1.0;
   /// The push measure (how far coupled jaws push the object before both touch) must not exceed
   /// this (m; >= 1 = off): a far off-centre grasp shoves the object across its support.
-  double max_push = 0.01;
+  double max_push = 0.02;
+  /// The friction_load measure (the share of the pads' friction and grip needed to hold the
+  /// object's weight) must not exceed this: below 1 leaves a margin for the accelerations of
+  /// lifting and shaking (inf = off).
+  double max_friction_load = 0.5;
   /// Apply these tests to single-view clouds (objects with a viewpoint) too. Off by default: the
   /// far side is missing and the silhouette points a pad rests on are sparse, so support and the
   /// friction-cone test cannot certify such grasps; their unobserved flags carry the doubt.
@@ -124,6 +129,11 @@ class CellEvaluator {
   const GridSpec& grid() const { return grid_; }
   const GraspSimulator& simulator() const { return simulator_; }
   const std::vector<Eigen::Quaterniond>& orientations() const { return orientations_; }
+  /// The measures' parameters as used: grip_force resolved from the gripper when 0.
+  const MeasureParams& measure_params() const { return measures_; }
+  /// What the measures know of the object: radius, spacing, and its weight (mass resolved from
+  /// the hull volume when MeasureParams::object_mass is 0, gravity along -support normal).
+  const ObjectContext& object_context() const { return context_; }
   /// Whether params.acceptance is applied: always for complete objects, for single views only
   /// with acceptance.single_view.
   bool applies_acceptance() const { return check_acceptance_; }
@@ -137,6 +147,8 @@ class CellEvaluator {
   const ObjectModel& object_;
   GridSpec grid_;
   MapParams params_;
+  MeasureParams measures_;
+  ObjectContext context_;
   GraspSimulator simulator_;
   std::vector<Eigen::Quaterniond> orientations_;
   bool check_acceptance_ = true;  ///< false for single-view objects unless acceptance.single_view

@@ -31,6 +31,9 @@ enum Measure : int {
   /// "push": how far coupled jaws push the object along the closing axis before the second jaw
   /// touches (m; 0 for independent fingers and outside a simulated grasp)
   kPush,
+  /// "friction_load": the share of the pads' friction and grip that holding the object's weight
+  /// needs, for the worst pad (<= 1 holds; inf: cannot hold; 0 without a weight)
+  kFrictionLoad,
   kMeasureCount
 };
 using MeasureValues = std::array<double, kMeasureCount>;
@@ -53,6 +56,9 @@ struct ObjectContext {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< object centroid
   double radius = 1;                                 ///< rho
   double spacing = 0.002;                            ///< typical point spacing (density)
+  double mass = 0;                                   ///< kg; 0: no weight (friction_load 0)
+  double gravity = 9.81;                             ///< m/s^2
+  Eigen::Vector3d down = -Eigen::Vector3d::UnitZ();  ///< unit direction of gravity
 };
 
 struct MeasureParams {
@@ -66,6 +72,15 @@ struct MeasureParams {
   /// compute epsilon_linf (the costliest measure: seconds per grasp for two 4-contact patches,
   /// so off by default; docs/measures.md). When off, or past the work bound, it is left 0.
   bool linf = false;
+  /// Normal force of each pad for friction_load (N); 0 = the gripper's `force` field, else 20 N.
+  double grip_force = 0;
+  /// The object's mass for friction_load (kg); 0 = density x the volume of the points' convex hull.
+  double object_mass = 0;
+  double density = 500;  ///< kg/m^3, for object_mass 0 (docs/measures.md, "friction_load")
+  /// Largest torsional friction coefficient of a pad (m): its spin torque is at most this times
+  /// its normal force (a patch's own coefficient, mu x its mean arm, when smaller). The default is
+  /// that of validate's physics (PhysicsParams::torsional_friction).
+  double torsional_friction = 0.002;
 };
 
 /// Grade weights: grade = sum_k w_k * normalised(measure_k) / sum_k w_k (docs/measures.md).
@@ -74,6 +89,11 @@ struct GradeWeights {
   /// The documented defaults.
   static GradeWeights defaults();
 };
+
+/// The friction_load measure of these patches holding `object`'s weight (mass, gravity, down,
+/// acting at center) with params.grip_force and params.friction (docs/measures.md).
+double friction_load(const std::vector<FingerPatch>& patches, const ObjectContext& object,
+                     const MeasureParams& params);
 
 /// Bounded contact set of a patch for the wrench measures (docs/measures.md: "patch reduction").
 std::vector<Contact> reduce_patch(const FingerPatch& patch, int max_contacts);

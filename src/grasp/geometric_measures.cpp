@@ -100,7 +100,8 @@ const std::array<std::string_view, kMeasureCount>& measure_names() {
                                                                     "gws_volume_l1",
                                                                     "min_singular_value",
                                                                     "isotropy",
-                                                                    "push"};
+                                                                    "push",
+                                                                    "friction_load"};
   return names;
 }
 
@@ -315,6 +316,7 @@ MeasureValues evaluate_measures(const std::vector<FingerPatch>& patches, const O
     v[kMinSingularValue] = w.min_singular_value;
     v[kIsotropy] = w.isotropy;
   }
+  v[kFrictionLoad] = friction_load(patches, object, params);
   v[kGrade] = combine_grade(v, weights);
   return v;
 }

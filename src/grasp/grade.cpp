@@ -24,6 +24,8 @@ double normalised_measure(Measure m, double x) {
       return x > 0 ? x / (1.0 + x) : 0.0;
     case kPush:
       return 1.0 - std::clamp(x / 0.02, 0.0, 1.0);  // 0 at a 20 mm push
+    case kFrictionLoad:
+      return 1.0 - std::clamp(x, 0.0, 1.0);  // 0 where the weight needs all the friction
     default:
       return std::clamp(x, 0.0, 1.0);  // already in [0,1]
   }
@@ -52,11 +54,11 @@ double combine_grade(const MeasureValues& values, const GradeWeights& weights) {
     den += w;
   }
   // The weighted mean is gated by the worst finger's alignment (a finger whose force misses the
-  // surface normal slips, whatever the grasp's other merits) and by the contacts' nearness to
-  // the centroid (the farther out, the more the object's weight turns it in the pads):
-  // docs/measures.md, "Grade".
+  // surface normal slips, whatever the grasp's other merits) and by the share of the pads'
+  // friction the object's weight needs (the more, the nearer the pads are to slipping):
+  // docs/measures.md, "Grade". Without a weight (friction_load 0) the second gate is 1.
   const double gate = normalised_measure(kAlignmentMin, values[kAlignmentMin]) *
-                      normalised_measure(kCentroidDistance, values[kCentroidDistance]);
+                      normalised_measure(kFrictionLoad, values[kFrictionLoad]);
   return den > 0 ? std::clamp(gate * num / den, 0.0, 1.0) : 0.0;
 }
 

@@ -372,9 +372,10 @@ GraspMap read_contents(const std::string& path, hid_t file) {
   if (names.size() != mdims[1])
     r.fail("attribute 'names' on '/cells/measures' has " + std::to_string(names.size()) + " names for " +
            std::to_string(mdims[1]) + " columns");
-  // A measure added since the format's first version (push) reads as NaN from older maps.
+  // Measures added since the format's first version (push, friction_load) read as NaN from older
+  // maps.
   constexpr std::size_t kAbsent = std::numeric_limits<std::size_t>::max();
-  const auto added_later = [](int k) { return k == kPush; };
+  const auto added_later = [](int k) { return k == kPush || k == kFrictionLoad; };
   std::array<std::size_t, kMeasureCount> column{};
   for (int k = 0; k < kMeasureCount; ++k) {
     const std::string_view want = measure_names()[std::size_t(k)];
@@ -399,8 +400,9 @@ GraspMap read_contents(const std::string& path, hid_t file) {
     c.position = Eigen::Vector3d(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
     c.rotation = Eigen::Quaterniond(quat[4 * i], quat[4 * i + 1], quat[4 * i + 2], quat[4 * i + 3]);
     for (int k = 0; k < kMeasureCount; ++k)
-      c.measures[std::size_t(k)] = column[std::size_t(k)] == kAbsent ? std::numeric_limits<double>::quiet_NaN()
-                                                                    : meas[i * mc + column[std::size_t(k)]];
+      c.measures[std::size_t(k)] = column[std::size_t(k)] == kAbsent
+                                       ? std::numeric_limits<double>::quiet_NaN()
+                                       : meas[i * mc + column[std::size_t(k)]];
     c.finger_support.assign(support.begin() + std::ptrdiff_t(i * std::size_t(f)),
                             support.begin() + std::ptrdiff_t((i + 1) * std::size_t(f)));
     c.finger_travel.assign(travel.begin() + std::ptrdiff_t(i * std::size_t(f)),

@@ -4,16 +4,44 @@
 #include <cmath>
 #include <limits>
 
+#include "geometry/convex_solid.hpp"
 #include "graspmap/map_builder.hpp"
 #include "graspmap/so3_grid.hpp"
 
 namespace graspmap {
+
+namespace {
+
+// The measures' parameters with the grip force resolved: the given one, else the gripper's.
+MeasureParams resolved_measures(MeasureParams m, const GripperModel& gripper) {
+  if (!(m.grip_force > 0)) m.grip_force = gripper.force.value_or(20.0);
+  return m;
+}
+
+// The object's weight: its given mass, else density x the volume of its points' convex hull (0
+// for flat clouds), along -support normal (else -z of the object frame).
+ObjectContext make_object_context(const ObjectModel& object, const MeasureParams& m) {
+  ObjectContext context;
+  context.radius = object.radius();
+  context.spacing = object.spacing();
+  context.mass = m.object_mass;
+  if (!(context.mass > 0)) {
+    ConvexSolid hull;
+    context.mass = convex_solid(object.points(), hull) ? m.density * hull.volume : 0.0;
+  }
+  if (object.support()) context.down = -object.support()->normal;
+  return context;
+}
+
+}  // namespace
 
 CellEvaluator::CellEvaluator(const ObjectModel& object, const GripperModel& gripper, const GridSpec& grid,
                              const MapParams& params)
     : object_(object),
       grid_(grid),
       params_(params),
+      measures_(resolved_measures(params.measures, gripper)),
+      context_(make_object_context(object, measures_)),
       simulator_(object, gripper, params.simulation),
       orientations_(orientation_grid(grid.orientation_count)),
       check_acceptance_(!object.viewpoint() || params.acceptance.single_view) {
@@ -59,7 +87,7 @@ CellEvaluator::~CellEvaluator() = default;
 bool accepted(const MeasureValues& m, const AcceptanceParams& a) {
   return m[kSupport] >= a.min_support && (!a.friction_cone || m[kFrictionCone] == 1.0) &&
          (a.max_centroid_distance >= 1 || m[kCentroidDistance] <= a.max_centroid_distance) &&
-         (a.max_push >= 1 || m[kPush] <= a.max_push);
+         (a.max_push >= 1 || m[kPush] <= a.max_push) && m[kFrictionLoad] <= a.max_friction_load;
 }
 
 bool CellEvaluator::evaluate(std::int64_t cell_id, EvaluationWorkspace& workspace, MapCell& cell,
@@ -132,11 +160,8 @@ PoseOutcome CellEvaluator::evaluate_at(const Eigen::Isometry3d& object_from_wris
     }
   }
   patches.resize(used);
-  ObjectContext context;
-  context.radius = object_.radius();
-  context.spacing = object_.spacing();
   cell.position = object_from_wrist.translation();
-  cell.measures = evaluate_measures(patches, context, params_.measures, params_.weights, workspace.wrench);
+  cell.measures = evaluate_measures(patches, context_, measures_, params_.weights, workspace.wrench);
   cell.measures[kPush] = grasp.centring_shift;
   cell.measures[kGrade] = combine_grade(cell.measures, params_.weights);
   if (check_acceptance_ && !accepted(cell.measures, params_.acceptance)) return PoseOutcome::Rejected;

@@ -122,6 +122,19 @@ void check_map_params(const MapParams& p) {
                     "max_centroid_distance", ">= 0", a.max_centroid_distance);
   require_parameter(a.max_push >= 0 && !std::isnan(a.max_push), "AcceptanceParams", "max_push", ">= 0",
                     a.max_push);
+  require_parameter(a.max_friction_load > 0 && !std::isnan(a.max_friction_load), "AcceptanceParams",
+                    "max_friction_load", "> 0 (inf = off)", a.max_friction_load);
+  const MeasureParams& m = p.measures;
+  require_parameter(std::isfinite(m.grip_force) && m.grip_force >= 0 && m.grip_force <= 1e4, "MeasureParams",
+                    "grip_force", "within [0, 10000] N (0 = the gripper's)", m.grip_force);
+  require_parameter(std::isfinite(m.object_mass) && m.object_mass >= 0 && m.object_mass <= 1e4,
+                    "MeasureParams", "object_mass", "within [0, 10000] kg (0 = from the hull volume)",
+                    m.object_mass);
+  require_parameter(std::isfinite(m.density) && m.density > 0 && m.density <= 1e5, "MeasureParams", "density",
+                    "within (0, 100000] kg/m^3", m.density);
+  require_parameter(
+      std::isfinite(m.torsional_friction) && m.torsional_friction >= 0 && m.torsional_friction <= 1,
+      "MeasureParams", "torsional_friction", "within [0, 1] m", m.torsional_friction);
 }
 
 }  // namespace
@@ -218,6 +231,10 @@ GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const
   map.parameters["require_friction_cone"] = params.acceptance.friction_cone ? 1.0 : 0.0;
   map.parameters["max_centroid_distance"] = params.acceptance.max_centroid_distance;
   map.parameters["max_push"] = params.acceptance.max_push;
+  map.parameters["max_friction_load"] = params.acceptance.max_friction_load;
+  map.parameters["object_mass"] = evaluator.object_context().mass;
+  map.parameters["grip_force"] = evaluator.measure_params().grip_force;
+  map.parameters["torsional_friction"] = params.measures.torsional_friction;
   map.parameters["acceptance_applied"] = evaluator.applies_acceptance() ? 1.0 : 0.0;
   if (const ObservationModel* obs = evaluator.observation()) {
     map.parameters["observation_tolerance"] = obs->tolerance();

@@ -1,5 +1,6 @@
 // Object collision geometry for the physics trial: convex hull pieces read from a folder, a shell
-// of convex surface patches or a sphere set over surface points (include/graspmap/physics.hpp, docs/validation.md).
+// of convex surface patches or a sphere set over surface points (include/graspmap/physics.hpp,
+// docs/validation.md).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -9,11 +10,11 @@
 #include <unordered_map>
 
 #include "common/parameter_check.hpp"
+#include "geometry/convex_solid.hpp"
 #include "graspmap/cloud.hpp"
 #include "graspmap/cloud_io.hpp"
 #include "graspmap/error.hpp"
 #include "graspmap/physics.hpp"
-#include "physics/physics_hull.hpp"
 
 namespace graspmap {
 namespace {
@@ -75,10 +76,13 @@ void check_sphere_input(const std::vector<Eigen::Vector3d>& points, double radiu
 /// direction stand for the surface), so that the
 /// pieces of a thin wall stay inside it and those of a thick part reach deep into it.
 std::vector<double> inward_depths(const std::vector<Eigen::Vector3d>& points,
-                                  const std::vector<Eigen::Vector3d>& normals, double thickness, double lateral) {
+                                  const std::vector<Eigen::Vector3d>& normals, double thickness,
+                                  double lateral) {
   const double reach = 2 * thickness;
   std::unordered_map<Eigen::Vector3i, std::vector<std::size_t>, KeyHash, KeyEq> grid;
-  const auto key = [&](const Eigen::Vector3d& p) { return Eigen::Vector3i((p / reach).array().floor().cast<int>()); };
+  const auto key = [&](const Eigen::Vector3d& p) {
+    return Eigen::Vector3i((p / reach).array().floor().cast<int>());
+  };
   // Candidates: the points thinned to lateral / 2 within each of six normal-direction groups
   // (the dominant axis and its sign), so that the two faces of a thin wall both stay.
   std::array<std::vector<std::size_t>, 6> groups;
@@ -106,7 +110,8 @@ std::vector<double> inward_depths(const std::vector<Eigen::Vector3d>& points,
             if (normals[j].dot(in) < -0.25 * normals[j].norm()) continue;
             const Eigen::Vector3d d = points[j] - points[i];
             const double along = d.dot(in);
-            if (along <= 0 || along >= 2 * depth[i] || (d - along * in).squaredNorm() > lateral * lateral) continue;
+            if (along <= 0 || along >= 2 * depth[i] || (d - along * in).squaredNorm() > lateral * lateral)
+              continue;
             depth[i] = 0.5 * along;
           }
         }
@@ -140,8 +145,8 @@ ObjectGeometry load_collision_hulls(const std::string& dir, const Eigen::Isometr
     std::vector<Eigen::Vector3d> vertices;
     vertices.reserve(mesh.vertices.size());
     for (const auto& v : mesh.vertices) vertices.push_back(object_from_input * v);
-    physics::ConvexSolid solid;
-    if (!physics::convex_solid(vertices, solid))
+    ConvexSolid solid;
+    if (!convex_solid(vertices, solid))
       throw Error(file.string() + ": collision hull is flat or degenerate (" +
                   std::to_string(vertices.size()) + " vertices, no solid convex hull)");
     geometry.hulls.push_back(std::move(solid.vertices));  // the hull's own vertices only
@@ -157,8 +162,8 @@ ObjectGeometry convex_hull_of_mesh(const std::string& mesh_file, const Eigen::Is
   std::vector<Eigen::Vector3d> vertices;
   vertices.reserve(mesh.vertices.size());
   for (const auto& v : mesh.vertices) vertices.push_back(object_from_input * v);
-  physics::ConvexSolid solid;
-  if (!physics::convex_solid(vertices, solid))
+  ConvexSolid solid;
+  if (!convex_solid(vertices, solid))
     throw Error(mesh_file + ": the mesh is flat or degenerate (" + std::to_string(vertices.size()) +
                 " vertices, no solid convex hull)");
   ObjectGeometry geometry;
@@ -201,13 +206,15 @@ ObjectGeometry surface_patches_from_points(const std::vector<Eigen::Vector3d>& p
                                            double thickness) {
   const char* what = "surface_patches_from_points";
   require_parameter(spacing > 0 && std::isfinite(spacing), what, "spacing", "> 0 and finite", spacing);
-  require_parameter(thickness > 0 && std::isfinite(thickness), what, "thickness", "> 0 and finite", thickness);
+  require_parameter(thickness > 0 && std::isfinite(thickness), what, "thickness", "> 0 and finite",
+                    thickness);
   if (points.empty()) throw Error(std::string(what) + ": no points");
   if (normals.size() != points.size())
     throw Error(std::string(what) + ": " + std::to_string(normals.size()) + " normals for " +
                 std::to_string(points.size()) + " points");
   for (std::size_t i = 0; i < points.size(); ++i) {
-    if (!points[i].allFinite()) throw Error(std::string(what) + ": point " + std::to_string(i) + " is not finite");
+    if (!points[i].allFinite())
+      throw Error(std::string(what) + ": point " + std::to_string(i) + " is not finite");
     const double n = normals[i].norm();
     if (!(n > 0.5 && n < 2.0))
       throw Error(std::string(what) + ": normal " + std::to_string(i) + " is not a unit vector");
@@ -217,7 +224,9 @@ ObjectGeometry surface_patches_from_points(const std::vector<Eigen::Vector3d>& p
   // least spacing / 2 and leave no gaps where the points are denser than that.
   const double radius = 1.5 * spacing;
   std::unordered_map<Eigen::Vector3i, std::vector<std::size_t>, KeyHash, KeyEq> grid;
-  const auto key = [&](const Eigen::Vector3d& p) { return Eigen::Vector3i((p / radius).array().floor().cast<int>()); };
+  const auto key = [&](const Eigen::Vector3d& p) {
+    return Eigen::Vector3i((p / radius).array().floor().cast<int>());
+  };
   for (std::size_t i = 0; i < points.size(); ++i) grid[key(points[i])].push_back(i);
   const std::vector<double> depth = inward_depths(points, normals, thickness, spacing);
   ObjectGeometry geometry;
@@ -237,14 +246,14 @@ ObjectGeometry surface_patches_from_points(const std::vector<Eigen::Vector3d>& p
               patch.push_back(points[j] - depth[j] * normals[j].normalized());
             }
         }
-    physics::ConvexSolid solid;
-    if (physics::convex_solid(patch, solid)) geometry.hulls.push_back(std::move(solid.vertices));
+    ConvexSolid solid;
+    if (convex_solid(patch, solid)) geometry.hulls.push_back(std::move(solid.vertices));
   }
   if (geometry.hulls.empty())
     throw Error(std::string(what) + ": no patch has a solid hull (" + std::to_string(points.size()) +
                 " points: too few, or collinear)");
-  geometry.source = std::to_string(geometry.hulls.size()) + " surface patches of " + format_parameter(spacing) +
-                    " m, " + format_parameter(thickness) + " m thick";
+  geometry.source = std::to_string(geometry.hulls.size()) + " surface patches of " +
+                    format_parameter(spacing) + " m, " + format_parameter(thickness) + " m thick";
   return geometry;
 }
 

@@ -9,8 +9,8 @@
 #include <Eigen/Geometry>
 #include <vector>
 
+#include "geometry/convex_solid.hpp"
 #include "graspmap/support.hpp"
-#include "physics/physics_hull.hpp"
 
 namespace graspmap::physics {
 

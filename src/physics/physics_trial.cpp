@@ -20,18 +20,16 @@
 #include <utility>
 
 #include "common/parameter_check.hpp"
+#include "geometry/convex_solid.hpp"
 #include "graspmap/error.hpp"
 #include "graspmap/physics.hpp"
 #include "gripper/gripper_geometry.hpp"
-#include "physics/physics_hull.hpp"
 #include "physics/physics_mjcf.hpp"
 #include "physics/physics_overlap.hpp"
 
 namespace graspmap {
 
 namespace {
-
-using physics::MassProperties;
 
 void quiet_mujoco_warning(const char*) {}
 
@@ -194,11 +192,11 @@ PhysicsTrial::PhysicsTrial(const ObjectGeometry& object, const GripperModel& gri
   // Convex pieces (hull vertices only) and the object's inertia: uniform density over the
   // pieces; for a sphere set, over the convex hull of the centres (equal point masses when flat).
   physics::ObjectBody body;
-  std::vector<physics::ConvexSolid> solids;
+  std::vector<ConvexSolid> solids;
   for (std::size_t h = 0; h < object.hulls.size(); ++h) {
-    physics::ConvexSolid solid, simplified;
-    if (!physics::convex_solid(object.hulls[h], solid) ||
-        !physics::convex_solid(object.hulls[h], simplified, params_.hull_tolerance))
+    ConvexSolid solid, simplified;
+    if (!convex_solid(object.hulls[h], solid) ||
+        !convex_solid(object.hulls[h], simplified, params_.hull_tolerance))
       throw Error("physics trial for " + what + ": hull " + std::to_string(h) + " is flat or degenerate (" +
                   std::to_string(object.hulls[h].size()) + " vertices)");
     impl_->polytopes.push_back(physics::make_polytope(simplified));
@@ -210,18 +208,17 @@ PhysicsTrial::PhysicsTrial(const ObjectGeometry& object, const GripperModel& gri
   if (object.shell) {  // a surface shell: the solid hull of all its vertices
     std::vector<Eigen::Vector3d> all;
     for (const auto& h : object.hulls) all.insert(all.end(), h.begin(), h.end());
-    physics::ConvexSolid solid;
-    if (!physics::convex_solid(all, solid))
+    ConvexSolid solid;
+    if (!convex_solid(all, solid))
       throw Error("physics trial for " + what + ": the surface shell is flat (no solid hull)");
-    body.mass = physics::uniform_mass({solid}, params_.object_mass);
+    body.mass = uniform_mass({solid}, params_.object_mass);
   } else if (!solids.empty()) {
-    body.mass = physics::uniform_mass(solids, params_.object_mass);
+    body.mass = uniform_mass(solids, params_.object_mass);
   } else {
-    physics::ConvexSolid solid;
-    body.mass =
-        physics::convex_solid(object.sphere_centers, solid)
-            ? physics::uniform_mass({solid}, params_.object_mass)
-            : physics::sphere_set_mass(object.sphere_centers, object.sphere_radius, params_.object_mass);
+    ConvexSolid solid;
+    body.mass = convex_solid(object.sphere_centers, solid)
+                    ? uniform_mass({solid}, params_.object_mass)
+                    : sphere_set_mass(object.sphere_centers, object.sphere_radius, params_.object_mass);
   }
   impl_->mass = body.mass;
 
@@ -458,7 +455,8 @@ std::string TrialRun::placement(const Eigen::Isometry3d& object_from_wrist, Tria
     return d;
   };
   if (I_.table) {
-    const auto [depth, i] = deepest([&](const physics::OrientedBox& b) { return physics::penetration_depth(b, *I_.table); });
+    const auto [depth, i] =
+        deepest([&](const physics::OrientedBox& b) { return physics::penetration_depth(b, *I_.table); });
     if (depth > p_.penetration_tolerance) {
       *outcome = TrialOutcome::TableCollision;
       return "the open gripper's " + I_.gripper_boxes[i].label + " is " + mm(depth) +
@@ -471,7 +469,8 @@ std::string TrialRun::placement(const Eigen::Isometry3d& object_from_wrist, Tria
     b.center = body_from_world * b.center;
     b.axes = body_from_world.linear() * b.axes;
     double d = -std::numeric_limits<double>::infinity();
-    for (const physics::ConvexPolytope& poly : I_.polytopes) d = std::max(d, physics::penetration_depth(b, poly));
+    for (const physics::ConvexPolytope& poly : I_.polytopes)
+      d = std::max(d, physics::penetration_depth(b, poly));
     for (const Eigen::Vector3d& c : I_.sphere_centers)
       d = std::max(d, physics::penetration_depth(b, c, I_.sphere_radius));
     return d;

@@ -72,7 +72,9 @@ std::vector<RocPoint> roc_curve(const std::vector<double>& scores, const std::ve
   return curve;
 }
 
-bool higher_is_better(Measure measure) { return measure != kCentroidDistance; }
+bool higher_is_better(Measure measure) {
+  return measure != kCentroidDistance && measure != kPush && measure != kFrictionLoad;
+}
 
 std::optional<double> RateStats::rate() const {
   if (trials == 0) return std::nullopt;
@@ -103,9 +105,8 @@ ValidationSummary summarize_validation(const GraspMap& map, const std::vector<Va
   sum.top10_percent_cells = std::int64_t(top_ids.size());
   RateStats census;  // top-k trials among the top 10 %
 
-  for (const char* name :
-       {"success", "infeasible", "no_grasp", "dropped_lift", "dropped_hold", "dropped_shake", "slipped",
-        "table_collision"})
+  for (const char* name : {"success", "infeasible", "no_grasp", "dropped_lift", "dropped_hold",
+                           "dropped_shake", "slipped", "table_collision"})
     sum.outcomes[name] = 0;
   for (const ValidationTrial& t : trials) {
     add(sum.all, t.result);

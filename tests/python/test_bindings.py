@@ -89,7 +89,10 @@ def test_parameter_defaults_are_the_cpp_ones():
     assert (p.simulation.collision_margin, p.simulation.compliance, p.simulation.noise_band) == (0.002, 0.002, 3.0)
     assert (p.measures.friction, p.measures.cone_edges, p.measures.wrench, p.measures.linf) == (0.5, 8, False, False)
     assert math.isclose(p.surface.normal_cone, math.radians(75), rel_tol=1e-15)
-    assert (p.acceptance.min_support, p.acceptance.friction_cone, p.acceptance.max_centroid_distance) == (0.1, True, 0.5)
+    assert (p.acceptance.min_support, p.acceptance.friction_cone, p.acceptance.max_centroid_distance) == (0.1, True, 1.0)
+    assert (p.acceptance.max_push, p.acceptance.max_friction_load) == (0.02, 0.5)
+    assert (p.measures.grip_force, p.measures.object_mass, p.measures.density) == (0.0, 0.0, 500.0)
+    assert p.measures.torsional_friction == 0.002 and p.simulation.approach_clearance == 0.05
     assert p.observation.enabled and p.observation.bin_factor == 1.5
     assert p.grid is None and p.max_cells == 1 << 33
     assert np.array_equal(p.weights.weights, gm.GradeWeights.defaults().weights)
@@ -231,7 +234,7 @@ def test_numpy_map_equals_cli_compute(tmp_path, cloud, grasp_map):
     subprocess.run([CLI, "compute", str(xyz), "--gripper", str(GRIPPER), "--method", "surface",
                     "--resolution", "0.01", "--orientations", "72", "--friction", "0.5",
                     "--compliance", "0.002", "--collision-margin", "0.002", "--min-support", "0.1",
-                    "--max-centroid-distance", "0.5", "--quiet", "--output", str(out)], check=True)
+                    "--max-centroid-distance", "1", "--max-push", "0.02", "--max-friction-load", "0.5", "--quiet", "--output", str(out)], check=True)
     cli = gm.read_map(str(out))
     assert len(cli) == len(grasp_map) > 0
     assert np.array_equal(cli.cell_id, grasp_map.cell_id)
@@ -570,7 +573,7 @@ def test_segment_object_returns_the_table(cloud):
     assert plane.height([0.1, 0.1, 0.0]) == pytest.approx(0.0, abs=1e-6)
 
 
-def test_maps_written_before_push_read_it_as_nan(tmp_path, grasp_map):
+def test_maps_written_before_push_and_friction_load_read_them_as_nan(tmp_path, grasp_map):
     h5py = pytest.importorskip("h5py")
     path = tmp_path / "new.h5"
     gm.write_map(grasp_map, str(path))
@@ -580,12 +583,13 @@ def test_maps_written_before_push_read_it_as_nan(tmp_path, grasp_map):
     with h5py.File(path, "r+") as f:
         for name in ("cells/measures", "metadata/weights"):
             data, names = f[name][...], [n.decode() if isinstance(n, bytes) else n for n in f[name].attrs["names"]]
-            keep = [i for i, n in enumerate(names) if n != "push"]
+            keep = [i for i, n in enumerate(names) if n not in ("push", "friction_load")]
             del f[name]
             f[name] = data[:, keep] if data.ndim == 2 else data[keep]
             f[name].attrs["names"] = np.array([names[i] for i in keep], dtype=h5py.string_dtype())
     old = gm.read_map(str(path))
-    assert np.all(np.isnan(old.measures[:, push]))
+    load = gm.measure_index("friction_load")
+    assert np.all(np.isnan(old.measures[:, push])) and np.all(np.isnan(old.measures[:, load]))
     assert old.weights.weights[push] == 0.0
-    other = [i for i in range(gm.MEASURE_COUNT) if i != push]
+    other = [i for i in range(gm.MEASURE_COUNT) if i not in (push, load)]
     assert np.array_equal(old.measures[:, other], grasp_map.measures[:, other], equal_nan=True)

@@ -25,12 +25,12 @@ COMPUTE_ARGS = ["compute", "{object}", "--gripper", "{gripper}", "--output", "{o
                 "--resolution", "0.01", "--orientations", "72", "--points", "2000", "--quiet"]
 OBJECT_SUFFIXES = (".pcd", ".ply", ".xyz", ".txt", ".pts", ".obj", ".stl", ".off")
 
-# docs/map-format.md, "/cells": the measure columns of format_version 1, in order ("push" since
-# the support plane; older maps lack it).
+# docs/map-format.md, "/cells": the measure columns of format_version 1, in order ("push" and
+# "friction_load" since the support plane; older maps lack them).
 MEASURE_NAMES = [
     "grade", "alignment_mean", "alignment_min", "friction_cone", "centroid_distance",
     "polygon_area", "polygon_shape", "support", "force_closure", "epsilon_l1", "epsilon_linf",
-    "gws_volume_l1", "min_singular_value", "isotropy", "push",
+    "gws_volume_l1", "min_singular_value", "isotropy", "push", "friction_load",
 ]
 ROOT_STRINGS = ["format", "version", "method", "gripper_name", "input_file", "input_hash", "quaternion_order"]
 ROOT_NUMBERS = {"format_version": np.integer, "finger_count": np.integer, "object_points": np.integer,

@@ -1,11 +1,12 @@
 #pragma once
-// Convex hulls of 3-D point sets with their solid mass properties, for the physics trial's
-// object inertia (docs/validation.md, "Trial protocol and physics model"). Private to the library.
+// Convex hulls of 3-D point sets with their solid mass properties: the object's mass estimate
+// (friction_load) and the physics trial's inertia (docs/validation.md, "Trial protocol and
+// physics model"). Private to the library.
 #include <Eigen/Core>
 #include <array>
 #include <vector>
 
-namespace graspmap::physics {
+namespace graspmap {
 
 /// A solid convex polyhedron of unit density.
 struct ConvexSolid {
@@ -36,4 +37,4 @@ MassProperties uniform_mass(const std::vector<ConvexSolid>& solids, double mass)
 /// `mass` spread equally over solid spheres of `radius` centred at `centers`.
 MassProperties sphere_set_mass(const std::vector<Eigen::Vector3d>& centers, double radius, double mass);
 
-}  // namespace graspmap::physics
+}  // namespace graspmap

@@ -1,7 +1,7 @@
-// Convex hulls and mass properties for the physics trial (src/physics/physics_hull.hpp).
+// Convex hulls and mass properties (src/geometry/convex_solid.hpp).
 // Qhull is used through its reentrant C API with its own qhT per call and messages sent to
 // /dev/null, as in src/grasp/wrench.cpp; any Qhull failure means "no solid".
-#include "physics/physics_hull.hpp"
+#include "geometry/convex_solid.hpp"
 
 #include <Eigen/Geometry>
 
@@ -15,7 +15,7 @@ extern "C" {
 #include <libqhull_r/qhull_ra.h>
 }
 
-namespace graspmap::physics {
+namespace graspmap {
 namespace {
 
 FILE* null_file() {
@@ -138,4 +138,4 @@ MassProperties sphere_set_mass(const std::vector<Eigen::Vector3d>& centers, doub
   return mp;
 }
 
-}  // namespace graspmap::physics
+}  // namespace graspmap
