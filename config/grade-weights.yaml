@@ -19,3 +19,4 @@ weights:
   min_singular_value: 0.0
   isotropy: 0.0
   push: 0.10               # coupled jaws: how far the first jaw pushes the object (0 at 20 mm)
+  friction_load: 0.0       # gates the grade instead (docs/measures.md, "Grade")
