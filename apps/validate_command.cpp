@@ -41,15 +41,16 @@ CLI::App* add_validate_command(CLI::App& app, ValidateOptions& o) {
   c->add_flag("--collision-hull-of-object", o.object_hull,
               "One convex hull of the object mesh's vertices (exact for convex objects: cans, boxes)")
       ->excludes(collision_option);
-  c->add_option("--cloud-model", o.cloud_model,
-                "Without --collision: 'patches' (convex surface patches, the default) or 'spheres'")
-      ->default_val("patches")
-      ->check(CLI::IsMember({"patches", "spheres"}));
-  c->add_option("--patch-spacing", o.patch_spacing, "Surface patches: seed spacing (m; patch radius 1.5 x this)")
-      ->default_val(0.01)
+  c->add_option(
+       "--cloud-model", o.cloud_model,
+       "Without --collision: 'pieces' (a convex decomposition of the points, the default) or 'spheres'")
+      ->default_val("pieces")
+      ->check(CLI::IsMember({"pieces", "spheres"}));
+  c->add_option("--concavity", o.concavity, "Convex pieces: how far a piece may reach outside the points (m)")
+      ->default_val(0.005)
       ->check(CLI::PositiveNumber);
-  c->add_option("--patch-thickness", o.patch_thickness,
-                "Surface patches: inward depth (m; at most half the local wall thickness)")
+  c->add_option("--piece-depth", o.piece_depth,
+                "Convex pieces: how deep inward the points are copied (m; at most half the local wall)")
       ->default_val(0.03)
       ->check(CLI::PositiveNumber);
   c->add_option("--sphere-radius", o.sphere_radius, "Spheres (--cloud-model spheres): radius and spacing (m)")
@@ -125,13 +126,13 @@ Eigen::Isometry3d isometry(const Eigen::Matrix4d& m) {
 }
 
 // A model of the object's surface points with their outward normals, in the map's object frame:
-// convex surface patches (surface_patches_from_points), or spheres moved inward by the radius
+// convex pieces (convex_pieces_from_points), or spheres moved inward by the radius
 // (spheres_from_points with normals), so that their outer surface lies on the scanned surface.
 ObjectGeometry cloud_geometry(const std::string& object_file, const Eigen::Isometry3d& object_from_input,
                               const ValidateOptions& o) {
   const bool spheres = o.cloud_model == "spheres";
   SamplingParams sampling;  // meshes: sampled denser than the model's spacing
-  sampling.spacing = spheres ? 0.5 * o.sphere_radius : 0.25 * o.patch_spacing;
+  sampling.spacing = spheres ? 0.5 * o.sphere_radius : 0.002;
   Cloud cloud = read_object_file(object_file, sampling);
   if (o.segment) cloud = segment_object(cloud, SegmentParams{});
   if (cloud.normals.size() != cloud.points.size()) {
@@ -147,9 +148,8 @@ ObjectGeometry cloud_geometry(const std::string& object_file, const Eigen::Isome
     normals.push_back(object_from_input.linear() * cloud.normals[i]);
   }
   if (!spheres) {
-    ObjectGeometry g = surface_patches_from_points(points, normals, o.patch_spacing, o.patch_thickness);
-    g.source = fmt::format("surface patches: {} convex pieces, seeds {} m apart, {} m thick, on the points of {}",
-                           g.hulls.size(), o.patch_spacing, o.patch_thickness, object_file);
+    ObjectGeometry g = convex_pieces_from_points(points, normals, o.concavity, o.piece_depth);
+    g.source = fmt::format("convex pieces of the points of {}: {}", object_file, g.source);
     return g;
   }
   ObjectGeometry g = spheres_from_points(points, normals, o.sphere_radius);
@@ -259,9 +259,10 @@ int run_validate(ValidateOptions options) {
     table.settle_shift = settled.translation().norm();
     table.settle_rotation = Eigen::AngleAxisd(settled.linear()).angle();
     if (table.settle_shift > 0.005 || table.settle_rotation > 0.05)
-      warn(fmt::format("the object does not rest where the map has it: it moved {:.1f} mm and turned {:.1f} deg "
-                       "while settling on the table",
-                       1000 * table.settle_shift, table.settle_rotation * 180 / M_PI));
+      warn(fmt::format(
+          "the object does not rest where the map has it: it moved {:.1f} mm and turned {:.1f} deg "
+          "while settling on the table",
+          1000 * table.settle_shift, table.settle_rotation * 180 / M_PI));
   }
   ValidationRun run;
   {

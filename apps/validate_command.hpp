@@ -17,13 +17,13 @@ struct ValidateOptions {
   std::string collision;     ///< folder of convex hull meshes; empty = a model of the points
   bool object_hull = false;  ///< one convex hull of the object mesh's vertices instead
   std::string output = "validation";
-  std::string cloud_model = "patches";  ///< without --collision: "patches" or "spheres"
-  double patch_spacing = 0.01;          ///< m, surface patches: seed spacing (radius 1.5 x)
-  double patch_thickness = 0.03;        ///< m, surface patches: inward depth (at most)
-  double sphere_radius = 0.004;         ///< m, the sphere approximation (--cloud-model spheres)
-  bool no_table = false;                ///< free-floating trials even when the map has a support
-  bool segment = false;          ///< segment a scene cloud before building spheres
-  double friction = -1;          ///< < 0: the map's friction parameter
+  std::string cloud_model = "pieces";  ///< without --collision: "pieces" or "spheres"
+  double concavity = 0.005;            ///< m, convex pieces: how far a piece may reach outside the points
+  double piece_depth = 0.03;           ///< m, convex pieces: inward depth of the points' copies (at most)
+  double sphere_radius = 0.004;        ///< m, the sphere approximation (--cloud-model spheres)
+  bool no_table = false;               ///< free-floating trials even when the map has a support
+  bool segment = false;                ///< segment a scene cloud before building spheres
+  double friction = -1;                ///< < 0: the map's friction parameter
   ValidationParams params;
   bool quiet = false;
   bool json = false;

@@ -206,10 +206,11 @@ json summary_json(const GraspMap& map, const ValidationRun& run, const Validatio
 std::string table_text(const TableInfo& t) {
   if (!t.used || !t.plane) return "none: " + t.note + " (free-floating trials)";
   const SupportPlane& p = *t.plane;
-  return fmt::format("{:.4f} x + {:.4f} y + {:.4f} z + {:.4f} = 0 ({}); the object settled on it by {:.2f} mm, "
-                     "{:.2f} deg",
-                     p.normal.x(), p.normal.y(), p.normal.z(), p.offset, t.note, 1000 * t.settle_shift,
-                     t.settle_rotation * 180 / M_PI);
+  return fmt::format(
+      "{:.4f} x + {:.4f} y + {:.4f} z + {:.4f} = 0 ({}); the object settled on it by {:.2f} mm, "
+      "{:.2f} deg",
+      p.normal.x(), p.normal.y(), p.normal.z(), p.offset, t.note, 1000 * t.settle_shift,
+      t.settle_rotation * 180 / M_PI);
 }
 
 namespace {

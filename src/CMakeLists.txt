@@ -45,6 +45,7 @@ target_link_libraries(graspmap_sensor PUBLIC graspmap_core graspmap_io PRIVATE e
 # physics: MuJoCo grasp trials, trial selection, running and statistics (graspmap validate).
 graspmap_component(physics
   physics/physics_hull.cpp physics/physics_overlap.cpp physics/physics_geometry.cpp
+  physics/physics_decompose.cpp
   physics/physics_params.cpp physics/physics_mjcf.cpp physics/physics_trial.cpp
   validation/validation_select.cpp validation/validation_physics.cpp validation/validation_run.cpp
   validation/validation_stats.cpp)

@@ -32,7 +32,8 @@ TEST(GripperDrive, PresentFieldsAreRead) {
 TEST(GripperDrive, BadValuesAreRejectedWithTheFieldNamed) {
   EXPECT_GRASPMAP_ERROR(parse_gripper(kParallel + "force: -5\n", "g.yaml"),
                         "g.yaml: field 'force': must be > 0, got -5 (line 7)");
-  EXPECT_GRASPMAP_ERROR(parse_gripper(kParallel + "force: 0\n", "g.yaml"), "field 'force': must be > 0, got 0");
+  EXPECT_GRASPMAP_ERROR(parse_gripper(kParallel + "force: 0\n", "g.yaml"),
+                        "field 'force': must be > 0, got 0");
   EXPECT_GRASPMAP_ERROR(parse_gripper(kParallel + "force: .nan\n", "g.yaml"),
                         "field 'force': must be a finite number, got nan");
   EXPECT_GRASPMAP_ERROR(parse_gripper(kParallel + "force: strong\n", "g.yaml"),

@@ -85,7 +85,8 @@ TEST(PhysicsTable, PadsBelowTheTableByMoreThanTheToleranceAreRejectedWithinItThe
                            short_protocol(), kTable);
   const TrialResult r = below.run(top_down_pose({0, 0, 0.035}), ws);
   EXPECT_EQ(r.outcome, TrialOutcome::TableCollision) << describe(r);
-  EXPECT_NE(r.detail.find("pad 1 is 5.0 mm below the table (penetration_tolerance 1.0 mm)"), std::string::npos)
+  EXPECT_NE(r.detail.find("pad 1 is 5.0 mm below the table (penetration_tolerance 1.0 mm)"),
+            std::string::npos)
       << r.detail;
 }
 
@@ -122,7 +123,8 @@ TEST(PhysicsTable, TheObjectSettlesOnTheTableUnderGravityAlongMinusTheNormal) {
   EXPECT_NEAR(wall.settled_pose().translation().x(), -0.01, 2e-4);
   EXPECT_NEAR(wall.settled_pose().translation().tail<2>().norm(), 0.0, 2e-5);
   // The object's plane x = -0.03 and the gripper's, penetration_tolerance (1 mm) beyond it.
-  EXPECT_NE(wall.mjcf().find("name=\"table\" type=\"plane\" size=\"0 0 1\" pos=\"-0.03 0 0\""), std::string::npos)
+  EXPECT_NE(wall.mjcf().find("name=\"table\" type=\"plane\" size=\"0 0 1\" pos=\"-0.03 0 0\""),
+            std::string::npos)
       << wall.mjcf();
   EXPECT_NE(wall.mjcf().find("name=\"table_gripper\" type=\"plane\" size=\"0 0 1\" pos=\"-0.031 0 0\""),
             std::string::npos);

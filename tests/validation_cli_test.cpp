@@ -54,7 +54,8 @@ TEST(ValidationCli, HelpAndUsageErrors) {
   CliRun r = run_cli("validate --help", dir);
   EXPECT_EQ(r.code, 0);
   for (const char* opt :
-       {"--object", "--collision", "--trials", "--top-k", "--seed", "--record", "--shake-rotation"})
+       {"--object", "--collision", "--trials", "--top-k", "--seed", "--record", "--shake-rotation",
+        "--no-table", "--cloud-model", "--concavity", "--close-speed", "--table-friction"})
     EXPECT_NE(r.out.find(opt), std::string::npos) << opt;
   EXPECT_EQ(run_cli("validate", dir).code, 2);  // MAP is required
   r = run_cli("validate m.h5 --trials -3", dir);
@@ -198,16 +199,58 @@ TEST(ValidationCli, SpheresWithoutCollisionHulls) {
           .code,
       0);
   // --object defaults to the map's input file (it still exists)
-  CliRun r =
-      run_cli("validate " + box.map + " --trials 2 --top-k 1 --top10-sample 0 -q --sphere-radius 0.005 -o " +
-                  dir.file("out"),
-              dir);
+  CliRun r = run_cli(
+      "validate " + box.map +
+          " --trials 2 --top-k 1 --top10-sample 0 -q --cloud-model spheres --sphere-radius 0.005 -o " +
+          dir.file("out"),
+      dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto summary = nlohmann::json::parse(slurp(dir.file("out/summary.json")));
   EXPECT_EQ(summary["trials"], 3);
   EXPECT_NE(summary["geometry"].get<std::string>().find("spheres"), std::string::npos) << summary["geometry"];
   EXPECT_EQ(summary["parameters"]["physics"]["sphere_radius"], 0.005);
   EXPECT_EQ(summary["object"], box.cloud);
+}
+
+TEST(ValidationCli, ConvexPiecesByDefaultTableStateAndTheGrippersDrive) {
+  test::TempDir dir;
+  const BoxFiles box = write_box_files(dir);
+  ASSERT_EQ(
+      run_cli("compute " + box.cloud + " --gripper " + kRobotiq + " --resolution 0.01 -q -o " + box.map, dir)
+          .code,
+      0);
+  const std::string common = "validate " + box.map + " --trials 4 --top-k 2 --top10-sample 0 --seed 2 -q";
+  CliRun r = run_cli(common + " -o " + dir.file("default"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");  // a map without a support plane is no warning, only a note
+  const auto summary = nlohmann::json::parse(slurp(dir.file("default/summary.json")));
+  EXPECT_NE(summary["geometry"].get<std::string>().find("convex pieces"), std::string::npos)
+      << summary["geometry"];
+  // Maps read from files have no support yet: free-floating, and the summary says so.
+  EXPECT_EQ(summary["table"]["used"], false);
+  EXPECT_EQ(summary["table"]["note"], "the map has no support plane");
+  EXPECT_TRUE(summary["table"]["normal"].is_null());
+  EXPECT_NE(slurp(dir.file("default/report.html")).find("none: the map has no support plane"),
+            std::string::npos);
+  EXPECT_EQ(summary["outcomes"]["table_collision"], 0);
+  // The drive of the map's gripper (robotiq-2f85.yaml: force 235 N, close_speed 0.15 m/s), as used.
+  EXPECT_EQ(summary["parameters"]["physics"]["finger_force"], 235.0);
+  EXPECT_EQ(summary["parameters"]["physics"]["close_speed"], 0.15);
+  EXPECT_GE(summary["top_k"]["successes"].get<int>(), 1) << summary.dump(1);
+
+  // --no-table: the same free-floating trials, noted as asked for; --force overrides the gripper.
+  r = run_cli(common + " --no-table -o " + dir.file("no_table"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto no_table = nlohmann::json::parse(slurp(dir.file("no_table/summary.json")));
+  EXPECT_EQ(no_table["table"]["used"], false);
+  EXPECT_EQ(no_table["table"]["note"], "--no-table");
+  EXPECT_EQ(slurp(dir.file("default/trials.csv")), slurp(dir.file("no_table/trials.csv")));
+  r = run_cli(common + " --force 50 --close-speed 0.08 --json -o " + dir.file("force"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto forced = nlohmann::json::parse(r.out);
+  EXPECT_EQ(forced["parameters"]["physics"]["finger_force"], 50.0);
+  EXPECT_EQ(forced["parameters"]["physics"]["close_speed"], 0.08);
+  EXPECT_EQ(run_cli(common + " --cloud-model bumps -o " + dir.file("bad"), dir).code, 2);
 }
 
 TEST(ValidationCli, ConvexHullOfTheObjectMeshEqualsTheSameHullGivenAsAFolder) {

@@ -46,7 +46,7 @@ class GripperModel {
   /// The real gripper's drive, from its data sheet (docs/gripper.md); optional in the YAML.
   std::optional<double> force;        ///< grip force: normal force of each pad on a held object (N)
   std::optional<double> close_speed;  ///< free closing speed of each finger (m/s)
-  std::string yaml_text;  ///< the file's text, stored in maps
+  std::string yaml_text;              ///< the file's text, stored in maps
 
   /// Largest distance from the wrist origin to any point of the palm or an open finger's swept
   /// volume: the grid around an object is grown by this much. Exactly: the farthest corner of the

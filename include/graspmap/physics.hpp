@@ -79,9 +79,6 @@ struct ObjectGeometry {
   /// Or, without a decomposition: one sphere per downsampled surface point.
   std::vector<Eigen::Vector3d> sphere_centers;
   double sphere_radius = 0;
-  /// The hulls are a thin surface shell (surface_patches_from_points), not a solid: the inertia
-  /// is that of the solid convex hull of all their vertices.
-  bool shell = false;
   std::string source;  ///< what it was built from, for messages and outputs
 };
 
@@ -104,24 +101,28 @@ ObjectGeometry spheres_from_points(const std::vector<Eigen::Vector3d>& points, d
 ObjectGeometry spheres_from_points(const std::vector<Eigen::Vector3d>& points,
                                    const std::vector<Eigen::Vector3d>& normals, double radius);
 
-/// The default collision model of a cloud (docs/validation.md, "The surface-patch model"): a
-/// shell of small convex pieces. Seeds are the points thinned to `spacing`; each piece is the
-/// convex hull of the points within 1.5 x `spacing` of its seed together with the same points moved
-/// `thickness` inward along their outward unit normals, so neighbouring pieces overlap and every
-/// piece has volume. Throws graspmap::Error for no points, mismatched or non-unit normals, or a
-/// spacing / thickness that is not > 0 and finite.
-ObjectGeometry surface_patches_from_points(const std::vector<Eigen::Vector3d>& points,
-                                           const std::vector<Eigen::Vector3d>& normals, double spacing,
-                                           double thickness);
+/// The default collision model of a cloud (docs/validation.md, "The cloud's convex pieces"): an
+/// approximate convex decomposition. Every point is copied inward along its outward unit normal
+/// by `depth`, or by half the distance to where that inward ray leaves the object when nearer
+/// (so a thin wall keeps its pieces inside it, and a one-sided scan gets volume behind it). The
+/// points start as one piece, the convex hull of them and their copies; a piece whose hull
+/// reaches more than `concavity` outside the surface (judged at samples of its faces against the
+/// nearest point and its normal) is split in two by the plane through its centroid across its
+/// longest principal axis (the halves share the points within concavity / 2 of it), the worst
+/// first, until none does or there are `max_pieces`. Throws graspmap::Error for no
+/// points, mismatched or non-unit normals, or a concavity / depth that is not > 0 and finite.
+ObjectGeometry convex_pieces_from_points(const std::vector<Eigen::Vector3d>& points,
+                                         const std::vector<Eigen::Vector3d>& normals, double concavity,
+                                         double depth, int max_pieces = 64);
 
 enum class TrialOutcome {
   Success,
-  Infeasible,    ///< the open gripper already penetrates the object
-  NoGrasp,       ///< fewer than min_pads pads touch after closing
-  DroppedLift,   ///< lost during the lift
-  DroppedHold,   ///< lost during the hold
-  DroppedShake,  ///< lost during the shake
-  Slipped,       ///< still held, but moved more than max_slip relative to the wrist
+  Infeasible,      ///< the open gripper already penetrates the object
+  NoGrasp,         ///< fewer than min_pads pads touch after closing
+  DroppedLift,     ///< lost during the lift
+  DroppedHold,     ///< lost during the hold
+  DroppedShake,    ///< lost during the shake
+  Slipped,         ///< still held, but moved more than max_slip relative to the wrist
   TableCollision,  ///< the open gripper already penetrates the table
 };
 /// "success", "infeasible", "no_grasp", "dropped_lift", "dropped_hold", "dropped_shake", "slipped",

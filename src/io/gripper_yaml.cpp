@@ -379,7 +379,8 @@ FingerShape read_finger_shape(const Reporter& rep, const Fields& f) {
   return shape;
 }
 
-const std::vector<std::string_view> kCommonKeys = {"name", "kind", "tcp_offset", "palm", "force", "close_speed"};
+const std::vector<std::string_view> kCommonKeys = {"name", "kind",  "tcp_offset",
+                                                   "palm", "force", "close_speed"};
 
 constexpr double kMaxForce = 10000.0;  // N: more is a unit mix-up (e.g. grams-force)
 constexpr double kMaxSpeed = 2.0;      // m/s: more is a unit mix-up (mm/s for m/s)
@@ -391,8 +392,7 @@ std::optional<double> read_drive(const Reporter& rep, const Fields& top, const s
   if (!v) return std::nullopt;
   if (!(*v > 0)) rep.field(key, "must be > 0, got " + format_number(*v), top.required(key));
   if (*v > max)
-    rep.field(key,
-              "must be <= " + format_number(max) + " " + unit + " (SI units), got " + format_number(*v),
+    rep.field(key, "must be <= " + format_number(max) + " " + unit + " (SI units), got " + format_number(*v),
               top.required(key));
   return v;
 }

@@ -82,15 +82,16 @@ std::string make_mjcf(const ObjectBody& object, const GripperModel& gripper, boo
     // placement test: a gripper within it is not jammed against the table by its prescribed
     // wrist, as a gripper within it is not against the object.
     const Eigen::Vector3d n = table->normal.normalized();
-    const Eigen::Matrix3d r = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), n).toRotationMatrix();
+    const Eigen::Matrix3d r =
+        Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), n).toRotationMatrix();
     const auto plane = [&](const char* name, int contype, double depth) {
       const Eigen::Vector3d pos = (-(table->offset + depth) * n).array() + 0.0;  // + 0.0: no "-0"
       return fmt::format(
           "    <geom name=\"{}\" type=\"plane\" size=\"0 0 1\" pos=\"{}\" quat=\"{}\" contype=\"{}\" "
           "conaffinity=\"0\" priority=\"1\" condim=\"3\" friction=\"{} 0 0\" margin=\"{}\" gap=\"{}\" "
           "solref=\"{} 1\" solimp=\"0.95 0.99 0.001\"/>\n",
-          name, vec(pos), quat(r), contype, num(params.table_friction),
-          num(params.touch_distance), num(params.touch_distance), num(timeconst));
+          name, vec(pos), quat(r), contype, num(params.table_friction), num(params.touch_distance),
+          num(params.touch_distance), num(timeconst));
     };
     x += plane(kTableGeom, 2, 0.0);
     x += plane(kGripperTableGeom, 1, params.penetration_tolerance);

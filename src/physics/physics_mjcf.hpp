@@ -13,7 +13,7 @@ namespace graspmap::physics {
 // Element names shared by the generator and the trial (fingers count from 1, like in prose).
 inline const char* kObjectBody = "object";
 inline const char* kWristBody = "wrist";
-inline const char* kTableGeom = "table";                  // the object's table
+inline const char* kTableGeom = "table";                 // the object's table
 inline const char* kGripperTableGeom = "table_gripper";  // the gripper's, penetration_tolerance lower
 inline std::string finger_name(std::size_t i) { return "finger_" + std::to_string(i + 1); }
 inline std::string pad_name(std::size_t i) { return "pad_" + std::to_string(i + 1); }

@@ -207,14 +207,7 @@ PhysicsTrial::PhysicsTrial(const ObjectGeometry& object, const GripperModel& gri
   }
   body.sphere_centers = object.sphere_centers;
   body.sphere_radius = object.sphere_radius;
-  if (object.shell) {  // a surface shell: the solid hull of all its vertices
-    std::vector<Eigen::Vector3d> all;
-    for (const auto& h : object.hulls) all.insert(all.end(), h.begin(), h.end());
-    physics::ConvexSolid solid;
-    if (!physics::convex_solid(all, solid))
-      throw Error("physics trial for " + what + ": the surface shell is flat (no solid hull)");
-    body.mass = physics::uniform_mass({solid}, params_.object_mass);
-  } else if (!solids.empty()) {
+  if (!solids.empty()) {
     body.mass = physics::uniform_mass(solids, params_.object_mass);
   } else {
     physics::ConvexSolid solid;
@@ -458,7 +451,8 @@ std::string TrialRun::placement(const Eigen::Isometry3d& object_from_wrist, Tria
     return d;
   };
   if (I_.table) {
-    const auto [depth, i] = deepest([&](const physics::OrientedBox& b) { return physics::penetration_depth(b, *I_.table); });
+    const auto [depth, i] =
+        deepest([&](const physics::OrientedBox& b) { return physics::penetration_depth(b, *I_.table); });
     if (depth > p_.penetration_tolerance) {
       *outcome = TrialOutcome::TableCollision;
       return "the open gripper's " + I_.gripper_boxes[i].label + " is " + mm(depth) +
@@ -471,7 +465,8 @@ std::string TrialRun::placement(const Eigen::Isometry3d& object_from_wrist, Tria
     b.center = body_from_world * b.center;
     b.axes = body_from_world.linear() * b.axes;
     double d = -std::numeric_limits<double>::infinity();
-    for (const physics::ConvexPolytope& poly : I_.polytopes) d = std::max(d, physics::penetration_depth(b, poly));
+    for (const physics::ConvexPolytope& poly : I_.polytopes)
+      d = std::max(d, physics::penetration_depth(b, poly));
     for (const Eigen::Vector3d& c : I_.sphere_centers)
       d = std::max(d, physics::penetration_depth(b, c, I_.sphere_radius));
     return d;

@@ -103,9 +103,8 @@ ValidationSummary summarize_validation(const GraspMap& map, const std::vector<Va
   sum.top10_percent_cells = std::int64_t(top_ids.size());
   RateStats census;  // top-k trials among the top 10 %
 
-  for (const char* name :
-       {"success", "infeasible", "no_grasp", "dropped_lift", "dropped_hold", "dropped_shake", "slipped",
-        "table_collision"})
+  for (const char* name : {"success", "infeasible", "no_grasp", "dropped_lift", "dropped_hold",
+                           "dropped_shake", "slipped", "table_collision"})
     sum.outcomes[name] = 0;
   for (const ValidationTrial& t : trials) {
     add(sum.all, t.result);
