@@ -281,9 +281,8 @@ int run_validate(ValidateOptions options) {
   const ValidationSummary& s = run.summary;
   fmt::print("graspmap validate: {} trials on {} ({} cells), gripper {}, mu {}\n", s.all.trials, options.map,
              map.cells.size(), gripper.name, physics.friction);
-  fmt::print("object {}; {}\n", options.object, geometry.source);
-  fmt::print("table: {}; drive {} N per finger at {} m/s\n", table_text(table), physics.finger_force,
-             physics.close_speed);
+  fmt::print("object {}; {}; table: {}; drive {} N per finger at {} m/s\n", options.object, geometry.source,
+             table_text(table), physics.finger_force, physics.close_speed);
   fmt::print("feasible {}, successes {}: success rate {} of all trials, {} of feasible\n", s.all.feasible,
              s.all.successes, s.all.rate() ? fmt::format("{:.3f}", *s.all.rate()) : "n/a",
              s.all.feasible_rate() ? fmt::format("{:.3f}", *s.all.feasible_rate()) : "n/a");

@@ -369,6 +369,43 @@ TEST(ValidationSummary, RatesDecilesTopTenPercentAndAuc) {
   EXPECT_EQ(s.auc[kEpsilonL1].positives, 0);
 }
 
+TEST(ValidationSummary, TableCollisionsAreNotFeasibleAndTheTableIsStored) {
+  const GraspMap map = rising_grades_map(20);
+  using O = TrialOutcome;
+  std::vector<ValidationTrial> trials = {
+      fake_trial(map, 2, O::TableCollision, TrialSource::Stratified),  // a placement failure
+      fake_trial(map, 3, O::NoGrasp, TrialSource::Stratified),
+      fake_trial(map, 19, O::Success, TrialSource::TopK),
+  };
+  for (std::size_t i = 0; i < trials.size(); ++i) trials[i].index = i;
+  const ValidationSummary s = summarize_validation(map, trials);
+  EXPECT_EQ(s.all.trials, 3);
+  EXPECT_EQ(s.all.feasible, 2);
+  EXPECT_EQ(s.outcomes.at("table_collision"), 1);
+  EXPECT_EQ(s.auc[kGrade].negatives, 1);  // the no_grasp only
+  ValidationRun run;
+  run.trials = trials;
+  run.summary = s;
+  ValidationInfo info;
+  info.table.used = true;
+  info.table.note = "the map's support plane";
+  info.table.plane = SupportPlane{Eigen::Vector3d::UnitZ(), 0.05};
+  info.table.settle_shift = 0.0001;
+  const auto summary =
+      nlohmann::json::parse(cli::validation_summary_json(map, run, ValidationParams{}, info));
+  EXPECT_EQ(summary["table"]["used"], true);
+  EXPECT_EQ(summary["table"]["note"], "the map's support plane");
+  EXPECT_EQ(summary["table"]["normal"], nlohmann::json::array({0.0, 0.0, 1.0}));
+  EXPECT_EQ(summary["table"]["offset"], 0.05);
+  EXPECT_EQ(summary["table"]["settle_shift"], 0.0001);
+  EXPECT_EQ(
+      cli::table_text(info.table),
+      "0.0000 x + 0.0000 y + 1.0000 z + 0.0500 = 0 (the map's support plane); the object settled on it by "
+      "0.10 mm, 0.00 deg");
+  info.table = TableInfo{false, "--no-table", std::nullopt, 0, 0};
+  EXPECT_EQ(cli::table_text(info.table), "none: --no-table (free-floating trials)");
+}
+
 TEST(ValidationSummary, TopTenPercentEstimateWeighsTheSampleByTheCellsItStandsFor) {
   // 100 cells: the top 10 % are cells 90..99 (grade rises with the index). Top-k: 99, 98 (one
   // success, one infeasible); the sample: 4 of the other 8 (2 successes, 1 infeasible, 1 drop).
