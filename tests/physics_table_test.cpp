@@ -109,6 +109,22 @@ TEST(PhysicsTable, TopDownGraspOfABoxRestingOnTheTableSucceeds) {
   EXPECT_NEAR(record.object.back().translation().x(), 0.0, 0.005);
 }
 
+TEST(PhysicsTable, TrialsOnATableAreBitIdenticalInAnyWorkspaceAndOrder) {
+  const PhysicsTrial trial(box_object(kBox), parallel_gripper(), short_protocol(), kTable);
+  TrialWorkspace a, b;
+  const TrialResult first = trial.run(top_down_pose({-0.005, 0, 0.035}), a);
+  (void)trial.run(top_down_pose({0.004, 0.01, 0.035}), a);  // another trial in between
+  const TrialResult again = trial.run(top_down_pose({-0.005, 0, 0.035}), a);
+  const TrialResult other = trial.run(top_down_pose({-0.005, 0, 0.035}), b);
+  for (const TrialResult* r : {&again, &other}) {
+    EXPECT_EQ(r->outcome, first.outcome);
+    EXPECT_EQ(r->slip, first.slip);  // bit-identical
+    EXPECT_EQ(r->sim_time, first.sim_time);
+    EXPECT_EQ(r->detail, first.detail);
+  }
+  EXPECT_EQ(first.outcome, TrialOutcome::Success) << describe(first);
+}
+
 TEST(PhysicsTable, TheObjectSettlesOnTheTableUnderGravityAlongMinusTheNormal) {
   // The table 1 cm under the box: it falls onto it and rests.
   PhysicsParams params = short_protocol();
