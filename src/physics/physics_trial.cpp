@@ -20,16 +20,18 @@
 #include <utility>
 
 #include "common/parameter_check.hpp"
-#include "geometry/convex_solid.hpp"
 #include "graspmap/error.hpp"
 #include "graspmap/physics.hpp"
 #include "gripper/gripper_geometry.hpp"
+#include "geometry/convex_solid.hpp"
 #include "physics/physics_mjcf.hpp"
 #include "physics/physics_overlap.hpp"
 
 namespace graspmap {
 
 namespace {
+
+
 
 void quiet_mujoco_warning(const char*) {}
 
@@ -205,20 +207,14 @@ PhysicsTrial::PhysicsTrial(const ObjectGeometry& object, const GripperModel& gri
   }
   body.sphere_centers = object.sphere_centers;
   body.sphere_radius = object.sphere_radius;
-  if (object.shell) {  // a surface shell: the solid hull of all its vertices
-    std::vector<Eigen::Vector3d> all;
-    for (const auto& h : object.hulls) all.insert(all.end(), h.begin(), h.end());
-    ConvexSolid solid;
-    if (!convex_solid(all, solid))
-      throw Error("physics trial for " + what + ": the surface shell is flat (no solid hull)");
-    body.mass = uniform_mass({solid}, params_.object_mass);
-  } else if (!solids.empty()) {
+  if (!solids.empty()) {
     body.mass = uniform_mass(solids, params_.object_mass);
   } else {
     ConvexSolid solid;
-    body.mass = convex_solid(object.sphere_centers, solid)
-                    ? uniform_mass({solid}, params_.object_mass)
-                    : sphere_set_mass(object.sphere_centers, object.sphere_radius, params_.object_mass);
+    body.mass =
+        convex_solid(object.sphere_centers, solid)
+            ? uniform_mass({solid}, params_.object_mass)
+            : sphere_set_mass(object.sphere_centers, object.sphere_radius, params_.object_mass);
   }
   impl_->mass = body.mass;
 
