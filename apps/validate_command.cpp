@@ -75,11 +75,14 @@ CLI::App* add_validate_command(CLI::App& app, ValidateOptions& o) {
   c->add_option("--threads", o.params.threads, "Worker threads (0 = all cores); results do not depend on it")
       ->default_val(0)
       ->check(CLI::Range(0, 4096));
+  c->add_option(
+       "--mass", o.mass,
+       "Object mass (kg; default: the map's object_mass, the mass its friction_load assumed, else 0.2)")
+      ->check(CLI::PositiveNumber);
   c->add_option("--friction", o.friction, "Coulomb friction mu (default: the map's friction)")
       ->check(CLI::NonNegativeNumber);
   // The protocol's options: name, help, unit, default and range from the PhysicsParams table.
   constexpr std::pair<const char*, const char*> kPhysicsOptions[] = {
-      {"--mass", "object_mass"},
       {"--force", "finger_force"},
       {"--close-speed", "close_speed"},
       {"--table-friction", "table_friction"},
@@ -231,6 +234,14 @@ int run_validate(ValidateOptions options) {
     physics.friction = it->second;
   } else {
     warn(fmt::format("{}: no friction parameter stored; using mu = {}", options.map, physics.friction));
+  }
+  // The mass the map judged the grasps for (friction_load), unless given; maps written before it
+  // keep the protocol's 0.2 kg.
+  if (options.mass > 0) {
+    physics.object_mass = options.mass;
+  } else if (auto it = map.parameters.find("object_mass");
+             it != map.parameters.end() && std::isfinite(it->second) && it->second > 0) {
+    physics.object_mass = it->second;
   }
   if (options.record_trial >= 0) options.params.record_trial = std::size_t(options.record_trial);
 

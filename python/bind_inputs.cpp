@@ -368,6 +368,9 @@ void bind_inputs(py::module_& m) {
       .def_readonly("fingers", &GripperModel::fingers, "list of Finger")
       .def_readonly("palm", &GripperModel::palm, "palm Box in the wrist frame (z <= 0)")
       .def_readonly("tcp_offset", &GripperModel::tcp_offset, "tool centre point along +z (m)")
+      .def_readonly("force", &GripperModel::force, "grip force of each pad from the data sheet (N), or None")
+      .def_readonly("close_speed", &GripperModel::close_speed,
+                    "free closing speed of each finger from the data sheet (m/s), or None")
       .def_readonly("yaml_text", &GripperModel::yaml_text, "the file's text, stored in maps")
       .def("reach", &GripperModel::reach,
            "Largest distance from the wrist origin to the palm or an open finger's swept volume (m).")

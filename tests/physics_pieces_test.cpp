@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "analytic_shapes.hpp"
+#include "geometry/convex_solid.hpp"
 #include "graspmap/error.hpp"
 #include "graspmap/physics.hpp"
-#include "geometry/convex_solid.hpp"
 
 namespace graspmap {
 namespace {

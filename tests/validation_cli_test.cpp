@@ -222,29 +222,43 @@ TEST(ValidationCli, ConvexPiecesByDefaultTableStateAndTheGrippersDrive) {
   const std::string common = "validate " + box.map + " --trials 4 --top-k 2 --top10-sample 0 --seed 2 -q";
   CliRun r = run_cli(common + " -o " + dir.file("default"), dir);
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(r.err, "");  // a map without a support plane is no warning, only a note
+  EXPECT_EQ(r.err, "");
   const auto summary = nlohmann::json::parse(slurp(dir.file("default/summary.json")));
   EXPECT_NE(summary["geometry"].get<std::string>().find("convex pieces"), std::string::npos)
       << summary["geometry"];
-  // Maps read from files have no support yet: free-floating, and the summary says so.
-  EXPECT_EQ(summary["table"]["used"], false);
-  EXPECT_EQ(summary["table"]["note"], "the map has no support plane");
-  EXPECT_TRUE(summary["table"]["normal"].is_null());
-  EXPECT_NE(slurp(dir.file("default/report.html")).find("none: the map has no support plane"),
+  // The box stands on its lowest point (compute's automatic support): the trials rest it there.
+  EXPECT_EQ(summary["table"]["used"], true);
+  EXPECT_EQ(summary["table"]["note"], "the map's support plane");
+  EXPECT_EQ(summary["table"]["normal"], nlohmann::json({0.0, 0.0, 1.0}));
+  EXPECT_EQ(summary["outcomes"]["table_collision"], 0);  // the map keeps no cell through it
+  // A map without a support: free-floating, and the summary says so.
+  ASSERT_EQ(run_cli("compute " + box.cloud + " --gripper " + kRobotiq +
+                        " --resolution 0.01 --support none -q -o " + dir.file("free.h5"),
+                    dir)
+                .code,
+            0);
+  r = run_cli("validate " + dir.file("free.h5") + " --trials 4 --top-k 2 --top10-sample 0 --seed 2 -q -o " +
+                  dir.file("free"),
+              dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");  // a map without a support plane is no warning, only a note
+  const auto free_summary = nlohmann::json::parse(slurp(dir.file("free/summary.json")));
+  EXPECT_EQ(free_summary["table"]["used"], false);
+  EXPECT_EQ(free_summary["table"]["note"], "the map has no support plane");
+  EXPECT_TRUE(free_summary["table"]["normal"].is_null());
+  EXPECT_NE(slurp(dir.file("free/report.html")).find("none: the map has no support plane"),
             std::string::npos);
-  EXPECT_EQ(summary["outcomes"]["table_collision"], 0);
   // The drive of the map's gripper (robotiq-2f85.yaml: force 235 N, close_speed 0.15 m/s), as used.
   EXPECT_EQ(summary["parameters"]["physics"]["finger_force"], 235.0);
   EXPECT_EQ(summary["parameters"]["physics"]["close_speed"], 0.15);
   EXPECT_GE(summary["top_k"]["successes"].get<int>(), 1) << summary.dump(1);
 
-  // --no-table: the same free-floating trials, noted as asked for; --force overrides the gripper.
+  // --no-table: free-floating trials, noted as asked for; --force overrides the gripper.
   r = run_cli(common + " --no-table -o " + dir.file("no_table"), dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto no_table = nlohmann::json::parse(slurp(dir.file("no_table/summary.json")));
   EXPECT_EQ(no_table["table"]["used"], false);
   EXPECT_EQ(no_table["table"]["note"], "--no-table");
-  EXPECT_EQ(slurp(dir.file("default/trials.csv")), slurp(dir.file("no_table/trials.csv")));
   r = run_cli(common + " --force 50 --close-speed 0.08 --json -o " + dir.file("force"), dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto forced = nlohmann::json::parse(r.out);

@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "common/parameter_check.hpp"
+#include "geometry/convex_solid.hpp"
 #include "graspmap/error.hpp"
 #include "graspmap/physics.hpp"
-#include "geometry/convex_solid.hpp"
 #include "physics/physics_points.hpp"
 
 namespace graspmap {

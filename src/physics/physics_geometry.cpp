@@ -9,11 +9,11 @@
 #include <unordered_map>
 
 #include "common/parameter_check.hpp"
+#include "geometry/convex_solid.hpp"
 #include "graspmap/cloud.hpp"
 #include "graspmap/cloud_io.hpp"
 #include "graspmap/error.hpp"
 #include "graspmap/physics.hpp"
-#include "geometry/convex_solid.hpp"
 #include "physics/physics_points.hpp"
 
 namespace graspmap {

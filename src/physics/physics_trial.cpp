@@ -20,18 +20,16 @@
 #include <utility>
 
 #include "common/parameter_check.hpp"
+#include "geometry/convex_solid.hpp"
 #include "graspmap/error.hpp"
 #include "graspmap/physics.hpp"
 #include "gripper/gripper_geometry.hpp"
-#include "geometry/convex_solid.hpp"
 #include "physics/physics_mjcf.hpp"
 #include "physics/physics_overlap.hpp"
 
 namespace graspmap {
 
 namespace {
-
-
 
 void quiet_mujoco_warning(const char*) {}
 
@@ -211,10 +209,9 @@ PhysicsTrial::PhysicsTrial(const ObjectGeometry& object, const GripperModel& gri
     body.mass = uniform_mass(solids, params_.object_mass);
   } else {
     ConvexSolid solid;
-    body.mass =
-        convex_solid(object.sphere_centers, solid)
-            ? uniform_mass({solid}, params_.object_mass)
-            : sphere_set_mass(object.sphere_centers, object.sphere_radius, params_.object_mass);
+    body.mass = convex_solid(object.sphere_centers, solid)
+                    ? uniform_mass({solid}, params_.object_mass)
+                    : sphere_set_mass(object.sphere_centers, object.sphere_radius, params_.object_mass);
   }
   impl_->mass = body.mass;
 

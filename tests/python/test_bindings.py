@@ -172,6 +172,8 @@ def test_shipped_grippers(gripper):
     by_name = gm.load_gripper("robotiq-2f85")
     assert by_name.name == gripper.name and by_name.yaml_text == gripper.yaml_text
     assert len(gripper.fingers) == 2 and gripper.kind == "parallel" and gripper.reach() > 0
+    assert (gripper.force, gripper.close_speed) == (235.0, 0.15)  # the 2F-85's data sheet
+    assert gm.load_gripper("franka-hand").force == 70.0
     with pytest.raises(gm.Error, match="nope"):
         gm.load_gripper("nope")
     env = module_env(GRASPMAP_GRIPPER_DIR=str(SOURCE_DIR / "grippers"))
