@@ -18,5 +18,5 @@ weights:
   gws_volume_l1: 0.0
   min_singular_value: 0.0
   isotropy: 0.0
-  push: 0.10               # coupled jaws: how far the first jaw pushes the object (0 at 20 mm)
-  friction_load: 0.0       # gates the grade instead (docs/measures.md, "Grade")
+  push: 0.0                # gates the grade instead (docs/measures.md, "Grade")
+  friction_load: 0.0       # gates the grade instead

@@ -152,8 +152,8 @@ TEST_F(AcceptanceBox, EachTestRejectsCellsTheOthersKeep) {
 }
 
 TEST_F(AcceptanceBox, CentredAndOffCentreGraspsDifferByThePush) {
-  // Coupled jaws 5 mm off the box's centre: the first jaw pushes it 5 mm; the grade is lower by
-  // w(push) x 0.25 of the weights' sum, the other measures equal (the pads end on the same faces).
+  // Coupled jaws 5 mm off the box's centre: the first jaw pushes it 5 mm; the grade is a quarter
+  // lower (the push gate), the other measures equal (the pads end on the same faces).
   const CellEvaluator ev(*object_, *gripper_, all_->grid, box_params(AcceptanceParams{}));
   EvaluationWorkspace ws;
   MapCell centred, off;
@@ -165,6 +165,7 @@ TEST_F(AcceptanceBox, CentredAndOffCentreGraspsDifferByThePush) {
   MeasureValues unpushed = off.measures;
   unpushed[kPush] = 0;
   EXPECT_NEAR(combine_grade(unpushed, GradeWeights::defaults()), centred.measures[kGrade], 1e-9);
+  EXPECT_NEAR(off.measures[kGrade], 0.75 * centred.measures[kGrade], 1e-9);
   // 12 mm off: past a max_push of 10 mm, rejected; kept when the test is off.
   AcceptanceParams tight;
   tight.max_push = 0.01;

@@ -304,8 +304,8 @@ TEST(MeasuresGrade, InUnitRangeAndMonotoneInAlignment) {
   slipping[kAlignmentMin] = 0;
   EXPECT_EQ(combine_grade(slipping, w), 0.0);
   slipping[kAlignmentMin] = 0.5;
-  // The default weights sum to 1.1; w(alignment_min) = 0.15.
-  EXPECT_NEAR(combine_grade(slipping, w), 0.5 * (1 - 0.15 * 0.5 / 1.1), 1e-12);
+  // w(alignment_min) = 0.15 of the weights' sum 1.
+  EXPECT_NEAR(combine_grade(slipping, w), 0.5 * (1 - 0.15 * 0.5), 1e-12);
   // So does the share of the friction the weight needs: at 0.4 the gate is 0.6; at >= 1 (or
   // inf: it cannot be held) the grade is 0.
   MeasureValues loaded = best;
@@ -316,19 +316,19 @@ TEST(MeasuresGrade, InUnitRangeAndMonotoneInAlignment) {
   loaded[kFrictionLoad] = INFINITY;
   EXPECT_EQ(combine_grade(loaded, w), 0.0);
   // The contacts' distance from the centroid weighs in the mean: at d = 0.4 rho it loses
-  // w(centroid_distance) * 0.4 = 0.16 of 1.1; at d >= rho all of its 0.40.
+  // w(centroid_distance) * 0.4 = 0.16; at d >= rho all of its 0.40.
   MeasureValues off_centre = best;
   off_centre[kCentroidDistance] = 0.4;
-  EXPECT_NEAR(combine_grade(off_centre, w), 1 - 0.40 * 0.4 / 1.1, 1e-12);
-  // A push costs w(push) = 0.10 of the mean at 20 mm, linearly: a quarter of it at 5 mm.
+  EXPECT_NEAR(combine_grade(off_centre, w), 1 - 0.40 * 0.4, 1e-12);
+  // And so does the push of coupled jaws, linearly to 0 at 20 mm: a quarter off at 5 mm.
   MeasureValues pushed = best;
   pushed[kPush] = 0.005;
-  EXPECT_NEAR(combine_grade(pushed, w), 1 - 0.10 * 0.25 / 1.1, 1e-12);
+  EXPECT_NEAR(combine_grade(pushed, w), 0.75, 1e-12);
   pushed[kPush] = 0.05;
-  EXPECT_NEAR(combine_grade(pushed, w), 1 - 0.10 / 1.1, 1e-12);
+  EXPECT_EQ(combine_grade(pushed, w), 0.0);
   EXPECT_EQ(normalised_measure(kPush, 0.005), 0.75);
   off_centre[kCentroidDistance] = 1.2;
-  EXPECT_NEAR(combine_grade(off_centre, w), 1 - 0.40 / 1.1, 1e-12);
+  EXPECT_NEAR(combine_grade(off_centre, w), 1 - 0.40, 1e-12);
   EXPECT_EQ(normalised_measure(kCentroidDistance, 0.25), 0.75);
   EXPECT_EQ(normalised_measure(kEpsilonL1, 0.1), 0.5);
 }

@@ -40,7 +40,6 @@ GradeWeights GradeWeights::defaults() {
   g.weights[kPolygonArea] = 0.20;
   g.weights[kPolygonShape] = 0.10;
   g.weights[kSupport] = 0.10;
-  g.weights[kPush] = 0.10;
   return g;
 }
 
@@ -54,11 +53,13 @@ double combine_grade(const MeasureValues& values, const GradeWeights& weights) {
     den += w;
   }
   // The weighted mean is gated by the worst finger's alignment (a finger whose force misses the
-  // surface normal slips, whatever the grasp's other merits) and by the share of the pads'
-  // friction the object's weight needs (the more, the nearer the pads are to slipping):
-  // docs/measures.md, "Grade". Without a weight (friction_load 0) the second gate is 1.
+  // surface normal slips, whatever the grasp's other merits), by the share of the pads' friction
+  // the object's weight needs (the more, the nearer the pads are to slipping) and by the push of
+  // coupled jaws (the farther the object is shoved, the less it ends where the map has it):
+  // docs/measures.md, "Grade". Without a weight (friction_load 0) or a push the gates are 1.
   const double gate = normalised_measure(kAlignmentMin, values[kAlignmentMin]) *
-                      normalised_measure(kFrictionLoad, values[kFrictionLoad]);
+                      normalised_measure(kFrictionLoad, values[kFrictionLoad]) *
+                      normalised_measure(kPush, values[kPush]);
   return den > 0 ? std::clamp(gate * num / den, 0.0, 1.0) : 0.0;
 }
 
