@@ -12,9 +12,13 @@
 #include "analytic_shapes.hpp"
 #include "graspmap/gripper.hpp"
 #include "graspmap/physics.hpp"
+#include "physics_protocols.hpp"
 
 namespace graspmap {
 namespace {
+
+using test::describe;
+using test::short_protocol;
 
 using test::parallel_gripper;
 using test::top_down_pose;
@@ -31,23 +35,6 @@ ObjectGeometry box_object(const Eigen::Vector3d& size) {
                                          (c & 4 ? 0.5 : -0.5) * size.z()));
   g.source = "test box";
   return g;
-}
-
-/// The protocol with a short hold and a slower, smaller shake (the tests check the table, not
-/// the grasp's strength).
-PhysicsParams short_protocol() {
-  PhysicsParams p;
-  p.lift_time = 0.3;
-  p.hold_time = 0.2;
-  p.shake_frequency *= 3;
-  p.shake_translation /= 9;
-  p.shake_rotation /= 9;
-  return p;
-}
-
-std::string describe(const TrialResult& r) {
-  return std::string(to_string(r.outcome)) + " slip " + std::to_string(r.slip) + " pads " +
-         std::to_string(r.pads_in_contact) + " t " + std::to_string(r.sim_time) + " '" + r.detail + "'";
 }
 
 TEST(PhysicsTable, OpenGripperBelowTheTableIsRejected) {

@@ -19,10 +19,14 @@
 #include "graspmap/gripper_io.hpp"
 #include "graspmap/physics.hpp"
 #include "physics/physics_overlap.hpp"
+#include "physics_protocols.hpp"
 #include "test_util.hpp"
 
 namespace graspmap {
 namespace {
+
+using test::describe;
+using test::short_protocol;
 
 using test::parallel_gripper;
 using test::top_down_pose;
@@ -59,24 +63,6 @@ ObjectGeometry sphere_object(double radius, int n) {
 // (centred 4 cm in front of the palm face) 5 mm below the middle of the side faces.
 const Eigen::Vector3d kBox(0.04, 0.06, 0.06);
 const Eigen::Vector3d kSquareWrist(0, 0, 0.035);
-
-/// A shorter protocol (about 1.8 s simulated instead of 5.3 s) for the tests that check
-/// bookkeeping rather than grasp quality: the shake 3 times faster with amplitudes 9 times
-/// smaller, so its accelerations stay those of the default protocol.
-PhysicsParams short_protocol() {
-  PhysicsParams p;
-  p.lift_time = 0.3;
-  p.hold_time = 0.2;
-  p.shake_frequency *= 3;
-  p.shake_translation /= 9;
-  p.shake_rotation /= 9;
-  return p;
-}
-
-std::string describe(const TrialResult& r) {
-  return std::string(to_string(r.outcome)) + " slip " + std::to_string(r.slip) + " pads " +
-         std::to_string(r.pads_in_contact) + " t " + std::to_string(r.sim_time) + " '" + r.detail + "'";
-}
 
 /// Simulated length of the whole protocol after closing (lift, hold, six shake axes).
 double after_close(const PhysicsParams& p) {
