@@ -69,9 +69,15 @@ for k, sign in [("grade", 1), ("friction_load", -1), ("centroid_distance", -1), 
     print(f"| {k}{'' if sign > 0 else ' (lower is better)'} | {auc(sign * finite(M[:, I[k]]), ok):.3f} |")
 g = M[:, I["grade"]]; align = np.clip(M[:, I["alignment_min"]], 0, 1)
 load = 1 - np.clip(finite(M[:, I["friction_load"]]), 0, 1); centre = 1 - np.clip(M[:, I["centroid_distance"]], 0, 1)
-mean = np.where(align * load > 0, g / np.where(align * load > 0, align * load, 1), 0)  # the weighted mean
-print(f"| grade with the centroid gate instead (the previous default) | {auc(align * centre * mean, ok):.3f} |")
-print(f"| grade with both gates | {auc(align * centre * load * mean, ok):.3f} |")
+push = 1 - np.clip(M[:, I["push"]] / 0.02, 0, 1)
+gate = align * load * push  # the grade's gates (docs/measures.md)
+mean = np.where(gate > 0, g / np.where(gate > 0, gate, 1), np.nan)  # the weighted mean
+known = np.isfinite(mean)  # where every gate is > 0 the mean can be recovered
+for label, v in [("grade (alignment, friction-load and push gates)", g),
+                 ("alignment and friction-load gates", align * load * mean),
+                 ("alignment and centroid gates (the previous default)", align * centre * mean),
+                 ("all four gates", align * centre * load * push * mean)]:
+    print(f"| {label}, cells with every gate > 0 | {auc(v[known], ok[known]):.3f} |")
 print("\n| acceptance rule (support >= 0.1, friction cone, and) | kept | precision | recall |\n| --- | --- | --- | --- |")
 base = (M[:, I["support"]] >= 0.1) & (M[:, I["friction_cone"]] == 1)
 rules = [("centroid_distance <= 0.5 (the previous default)", M[:, I["centroid_distance"]] <= 0.5)]
