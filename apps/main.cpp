@@ -112,6 +112,15 @@ void add_compute(CLI::App& app, graspmap::cli::ComputeOptions& o, ComputeText& t
                 "Largest torsional friction coefficient of a pad (m): spin torque <= this x normal force")
       ->default_val(0.002)
       ->check(CLI::Range(0.0, 1.0));
+  c->add_option(
+       "--acceleration", o.map.measures.acceleration,
+       "The pads hold the weight also while the object is accelerated by this along any axis (m/s^2)")
+      ->default_val(3.16)
+      ->check(CLI::Range(0.0, 1e3));
+  c->add_option("--angular-acceleration", o.map.measures.angular_acceleration,
+                "... and while it is turned with this angular acceleration about any axis (rad/s^2)")
+      ->default_val(55.3)
+      ->check(CLI::Range(0.0, 1e4));
   c->add_option("--grip-force", o.map.measures.grip_force,
                 "Normal force of each pad (N; 0 = the gripper file's force, else 20)")
       ->default_val(0.0)

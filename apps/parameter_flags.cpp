@@ -27,6 +27,8 @@ constexpr std::pair<std::string_view, std::string_view> kOptions[] = {
     {"MeasureParams::object_mass", "--mass"},
     {"MeasureParams::density", "--density"},
     {"MeasureParams::torsional_friction", "--torsional-friction"},
+    {"MeasureParams::angular_acceleration", "--angular-acceleration"},
+    {"MeasureParams::acceleration", "--acceleration"},
     {"SurfaceScanParams::sample_spacing", "--sample-spacing"},
     {"SurfaceScanParams::margin_factor", "--margin-factor"},
     {"SurfaceScanParams::normal_cone", "--normal-cone"},

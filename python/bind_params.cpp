@@ -323,6 +323,10 @@ void bind_params(py::module_& m) {
       .field("density", &MeasureParams::density, "kg/m^3, for object_mass 0")
       .field("torsional_friction", &MeasureParams::torsional_friction,
              "largest torsional friction coefficient of a pad (m; spin torque <= this x normal force)")
+      .field("acceleration", &MeasureParams::acceleration,
+             "friction_load also holds the object accelerated by this along any axis (m/s^2; 0 = static)")
+      .field("angular_acceleration", &MeasureParams::angular_acceleration,
+             "... and turned with this about any axis (rad/s^2; 0 = static)")
       .finish();
   StructBinder<SurfaceScanParams>(m, "SurfaceScanParams",
                                   "The surface scan's candidate generation (docs/map-builder.md).")

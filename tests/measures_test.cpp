@@ -208,9 +208,12 @@ TEST(MeasuresReducePatch, ExtremesInThePadPlanePlusTheCentre) {
 
 // ------------------------------------------------------------------------------ friction_load
 
+// The static weight only (no accelerations), at this grip force.
 MeasureParams grip(double force) {
   MeasureParams p;
   p.grip_force = force;
+  p.acceleration = 0;
+  p.angular_acceleration = 0;
   return p;
 }
 
@@ -238,6 +241,26 @@ TEST(MeasuresFrictionLoad, AHorizontalPinchAtTheCentroidSharesTheWeight) {
   MeasureParams slippery = grip(20);
   slippery.friction = 0;
   EXPECT_EQ(friction_load(box_grasp(), weighing(0.2), slippery), INFINITY);
+}
+
+TEST(MeasuresFrictionLoad, AccelerationsAddTheirForceAndTorque) {
+  // Accelerated upward by a: each pad carries m (g + a) / 2. Turned about the closing axis x with
+  // alpha: each pad's torsion carries I_xx alpha / 2 of its gamma F, on top of its share of the
+  // weight (gamma = torsional_friction, below mu x the patches' mean arm).
+  const double m = 0.2, g = 9.81, F = 20, mu = 0.5;
+  MeasureParams linear = grip(F);
+  linear.acceleration = 3;
+  EXPECT_NEAR(friction_load(box_grasp(), weighing(m), linear), m * (g + 3) / 2 / (mu * F), 1e-12);
+  MeasureParams turning = grip(F);
+  turning.angular_acceleration = 50;
+  turning.torsional_friction = 0.0005;
+  ObjectContext spinning = weighing(m);
+  spinning.inertia = Eigen::Vector3d(2e-4, 3e-4, 4e-4).asDiagonal();
+  const double about_x = 2e-4 * 50 / 2 / (0.0005 * F), weight = m * g / 2 / (mu * F);
+  // The worst axis is x: y and z are held by the pads' friction couple across the 6 cm grasp.
+  EXPECT_NEAR(friction_load(box_grasp(), spinning, turning), std::hypot(weight, about_x), 1e-9);
+  EXPECT_EQ(friction_load(box_grasp(), weighing(m), turning),
+            friction_load(box_grasp(), weighing(m), grip(F)));
 }
 
 TEST(MeasuresFrictionLoad, GrowsAsTheGraspMovesOffTheCentroid) {

@@ -53,12 +53,13 @@ struct FingerPatch {
 
 /// What the measures need to know about the object.
 struct ObjectContext {
-  Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< object centroid
-  double radius = 1;                                 ///< rho
-  double spacing = 0.002;                            ///< typical point spacing (density)
-  double mass = 0;                                   ///< kg; 0: no weight (friction_load 0)
-  double gravity = 9.81;                             ///< m/s^2
-  Eigen::Vector3d down = -Eigen::Vector3d::UnitZ();  ///< unit direction of gravity
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();   ///< object centroid
+  double radius = 1;                                  ///< rho
+  double spacing = 0.002;                             ///< typical point spacing (density)
+  double mass = 0;                                    ///< kg; 0: no weight (friction_load 0)
+  double gravity = 9.81;                              ///< m/s^2
+  Eigen::Vector3d down = -Eigen::Vector3d::UnitZ();   ///< unit direction of gravity
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  ///< about `center` (kg m^2), for angular accelerations
 };
 
 struct MeasureParams {
@@ -81,6 +82,12 @@ struct MeasureParams {
   /// its normal force (a patch's own coefficient, mu x its mean arm, when smaller). The default is
   /// that of validate's physics (PhysicsParams::torsional_friction).
   double torsional_friction = 0.002;
+  /// friction_load holds the weight also while the object is accelerated by this much along any
+  /// axis (m/s^2) and, separately, turned with this angular acceleration about any axis
+  /// (rad/s^2); 0 = the static weight only. The defaults are the peaks of validate's shake
+  /// (0.02 m and 0.35 rad at 2 Hz: amplitude x (2 pi f)^2).
+  double acceleration = 3.16;
+  double angular_acceleration = 55.3;
 };
 
 /// Grade weights: grade = sum_k w_k * normalised(measure_k) / sum_k w_k (docs/measures.md).

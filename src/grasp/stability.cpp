@@ -34,7 +34,7 @@ double friction_load(const std::vector<FingerPatch>& patches, const ObjectContex
   // in the pad plane (the torsional arm of a uniformly pressed patch), at most
   // params.torsional_friction.
   const int n = int(pads.size());
-  Eigen::Matrix<double, 6, Eigen::Dynamic> A(6, 4 * n);
+  Eigen::MatrixXd A(6, 4 * n);
   for (int i = 0; i < n; ++i) {
     const FingerPatch& pad = *pads[std::size_t(i)];
     const Eigen::Vector3d normal = pad.force_direction.normalized();
@@ -63,15 +63,31 @@ double friction_load(const std::vector<FingerPatch>& patches, const ObjectContex
     column(3, zero, normal, torsion * force);
   }
   // The pads must supply the opposite of the weight's wrench about the object's centre, where it
-  // acts: a pure force. The smallest scaled loads that do (least norm), and the worst pad's.
+  // acts (a pure force), and on top of it, one case at a time, the force that accelerates the
+  // mass along each axis and the torque that turns its inertia about each axis, both signs. For
+  // each case the smallest scaled loads that do (least norm); the worst pad's, over the cases.
+  const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> pads_wrench(A);
+  double worst = 0;
+  const auto hold = [&](const Eigen::Matrix<double, 6, 1>& wrench) {
+    const Eigen::VectorXd y = pads_wrench.solve(-wrench);
+    // A wrench outside what the pads can supply at all (e.g. every pad in one plane with the
+    // weight's line outside it) is not held.
+    if (!((A * y + wrench).norm() <= 1e-9 * std::max(weight, wrench.norm())))
+      return std::numeric_limits<double>::infinity();
+    for (int i = 0; i < n; ++i) worst = std::max(worst, y.segment<4>(4 * i).norm());
+    return worst;
+  };
   Eigen::Matrix<double, 6, 1> wrench = Eigen::Matrix<double, 6, 1>::Zero();
   wrench.head<3>() = weight * object.down;
-  const Eigen::VectorXd y = A.completeOrthogonalDecomposition().solve(-wrench);
-  double worst = 0;
-  for (int i = 0; i < n; ++i) worst = std::max(worst, y.segment<4>(4 * i).norm());
-  // A wrench outside what the pads can supply at all (e.g. every pad in one plane with the
-  // weight's line outside it) is not held.
-  if (!((A * y + wrench).norm() <= 1e-9 * weight)) return std::numeric_limits<double>::infinity();
+  if (std::isinf(hold(wrench))) return std::numeric_limits<double>::infinity();
+  for (int axis = 0; axis < 3; ++axis)
+    for (double sign : {-1.0, 1.0}) {
+      const Eigen::Vector3d e = sign * Eigen::Vector3d::Unit(axis);
+      Eigen::Matrix<double, 6, 1> moved = wrench, turned = wrench;
+      moved.head<3>() -= object.mass * params.acceleration * e;
+      turned.tail<3>() -= object.inertia * (params.angular_acceleration * e);
+      if (std::isinf(hold(moved)) || std::isinf(hold(turned))) return std::numeric_limits<double>::infinity();
+    }
   return worst;
 }
 

@@ -24,10 +24,14 @@ ObjectContext make_object_context(const ObjectModel& object, const MeasureParams
   ObjectContext context;
   context.radius = object.radius();
   context.spacing = object.spacing();
-  context.mass = m.object_mass;
-  if (!(context.mass > 0)) {
-    ConvexSolid hull;
-    context.mass = convex_solid(object.points(), hull) ? m.density * hull.volume : 0.0;
+  ConvexSolid hull;
+  const bool solid = convex_solid(object.points(), hull);
+  context.mass = m.object_mass > 0 ? m.object_mass : solid ? m.density * hull.volume : 0.0;
+  if (solid && context.mass > 0) {  // the hull's inertia at uniform density, about its centroid
+    const Eigen::Matrix3d about_centroid =
+        hull.second_moment - hull.volume * hull.centroid * hull.centroid.transpose();
+    context.inertia =
+        context.mass / hull.volume * (about_centroid.trace() * Eigen::Matrix3d::Identity() - about_centroid);
   }
   if (object.support()) context.down = -object.support()->normal;
   return context;

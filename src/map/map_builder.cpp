@@ -135,6 +135,11 @@ void check_map_params(const MapParams& p) {
   require_parameter(
       std::isfinite(m.torsional_friction) && m.torsional_friction >= 0 && m.torsional_friction <= 1,
       "MeasureParams", "torsional_friction", "within [0, 1] m", m.torsional_friction);
+  require_parameter(std::isfinite(m.acceleration) && m.acceleration >= 0 && m.acceleration <= 1e3,
+                    "MeasureParams", "acceleration", "within [0, 1000] m/s^2", m.acceleration);
+  require_parameter(
+      std::isfinite(m.angular_acceleration) && m.angular_acceleration >= 0 && m.angular_acceleration <= 1e4,
+      "MeasureParams", "angular_acceleration", "within [0, 10000] rad/s^2", m.angular_acceleration);
 }
 
 }  // namespace
@@ -235,6 +240,8 @@ GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const
   map.parameters["object_mass"] = evaluator.object_context().mass;
   map.parameters["grip_force"] = evaluator.measure_params().grip_force;
   map.parameters["torsional_friction"] = params.measures.torsional_friction;
+  map.parameters["acceleration"] = params.measures.acceleration;
+  map.parameters["angular_acceleration"] = params.measures.angular_acceleration;
   map.parameters["acceptance_applied"] = evaluator.applies_acceptance() ? 1.0 : 0.0;
   if (const ObservationModel* obs = evaluator.observation()) {
     map.parameters["observation_tolerance"] = obs->tolerance();
