@@ -150,11 +150,11 @@ void add_compute(CLI::App& app, graspmap::cli::ComputeOptions& o, ComputeText& t
 }
 
 void add_view(CLI::App& app, const std::string& name, const std::string& help, graspmap::cli::ViewOptions& o,
-              bool with_k, bool two_maps) {
+              int k, bool two_maps) {
   auto* c = app.add_subcommand(name, help);
   c->add_option("MAP", o.map, "Map file (HDF5)")->required();
   if (two_maps) c->add_option("MAP_B", o.other_map, "Second map (the reference)")->required();
-  if (with_k) c->add_option("-k", o.k, "Number of poses")->default_val(10)->check(CLI::Range(0, 100000000));
+  if (k > 0) c->add_option("-k", o.k, "Number of poses")->default_val(k)->check(CLI::Range(0, 100000000));
   c->add_flag("--json", o.json, "JSON output");
 }
 
@@ -169,13 +169,11 @@ int main(int argc, char** argv) {
   ComputeText compute_text;
   add_compute(app, compute, compute_text);
   graspmap::cli::ViewOptions info, best, compare;
-  add_view(app, "info", "Summarise a map: counts, grade histogram, best poses, timings", info, true, false);
-  info.k = 5;
-  add_view(app, "best", "Best poses of a map (position + quaternion w,x,y,z, both frames)", best, true,
-           false);
+  add_view(app, "info", "Summarise a map: counts, grade histogram, best poses, timings", info, 5, false);
+  add_view(app, "best", "Best poses of a map (position + quaternion w,x,y,z, both frames)", best, 10, false);
   app.get_subcommand("best")->add_flag("--observed-only", best.observed_only,
                                        "Skip cells with a finger closing through unobserved space");
-  add_view(app, "compare", "Compare map A with reference map B on the same grid", compare, false, true);
+  add_view(app, "compare", "Compare map A with reference map B on the same grid", compare, 0, true);
   graspmap::cli::ValidateOptions validate;
   graspmap::cli::add_validate_command(app, validate);
   graspmap::cli::ScanCommandOptions scan;

@@ -115,6 +115,12 @@ TEST(Cli, ComputeInfoBestCompareEndToEnd) {
   long histogram_total = 0;
   for (const auto& b : info["grade_histogram"]) histogram_total += b.get<long>();
   EXPECT_EQ(histogram_total, counts["cells_graspable"].get<long>());
+  // -k: the default that --help states is the one used (info 5, best 10).
+  ASSERT_GE(counts["cells_graspable"].get<long>(), 10);
+  EXPECT_EQ(info["best"].size(), 5u);
+  EXPECT_NE(run_cli("info --help", dir).out.find("=5"), std::string::npos);
+  EXPECT_NE(run_cli("best --help", dir).out.find("=10"), std::string::npos);
+  EXPECT_EQ(nlohmann::json::parse(run_cli("best " + surface + " --json", dir).out)["best"].size(), 10u);
 
   r = run_cli("best " + surface + " -k 3 --json", dir);
   ASSERT_EQ(r.code, 0) << r.err;
