@@ -17,6 +17,7 @@
 namespace graspmap {
 namespace {
 
+using test::box_object;
 using test::describe;
 using test::short_protocol;
 
@@ -26,16 +27,6 @@ using test::top_down_pose;
 // A 4 x 6 x 6 cm box centred at the origin; its bottom face z = -3 cm rests on the table.
 const Eigen::Vector3d kBox(0.04, 0.06, 0.06);
 const SupportPlane kTable{Eigen::Vector3d::UnitZ(), 0.03};  // z = -0.03
-
-ObjectGeometry box_object(const Eigen::Vector3d& size) {
-  ObjectGeometry g;
-  g.hulls.resize(1);
-  for (int c = 0; c < 8; ++c)
-    g.hulls[0].push_back(Eigen::Vector3d((c & 1 ? 0.5 : -0.5) * size.x(), (c & 2 ? 0.5 : -0.5) * size.y(),
-                                         (c & 4 ? 0.5 : -0.5) * size.z()));
-  g.source = "test box";
-  return g;
-}
 
 TEST(PhysicsTable, OpenGripperBelowTheTableIsRejected) {
   // Approach from below (wrist z = object +z), the pads on the box's side faces: without a table

@@ -25,30 +25,13 @@
 namespace graspmap {
 namespace {
 
+using test::box_corners;
+using test::box_object;
 using test::describe;
 using test::short_protocol;
 
 using test::parallel_gripper;
 using test::top_down_pose;
-
-/// The 8 corners of an axis-aligned box of full sizes `size` centred at `center`.
-std::vector<Eigen::Vector3d> box_corners(const Eigen::Vector3d& size,
-                                         const Eigen::Vector3d& center = Eigen::Vector3d::Zero()) {
-  std::vector<Eigen::Vector3d> corners;
-  for (int c = 0; c < 8; ++c)
-    corners.push_back(center + Eigen::Vector3d((c & 1 ? 0.5 : -0.5) * size.x(),
-                                               (c & 2 ? 0.5 : -0.5) * size.y(),
-                                               (c & 4 ? 0.5 : -0.5) * size.z()));
-  return corners;
-}
-
-/// A box centred at the origin as one convex hull of its 8 corners.
-ObjectGeometry box_object(const Eigen::Vector3d& size) {
-  ObjectGeometry g;
-  g.hulls.push_back(box_corners(size));
-  g.source = "test box";
-  return g;
-}
 
 /// A sphere centred at the origin as one convex hull of n Fibonacci points on it.
 ObjectGeometry sphere_object(double radius, int n) {

@@ -4,6 +4,7 @@
 // from the input (support mode, up axis, a segmented scene's table) and expressed in the object
 // frame, where its normal is the frame's z unless the frame was given.
 #include <Eigen/Geometry>
+#include <cmath>
 #include <optional>
 
 #include "graspmap/cloud.hpp"
@@ -16,6 +17,10 @@ struct SupportPlane {
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
   double offset = 0;
   double height(const Eigen::Vector3d& p) const { return normal.dot(p) + offset; }
+  /// A finite unit normal (to 1e-9) and a finite offset.
+  bool valid() const {
+    return normal.allFinite() && std::isfinite(offset) && std::abs(normal.norm() - 1) <= 1e-9;
+  }
   /// The same plane in frame b, given b_from_a (the plane is in frame a).
   SupportPlane transformed(const Eigen::Isometry3d& b_from_a) const;
 };

@@ -123,8 +123,7 @@ ObjectModel::ObjectModel(const Cloud& cloud, const ObjectParams& params) {
       detail::fail(cloud.source, "normal " + std::to_string(i) + " is not a finite non-zero vector");
   }
 
-  if (params.support && (!params.support->normal.allFinite() || !std::isfinite(params.support->offset) ||
-                         std::abs(params.support->normal.norm() - 1) > 1e-9))
+  if (params.support && !params.support->valid())
     detail::fail(cloud.source, "the support plane must have a finite unit normal and a finite offset");
   Eigen::Matrix3d R;
   Eigen::Vector3d origin;

@@ -6,17 +6,11 @@
 #include <limits>
 #include <numeric>
 
+#include "grasp/tangent_basis.hpp"
 #include "graspmap/measures.hpp"
 
 namespace graspmap {
 namespace {
-
-/// Tangent basis of the wrench conventions: t = normalize(n x a), b = n x t.
-void tangent_basis(const Eigen::Vector3d& n, Eigen::Vector3d& t, Eigen::Vector3d& b) {
-  const Eigen::Vector3d a = std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-  t = n.cross(a).normalized();
-  b = n.cross(t);
-}
 
 struct PatchSummary {
   std::size_t count = 0;

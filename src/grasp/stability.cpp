@@ -4,19 +4,10 @@
 #include <cmath>
 #include <limits>
 
+#include "grasp/tangent_basis.hpp"
 #include "graspmap/measures.hpp"
 
 namespace graspmap {
-namespace {
-
-// Unit vectors u, v with (u, v, n) right-handed, for a unit n.
-void pad_axes(const Eigen::Vector3d& n, Eigen::Vector3d& u, Eigen::Vector3d& v) {
-  const Eigen::Vector3d helper = std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-  u = (helper - helper.dot(n) * n).normalized();
-  v = n.cross(u);
-}
-
-}  // namespace
 
 double friction_load(const std::vector<FingerPatch>& patches, const ObjectContext& object,
                      const MeasureParams& params) {
@@ -39,7 +30,7 @@ double friction_load(const std::vector<FingerPatch>& patches, const ObjectContex
     const FingerPatch& pad = *pads[std::size_t(i)];
     const Eigen::Vector3d normal = pad.force_direction.normalized();
     Eigen::Vector3d u, v;
-    pad_axes(normal, u, v);
+    tangent_basis(normal, u, v);
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
     for (const auto& p : pad.points) centroid += p;
     centroid /= double(pad.points.size());

@@ -318,8 +318,7 @@ GraspMap read_contents(const std::string& path, hid_t file) {
   if (Reader::has_attribute(root, "support_plane")) {
     const auto s = r.get_numbers<double>(root, "/", "support_plane", H5T_NATIVE_DOUBLE, 4);
     map.support = SupportPlane{Eigen::Vector3d(s[0], s[1], s[2]), s[3]};
-    if (!map.support->normal.allFinite() || !std::isfinite(s[3]) ||
-        std::abs(map.support->normal.norm() - 1) > 1e-9)
+    if (!map.support->valid())
       r.fail("attribute 'support_plane' on '/' must be a finite unit normal and a finite offset");
   }
 

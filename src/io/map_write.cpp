@@ -190,8 +190,7 @@ std::vector<const MapCell*> checked_cells(const GraspMap& map, const std::string
   }
   if (map.viewpoint && !map.viewpoint->allFinite())
     throw Error(path + ": cannot write: the viewpoint is not finite");
-  if (map.support && (!map.support->normal.allFinite() || !std::isfinite(map.support->offset) ||
-                      std::abs(map.support->normal.norm() - 1) > 1e-9))
+  if (map.support && !map.support->valid())
     throw Error(path + ": cannot write: the support plane needs a finite unit normal and a finite offset");
   return cells;
 }
