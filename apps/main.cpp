@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "commands.hpp"
+#include "field_option.hpp"
 #include "graspmap/error.hpp"
 #include "graspmap/version.hpp"
 #include "parameter_flags.hpp"
@@ -18,10 +19,11 @@ constexpr double kDegree = 3.14159265358979323846 / 180.0;
 
 struct ComputeText {  // compute options parsed after CLI11
   std::string frame, method, pick, viewpoint, support = "auto", up;
-  double cone_deg = 75.0;
+  double cone_deg = 0;  // set from SurfaceScanParams::normal_cone
 };
 
 void add_compute(CLI::App& app, graspmap::cli::ComputeOptions& o, ComputeText& t) {
+  using namespace graspmap::cli;
   auto* c = app.add_subcommand("compute", "Build a graspability map from a point cloud or mesh");
   c->add_option("INPUT", o.input, "Object cloud (.pcd .ply .xyz .txt) or mesh (.obj .stl .ply .off), metres")
       ->required();
@@ -32,16 +34,7 @@ void add_compute(CLI::App& app, graspmap::cli::ComputeOptions& o, ComputeText& t
   c->add_option("--method", t.method, "Cell generator: surface (fast) or volume (exhaustive)")
       ->check(CLI::IsMember({"surface", "volume"}))
       ->default_val("surface");
-  c->add_option("--resolution", o.map.resolution, "Voxel size (m)")
-      ->default_val(0.005)
-      ->check(CLI::PositiveNumber);
-  c->add_option(
-       "--orientations", o.map.orientations,
-       "Orientations per voxel: Hopf grid 72, 576, 4608, ...; with the axis-aligned ones 88, 600, 4632, ...")
-      ->default_val(88);
-  c->add_option("--threads", o.map.threads, "Worker threads (0 = all cores)")
-      ->default_val(0)
-      ->check(CLI::Range(0, 4096));
+  add_field_options(c, o.map, graspmap::map_param_fields(), map_flags());
   c->add_option("--frame", t.frame, "Object frame axes: input or pca")
       ->check(CLI::IsMember({"input", "pca"}))
       ->default_val("input");
@@ -68,78 +61,26 @@ void add_compute(CLI::App& app, graspmap::cli::ComputeOptions& o, ComputeText& t
                 "--up), none, z=H (along --up) or plane=a,b,c,d (input frame, normal toward the object)")
       ->default_val("auto");
   c->add_option("--up", t.up, "Up direction x,y,z of the input frame (default 0,0,1)");
-  c->add_option("--approach-clearance", o.map.simulation.approach_clearance,
-                "Length of the approach corridor behind the gripper that must be free (m; 0 = none)")
-      ->default_val(0.05)
-      ->check(CLI::Range(0.0, 1.0));
-  c->add_option("--friction", o.map.measures.friction, "Friction coefficient mu")
-      ->default_val(0.5)
-      ->check(CLI::NonNegativeNumber);
-  c->add_option("--compliance", o.map.simulation.compliance, "Pad compliance depth (m)")
-      ->default_val(0.002)
-      ->check(CLI::NonNegativeNumber);
-  c->add_option("--collision-margin", o.map.simulation.collision_margin,
-                "Gap the open gripper must keep from every point (m); negative: tolerated depth")
-      ->default_val(0.002)
-      ->check(CLI::Range(-0.05, 0.05));
-  c->add_option("--min-support", o.map.acceptance.min_support,
-                "Keep grasps whose worst finger rests on at least this share of a full pad (0-1)")
-      ->default_val(0.1)
-      ->check(CLI::Range(0.0, 1.0));
-  c->add_option(
-       "--max-centroid-distance", o.map.acceptance.max_centroid_distance,
-       "Keep grasps whose contacts' centroid is within this many object radii of its centroid (>= 1: all)")
-      ->default_val(1.0)
-      ->check(CLI::NonNegativeNumber);
-  c->add_option(
-       "--max-push", o.map.acceptance.max_push,
-       "Keep grasps whose coupled jaws push the object at most this far before both touch (m; >= 1: all)")
-      ->default_val(0.02)
-      ->check(CLI::NonNegativeNumber);
-  c->add_option(
-       "--max-friction-load", o.map.acceptance.max_friction_load,
-       "Keep grasps whose pads need at most this share of their friction to hold the weight (inf: all)")
-      ->default_val(0.5)
-      ->check(CLI::Range(1e-12, std::numeric_limits<double>::infinity()).description("positive, or inf"));
-  c->add_option("--mass", o.map.measures.object_mass,
-                "Object mass for the weight the pads must hold (kg; 0 = --density x the points' hull volume)")
-      ->default_val(0.0)
-      ->check(CLI::Range(0.0, 1e4));
-  c->add_option("--density", o.map.measures.density, "Density for the mass estimate (kg/m^3)")
-      ->default_val(500.0)
-      ->check(CLI::Range(1e-6, 1e5));
-  c->add_option("--torsional-friction", o.map.measures.torsional_friction,
-                "Largest torsional friction coefficient of a pad (m): spin torque <= this x normal force")
-      ->default_val(0.002)
-      ->check(CLI::Range(0.0, 1.0));
-  c->add_option(
-       "--acceleration", o.map.measures.acceleration,
-       "The pads hold the weight also while the object is accelerated by this along any axis (m/s^2)")
-      ->default_val(3.16)
-      ->check(CLI::Range(0.0, 1e3));
-  c->add_option("--angular-acceleration", o.map.measures.angular_acceleration,
-                "... and while it is turned with this angular acceleration about any axis (rad/s^2)")
-      ->default_val(55.3)
-      ->check(CLI::Range(0.0, 1e4));
-  c->add_option("--grip-force", o.map.measures.grip_force,
-                "Normal force of each pad (N; 0 = the gripper file's force, else 20)")
-      ->default_val(0.0)
-      ->check(CLI::Range(0.0, 1e4));
+  add_field_options(c, o.map.simulation, graspmap::simulation_param_fields(), simulation_flags());
+  add_field_options(c, o.map.measures, graspmap::measure_param_fields(), measure_flags());
+  add_field_options(c, o.map.acceptance, graspmap::acceptance_param_fields(), acceptance_flags());
   c->add_flag("--keep-outside-friction-cone{false}", o.map.acceptance.friction_cone,
               "Keep grasps that fail the friction-cone test too");
   c->add_flag(
       "--accept-single-view", o.map.acceptance.single_view,
       "Apply --min-support, --max-centroid-distance and the friction-cone test to single-view clouds too");
-  c->add_option("--normal-cone", t.cone_deg, "Surface scan: finger/normal cone half-angle (degrees)")
-      ->default_val(75.0)
-      ->check(CLI::Range(0.0, 90.0));
-  c->add_option("--sample-spacing", o.map.surface.sample_spacing,
-                "Surface scan: sample spacing (m); 0 = 1.5 x resolution, at most half the smallest pad side")
-      ->check(CLI::NonNegativeNumber);
-  c->add_option("--margin-factor", o.map.surface.margin_factor,
-                "Surface scan: sweeps grown by this many sample spacings")
-      ->default_val(0.5)
-      ->check(CLI::NonNegativeNumber);
+  const auto& cone = find_field(graspmap::surface_scan_param_fields(), "normal_cone");
+  c->add_option("--normal-cone", t.cone_deg, std::string(cone.help) + " (degrees)")
+      ->default_val(o.map.surface.normal_cone / kDegree)
+      ->check(CLI::Validator(
+          [max = cone.max / kDegree](std::string& in) -> std::string {
+            char* end = nullptr;
+            const double v = std::strtod(in.c_str(), &end);
+            return *end == 0 && v >= 0 && v <= max + 1e-9 ? std::string()
+                                                          : "must be within [0, 90], got " + in;
+          },
+          "within [0, 90]"));
+  add_field_options(c, o.map.surface, graspmap::surface_scan_param_fields(), surface_flags());
   c->add_option("--weights", o.weights_file, "Grade weights YAML (see config/grade-weights.yaml)");
   c->add_flag("--wrench", o.map.measures.wrench,
               "Also compute the classical wrench measures (force closure, epsilon, GWS volume, "

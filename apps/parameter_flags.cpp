@@ -1,53 +1,91 @@
 #include "parameter_flags.hpp"
 
+#include <algorithm>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 namespace graspmap::cli {
 
 namespace {
-// Longest names first where one is a prefix of another.
-constexpr std::pair<std::string_view, std::string_view> kOptions[] = {
-    {"MapParams::resolution", "--resolution"},
-    {"MapParams::orientations", "--orientations"},
-    {"MapParams::threads", "--threads"},
+constexpr ParamFlag kMap[] = {
+    {"resolution", "--resolution"}, {"orientations", "--orientations"}, {"threads", "--threads"}};
+constexpr ParamFlag kSimulation[] = {{"approach_clearance", "--approach-clearance"},
+                                     {"compliance", "--compliance"},
+                                     {"collision_margin", "--collision-margin"}};
+constexpr ParamFlag kMeasure[] = {{"friction", "--friction"},
+                                  {"object_mass", "--mass"},
+                                  {"density", "--density"},
+                                  {"grip_force", "--grip-force"},
+                                  {"torsional_friction", "--torsional-friction"},
+                                  {"acceleration", "--acceleration"},
+                                  {"angular_acceleration", "--angular-acceleration"}};
+constexpr ParamFlag kSurface[] = {{"sample_spacing", "--sample-spacing"},
+                                  {"margin_factor", "--margin-factor"}};
+constexpr ParamFlag kAcceptance[] = {{"min_support", "--min-support"},
+                                     {"max_centroid_distance", "--max-centroid-distance"},
+                                     {"max_push", "--max-push"},
+                                     {"max_friction_load", "--max-friction-load"}};
+constexpr ParamFlag kPhysics[] = {{"finger_force", "--force"},
+                                  {"close_speed", "--close-speed"},
+                                  {"table_friction", "--table-friction"},
+                                  {"settle_time", "--settle-time"},
+                                  {"timestep", "--timestep"},
+                                  {"lift_height", "--lift"},
+                                  {"lift_time", "--lift-time"},
+                                  {"hold_time", "--hold"},
+                                  {"shake_translation", "--shake-translation"},
+                                  {"shake_rotation", "--shake-rotation"},
+                                  {"shake_frequency", "--shake-frequency"},
+                                  {"shake_cycles", "--shake-cycles"},
+                                  {"max_slip", "--max-slip"},
+                                  {"min_pads", "--min-pads"}};
+
+// Names with an option that no table lists: validate's map-derived defaults, the option a
+// rule's message means, the support's spellings.
+constexpr std::pair<std::string_view, std::string_view> kOther[] = {
     {"MeasureParams::wrench is off", "--wrench is not given"},
-    {"MeasureParams::friction", "--friction"},
-    {"SimulationParams::collision_margin", "--collision-margin"},
-    {"SimulationParams::compliance", "--compliance"},
-    {"SimulationParams::approach_clearance", "--approach-clearance"},
+    {"SurfaceScanParams::normal_cone", "--normal-cone (radians)"},
     {"SupportParams::up", "--up"},
     {"SupportParams::height", "--support z=H"},
     {"SupportParams::plane", "--support plane=a,b,c,d"},
-    {"AcceptanceParams::min_support", "--min-support"},
-    {"AcceptanceParams::max_centroid_distance", "--max-centroid-distance"},
-    {"AcceptanceParams::max_push", "--max-push"},
-    {"AcceptanceParams::max_friction_load", "--max-friction-load"},
-    {"MeasureParams::grip_force", "--grip-force"},
-    {"MeasureParams::object_mass", "--mass"},
-    {"MeasureParams::density", "--density"},
-    {"MeasureParams::torsional_friction", "--torsional-friction"},
-    {"MeasureParams::angular_acceleration", "--angular-acceleration"},
-    {"MeasureParams::acceleration", "--acceleration"},
-    {"SurfaceScanParams::sample_spacing", "--sample-spacing"},
-    {"SurfaceScanParams::margin_factor", "--margin-factor"},
-    {"SurfaceScanParams::normal_cone", "--normal-cone"},
     {"ValidationParams::record_trial", "--record-trial"},
     {"TrialSelectionParams: stratified, top_k and top10_sample are all 0",
      "--trials, --top-k and --top10-sample are all 0"},
     {"PhysicsParams::object_mass", "--mass"},
-    {"PhysicsParams::finger_force", "--force"},
     {"PhysicsParams::friction", "--friction"},
-    {"PhysicsParams::timestep", "--timestep"},
-    {"PhysicsParams::lift_height", "--lift"},
-    {"PhysicsParams::lift_time", "--lift-time"},
-    {"PhysicsParams::hold_time", "--hold"},
-    {"PhysicsParams::min_pads", "--min-pads"},
 };
+
+// (Struct::field, flag), longest names first so that none is replaced inside a longer one
+// ("MeasureParams::acceleration" inside "MeasureParams::angular_acceleration" cannot happen with
+// the struct prefix, but "X::a" inside "X::ab" could).
+std::vector<std::pair<std::string, std::string>> all_names() {
+  std::vector<std::pair<std::string, std::string>> names;
+  const std::pair<const char*, std::span<const ParamFlag>> groups[] = {{"MapParams", kMap},
+                                                                       {"SimulationParams", kSimulation},
+                                                                       {"MeasureParams", kMeasure},
+                                                                       {"SurfaceScanParams", kSurface},
+                                                                       {"AcceptanceParams", kAcceptance},
+                                                                       {"PhysicsParams", kPhysics}};
+  for (const auto& [group, flags] : groups)
+    for (const ParamFlag& f : flags) names.emplace_back(std::string(group) + "::" + f.field, f.flag);
+  for (const auto& [name, option] : kOther) names.emplace_back(name, option);
+  std::stable_sort(names.begin(), names.end(),
+                   [](const auto& a, const auto& b) { return a.first.size() > b.first.size(); });
+  return names;
+}
 }  // namespace
 
+std::span<const ParamFlag> map_flags() { return kMap; }
+std::span<const ParamFlag> simulation_flags() { return kSimulation; }
+std::span<const ParamFlag> measure_flags() { return kMeasure; }
+std::span<const ParamFlag> surface_flags() { return kSurface; }
+std::span<const ParamFlag> acceptance_flags() { return kAcceptance; }
+std::span<const ParamFlag> physics_flags() { return kPhysics; }
+
 std::string with_option_names(std::string message) {
-  for (const auto& [name, option] : kOptions)
+  static const std::vector<std::pair<std::string, std::string>> names = all_names();
+  for (const auto& [name, option] : names)
     for (std::size_t at = message.find(name); at != std::string::npos;
          at = message.find(name, at + option.size()))
       message.replace(at, name.size(), option);

@@ -10,6 +10,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "field_option.hpp"
 #include "graspmap/cloud.hpp"
 #include "graspmap/cloud_io.hpp"
 #include "graspmap/error.hpp"
@@ -82,31 +83,7 @@ CLI::App* add_validate_command(CLI::App& app, ValidateOptions& o) {
   c->add_option("--friction", o.friction, "Coulomb friction mu (default: the map's friction)")
       ->check(CLI::NonNegativeNumber);
   // The protocol's options: name, help, unit, default and range from the PhysicsParams table.
-  constexpr std::pair<const char*, const char*> kPhysicsOptions[] = {
-      {"--force", "finger_force"},
-      {"--close-speed", "close_speed"},
-      {"--table-friction", "table_friction"},
-      {"--settle-time", "settle_time"},
-      {"--timestep", "timestep"},
-      {"--lift", "lift_height"},
-      {"--lift-time", "lift_time"},
-      {"--hold", "hold_time"},
-      {"--shake-translation", "shake_translation"},
-      {"--shake-rotation", "shake_rotation"},
-      {"--shake-frequency", "shake_frequency"},
-      {"--shake-cycles", "shake_cycles"},
-      {"--max-slip", "max_slip"},
-      {"--min-pads", "min_pads"}};
-  for (const auto& [flag, name] : kPhysicsOptions)
-    for (const ParamField<PhysicsParams>& f : physics_param_fields())
-      if (std::string_view(f.name) == name) {
-        const std::string help = *f.unit ? fmt::format("{} ({})", f.help, f.unit) : std::string(f.help);
-        const CLI::Validator range =
-            f.range == ParamRange::Positive ? CLI::PositiveNumber : CLI::NonNegativeNumber;
-        std::visit(
-            [&](auto member) { c->add_option(flag, p.*member, help)->default_val(p.*member)->check(range); },
-            f.member);
-      }
+  add_field_options(c, p, physics_param_fields(), physics_flags());
   c->add_flag("--record", o.params.record_all,
               "Write OUT/records/trial_<n>.json (trajectory) for every trial");
   c->add_option("--record-trial", o.record_trial, "Write the trajectory of trial N only")

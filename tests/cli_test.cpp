@@ -11,6 +11,7 @@
 #include "graspmap/cloud_io.hpp"
 #include "graspmap/map.hpp"
 #include "graspmap/map_io.hpp"
+#include "parameter_flags.hpp"
 #include "test_util.hpp"
 
 namespace graspmap {
@@ -47,6 +48,37 @@ TEST(Cli, HelpAndUsageErrors) {
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(lines(r.err), 1);
   EXPECT_EQ(run_cli("compute x.pcd --resolution -1", dir).code, 2);
+}
+
+// Every option made from a field table refuses NaN, inf (unless the field allows it) and a value
+// below its range at parse time: exit 2 and one line that names the option.
+TEST(Cli, TableOptionsRefuseNonFiniteAndOutOfRange) {
+  test::TempDir dir;
+  auto refuses = [&](const std::string& command, const char* flag, const char* value) {
+    const CliRun r = run_cli(command + " " + flag + " " + value, dir);
+    EXPECT_EQ(r.code, 2) << command << " " << flag << " " << value << ": " << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find(flag), std::string::npos) << r.err;
+  };
+  int count = 0;
+  for (auto flags : {cli::map_flags(), cli::simulation_flags(), cli::measure_flags(), cli::surface_flags(),
+                     cli::acceptance_flags()})
+    for (const cli::ParamFlag& f : flags) {
+      refuses("compute x.xyz", f.flag, "nan");
+      refuses("compute x.xyz", f.flag, "-1e9");
+      ++count;
+    }
+  for (const cli::ParamFlag& f : cli::physics_flags()) {
+    refuses("validate m.h5 --object x.xyz", f.flag, "nan");
+    refuses("validate m.h5 --object x.xyz", f.flag, "-1e9");
+    ++count;
+  }
+  EXPECT_GE(count, 30);
+  refuses("compute x.xyz", "--friction", "inf");
+  refuses("compute x.xyz", "--normal-cone", "nan");
+  refuses("compute x.xyz", "--normal-cone", "91");
+  // inf means "off" where the table allows it: parsing passes, the missing input is what fails.
+  EXPECT_EQ(run_cli("compute x.xyz --max-friction-load inf", dir).code, 1);
 }
 
 TEST(Cli, InputErrorsAreOneLineAndExitOne) {

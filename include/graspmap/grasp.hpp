@@ -10,6 +10,7 @@
 
 #include "graspmap/gripper.hpp"
 #include "graspmap/object_model.hpp"
+#include "graspmap/parameters.hpp"
 
 namespace graspmap {
 
@@ -27,6 +28,9 @@ struct SimulationParams {
   /// must be free of cloud points and clear the support by collision_margin (m; 0 = no corridor).
   double approach_clearance = 0.05;
 };
+
+/// The field table of SimulationParams (parameters.hpp), in declaration order.
+const std::vector<ParamField<SimulationParams>>& simulation_param_fields();
 
 /// One finger's outcome.
 struct FingerContact {

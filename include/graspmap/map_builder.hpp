@@ -79,6 +79,22 @@ struct MapParams {
   std::int64_t max_cells = std::int64_t(1) << 33;  ///< refuse grids larger than this (8.6e9 cells)
 };
 
+/// The field tables (parameters.hpp) of the map's own numeric fields (resolution, orientations,
+/// threads), of SurfaceScanParams and of AcceptanceParams, in declaration order.
+const std::vector<ParamField<MapParams>>& map_param_fields();
+const std::vector<ParamField<SurfaceScanParams>>& surface_scan_param_fields();
+const std::vector<ParamField<AcceptanceParams>>& acceptance_param_fields();
+
+/// Throws graspmap::Error "<Struct>::<field>: must be <range>, got <value>" for the first field of
+/// `params` or of its simulation, measures, surface and acceptance structs outside its table's
+/// range (NaN never passes), or for a combination the tables cannot state.
+void check(const MapParams& params);
+
+/// The parameters a map stores (GraspMap::parameters, docs/map-format.md): every field of the
+/// tables above under its own name. `resolved` holds the values the map was built with (its grid's
+/// resolution and orientations, the measures' resolved grip_force and object_mass).
+std::map<std::string, double> stored_parameters(const MapParams& resolved);
+
 /// Called now and then with (work done, total work); from any thread, never concurrently.
 /// Return false to cancel: the work stops at the next block and graspmap::Cancelled is thrown.
 using ProgressFn = std::function<bool(std::int64_t done, std::int64_t total)>;

@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "graspmap/parameters.hpp"
 #include "graspmap/wrench.hpp"
 
 namespace graspmap {
@@ -89,6 +90,9 @@ struct MeasureParams {
   double acceleration = 3.16;
   double angular_acceleration = 55.3;
 };
+
+/// The field table of MeasureParams's numeric fields (parameters.hpp), in declaration order.
+const std::vector<ParamField<MeasureParams>>& measure_param_fields();
 
 /// Grade weights: grade = sum_k w_k * normalised(measure_k) / sum_k w_k (docs/measures.md).
 struct GradeWeights {

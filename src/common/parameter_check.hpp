@@ -23,7 +23,7 @@ inline void require_parameter(bool ok, const char* group, const char* field, con
 template <class Params, class Table>
 void require_fields(const Params& params, const Table& table, const char* group) {
   for (const auto& f : table)
-    require_parameter(f.accepts(f.get(params)), group, f.name, f.range_text(), f.get(params));
+    require_parameter(f.accepts(f.get(params)), group, f.name, f.range_text().c_str(), f.get(params));
 }
 
 }  // namespace graspmap

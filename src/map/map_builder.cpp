@@ -104,44 +104,6 @@ void collect(std::vector<BlockOutput>& outputs, GraspMap& map) {
   map.counts.cells_graspable = std::int64_t(map.cells.size());
 }
 
-void check_map_params(const MapParams& p) {
-  const double margin = p.simulation.collision_margin, compliance = p.simulation.compliance;
-  require_parameter(std::isfinite(margin) && std::abs(margin) <= 0.05, "SimulationParams", "collision_margin",
-                    "finite and within [-0.05, 0.05] m", margin);
-  require_parameter(std::isfinite(compliance) && compliance >= 0, "SimulationParams", "compliance",
-                    "finite and >= 0", compliance);
-  require_parameter(std::isfinite(p.simulation.noise_band) && p.simulation.noise_band >= 0,
-                    "SimulationParams", "noise_band", "finite and >= 0", p.simulation.noise_band);
-  const double clearance = p.simulation.approach_clearance;
-  require_parameter(std::isfinite(clearance) && clearance >= 0 && clearance <= 1, "SimulationParams",
-                    "approach_clearance", "finite and within [0, 1] m", clearance);
-  const AcceptanceParams& a = p.acceptance;
-  require_parameter(a.min_support >= 0 && a.min_support <= 1, "AcceptanceParams", "min_support",
-                    "within [0, 1]", a.min_support);
-  require_parameter(a.max_centroid_distance >= 0 && !std::isnan(a.max_centroid_distance), "AcceptanceParams",
-                    "max_centroid_distance", ">= 0", a.max_centroid_distance);
-  require_parameter(a.max_push >= 0 && !std::isnan(a.max_push), "AcceptanceParams", "max_push", ">= 0",
-                    a.max_push);
-  require_parameter(a.max_friction_load > 0 && !std::isnan(a.max_friction_load), "AcceptanceParams",
-                    "max_friction_load", "> 0 (inf = off)", a.max_friction_load);
-  const MeasureParams& m = p.measures;
-  require_parameter(std::isfinite(m.grip_force) && m.grip_force >= 0 && m.grip_force <= 1e4, "MeasureParams",
-                    "grip_force", "within [0, 10000] N (0 = the gripper's)", m.grip_force);
-  require_parameter(std::isfinite(m.object_mass) && m.object_mass >= 0 && m.object_mass <= 1e4,
-                    "MeasureParams", "object_mass", "within [0, 10000] kg (0 = from the hull volume)",
-                    m.object_mass);
-  require_parameter(std::isfinite(m.density) && m.density > 0 && m.density <= 1e5, "MeasureParams", "density",
-                    "within (0, 100000] kg/m^3", m.density);
-  require_parameter(
-      std::isfinite(m.torsional_friction) && m.torsional_friction >= 0 && m.torsional_friction <= 1,
-      "MeasureParams", "torsional_friction", "within [0, 1] m", m.torsional_friction);
-  require_parameter(std::isfinite(m.acceleration) && m.acceleration >= 0 && m.acceleration <= 1e3,
-                    "MeasureParams", "acceleration", "within [0, 1000] m/s^2", m.acceleration);
-  require_parameter(
-      std::isfinite(m.angular_acceleration) && m.angular_acceleration >= 0 && m.angular_acceleration <= 1e4,
-      "MeasureParams", "angular_acceleration", "within [0, 10000] rad/s^2", m.angular_acceleration);
-}
-
 }  // namespace
 
 GridSpec map_grid(const ObjectModel& object, const GripperModel& gripper, const MapParams& params) {
@@ -174,7 +136,7 @@ GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const
       if (params.weights.weights[m] > 0)
         throw Error(std::string("grade weights: '") + std::string(measure_names()[m]) +
                     "' is weighted but the wrench measures are not computed (MeasureParams::wrench is off)");
-  check_map_params(params);
+  check(params);
   GraspMap map;
   map.grid = map_grid(object, gripper, params);
   map.method = params.method;
@@ -220,28 +182,14 @@ GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const
   collect(outputs, map);
   map.timings["total"] = seconds_since(t_start);
   map.timings["evaluation"] = map.timings["total"] - map.timings["candidates"];
-  map.parameters["resolution"] = map.grid.resolution;
-  map.parameters["orientations"] = map.grid.orientation_count;
-  map.parameters["friction"] = params.measures.friction;
-  map.parameters["cone_edges"] = params.measures.cone_edges;
-  map.parameters["collision_margin"] = params.simulation.collision_margin;
-  map.parameters["compliance"] = params.simulation.compliance;
-  map.parameters["noise_band"] = params.simulation.noise_band;
-  map.parameters["approach_clearance"] = params.simulation.approach_clearance;
+  MapParams resolved = params;
+  resolved.resolution = map.grid.resolution;
+  resolved.orientations = map.grid.orientation_count;
+  resolved.measures = evaluator.measure_params();
+  resolved.measures.object_mass = evaluator.object_context().mass;
+  map.parameters = stored_parameters(resolved);
   map.parameters["surface_noise"] = object.noise();
   map.parameters["contact_band"] = evaluator.simulator().contact_band();
-  map.parameters["normal_cone"] = params.surface.normal_cone;
-  map.parameters["threads"] = params.threads;
-  map.parameters["min_support"] = params.acceptance.min_support;
-  map.parameters["require_friction_cone"] = params.acceptance.friction_cone ? 1.0 : 0.0;
-  map.parameters["max_centroid_distance"] = params.acceptance.max_centroid_distance;
-  map.parameters["max_push"] = params.acceptance.max_push;
-  map.parameters["max_friction_load"] = params.acceptance.max_friction_load;
-  map.parameters["object_mass"] = evaluator.object_context().mass;
-  map.parameters["grip_force"] = evaluator.measure_params().grip_force;
-  map.parameters["torsional_friction"] = params.measures.torsional_friction;
-  map.parameters["acceleration"] = params.measures.acceleration;
-  map.parameters["angular_acceleration"] = params.measures.angular_acceleration;
   map.parameters["acceptance_applied"] = evaluator.applies_acceptance() ? 1.0 : 0.0;
   if (const ObservationModel* obs = evaluator.observation()) {
     map.parameters["observation_tolerance"] = obs->tolerance();
