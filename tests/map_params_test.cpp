@@ -99,9 +99,13 @@ TEST(MapParams, RangeTextSaysWhatPasses) {
   const auto& sim = simulation_param_fields();
   EXPECT_EQ(sim.at(0).range_text(), "within [-0.05, 0.05]");  // collision_margin
   for (const auto& f : acceptance_param_fields())
-    if (f.name == std::string("max_friction_load")) EXPECT_EQ(f.range_text(), "> 0, or inf");
+    if (f.name == std::string("max_friction_load")) {
+      EXPECT_EQ(f.range_text(), "> 0, or inf");
+    }
   for (const auto& f : map_param_fields())
-    if (f.name == std::string("resolution")) EXPECT_EQ(f.range_text(), "within (0, 1]");
+    if (f.name == std::string("resolution")) {
+      EXPECT_EQ(f.range_text(), "within (0, 1]");
+    }
 }
 
 TEST(MapParams, StoredParametersNameEveryField) {
