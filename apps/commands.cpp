@@ -34,7 +34,7 @@ Eigen::Vector3d parse_vector3(const std::string& text, const std::string& option
   std::string part;
   int n = 0;
   while (std::getline(in, part, ',')) {
-    if (n == 3) break;
+    if (n == 3) throw Error(fmt::format("{}: expected x,y,z (three numbers), got '{}'", option, text));
     try {
       std::size_t used = 0;
       v[n] = std::stod(part, &used);
@@ -44,7 +44,7 @@ Eigen::Vector3d parse_vector3(const std::string& text, const std::string& option
     }
     ++n;
   }
-  if (n != 3 || std::getline(in, part, ','))
+  if (n != 3 || text.back() == ',')
     throw Error(fmt::format("{}: expected x,y,z (three numbers), got '{}'", option, text));
   return v;
 }

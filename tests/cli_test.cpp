@@ -81,6 +81,18 @@ TEST(Cli, TableOptionsRefuseNonFiniteAndOutOfRange) {
   EXPECT_EQ(run_cli("compute x.xyz --max-friction-load inf", dir).code, 1);
 }
 
+// x,y,z options take exactly three finite numbers (a fourth was once dropped silently).
+TEST(Cli, VectorOptionsTakeThreeNumbers) {
+  test::TempDir dir;
+  for (const char* option : {"--viewpoint", "--up"})
+    for (const char* value : {"1,2,3,4", "1,2", "1,nan,2", "a,b,c", "1,2,3,"}) {
+      const CliRun r = run_cli(std::string("compute x.xyz ") + option + " " + value, dir);
+      EXPECT_EQ(r.code, 1) << option << " " << value;
+      EXPECT_EQ(lines(r.err), 1) << r.err;
+      EXPECT_NE(r.err.find(std::string(option) + ": expected x,y,z"), std::string::npos) << r.err;
+    }
+}
+
 TEST(Cli, InputErrorsAreOneLineAndExitOne) {
   test::TempDir dir;
   CliRun r = run_cli("compute " + dir.file("missing.pcd") + " -q", dir);
