@@ -2,6 +2,8 @@
 // error messages of malformed files. Real files from ../shared/data when present.
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include <cmath>
 #include <limits>
 #include <random>
@@ -566,6 +568,11 @@ TEST(CloudMesh, StlAsciiAndBinaryMergeVertices) {
   EXPECT_GRASPMAP_ERROR(
       read_mesh(dir.write("f.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 1 2\n")),
       "f.stl: ", "line 4", "3 coordinates");
+  // A NaN vertex is not merged into a finite one (NaN breaks the merge's ordering): it is refused.
+  std::string with_nan = binary;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::memcpy(with_nan.data() + 84 + 50 * 2 + 12 + 12 + 4, &nan, 4);  // triangle 2, vertex 1, y
+  EXPECT_GRASPMAP_ERROR(read_mesh(dir.write("g.stl", with_nan)), "g.stl: ", "vertex", "not finite");
 }
 
 TEST(CloudMesh, OffFiles) {

@@ -14,6 +14,10 @@ namespace {
 class Welder {
  public:
   int add(const Eigen::Vector3d& v) {
+    if (!v.allFinite()) {  // NaN breaks the map's ordering; read_mesh refuses the vertex
+      mesh.vertices.push_back(v);
+      return int(mesh.vertices.size()) - 1;
+    }
     const auto [it, inserted] = ids_.try_emplace({v.x(), v.y(), v.z()}, int(mesh.vertices.size()));
     if (inserted) mesh.vertices.push_back(v);
     return it->second;

@@ -210,18 +210,17 @@ def cloud_cases(Case, w):
         compute(f"cloud/ply_header/{fmt}/format_bad", w.put(f"hdr_fmt_{fmt}.ply", body.replace(b"format ", b"format x", 1)))
         compute(f"cloud/ply_header/{fmt}/type_bad", w.put(f"hdr_type_{fmt}.ply", body.replace(b"property float x", b"property quux x", 1)))
         compute(f"cloud/ply_header/{fmt}/magic", w.put(f"hdr_magic_{fmt}.ply", b"plx" + body[3:]))
-    # Non-finite values.
+    # Non-finite values. A point with a NaN or inf coordinate is an invalid measurement (no return,
+    # out of range), dropped as PCL and Open3D drop it (make_cloud, docs/cli.md): a good input. A
+    # cloud with nothing else is bad.
     for label, val in (("nan", np.nan), ("inf", np.inf), ("ninf", -np.inf)):
         bad = pts.copy()
         bad[5, 1] = val
-        compute(f"cloud/value/{label}.ply", w.put(f"val_{label}.ply", ply_bytes(bad, nrm)))
-        compute(f"cloud/value/{label}_bin.ply", w.put(f"val_{label}_bin.ply", ply_bytes(bad, nrm, fmt="binary")))
-        compute(f"cloud/value/{label}.xyz", w.put(f"val_{label}.xyz", xyz_bytes(bad, nrm)))
-        badn = nrm.copy()
-        badn[7, 0] = val
-        compute(f"cloud/value/{label}_normal.xyz", w.put(f"val_{label}_normal.xyz", xyz_bytes(pts, badn)))
-        if label != "nan":  # a NaN point in a PCD is an unmeasured pixel, not an error
-            compute(f"cloud/value/{label}.pcd", w.put(f"val_{label}.pcd", pcd_bytes(bad, nrm)))
+        for ext, data in ((".ply", ply_bytes(bad, nrm)), ("_bin.ply", ply_bytes(bad, nrm, fmt="binary")),
+                          (".xyz", xyz_bytes(bad, nrm)), (".pcd", pcd_bytes(bad, nrm, data="binary"))):
+            path = w.put(f"val_{label}{ext}", data)
+            cases.append(Case(f"good/value_{label}{ext}", ["compute", path, "-q", "-o", w.out(f"v_{label}{ext}.h5"),
+                                                          "--resolution", "0.01"], [], good=True))
     allnan = np.full_like(pts, np.nan)
     compute("cloud/value/all_nan.pcd", w.put("val_all_nan.pcd", pcd_bytes(allnan, nrm, data="binary")))
     compute("cloud/value/text.xyz", w.put("val_text.xyz", b"0 0 0\n1 2 banana\n"))
