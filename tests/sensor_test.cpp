@@ -143,8 +143,9 @@ TEST(SensorScan, ViewsOnSphereAreDistinctAndAimed) {
   for (std::size_t i = 0; i < views.size(); ++i)
     EXPECT_EQ(views[i].world_from_camera.matrix(), again[i].world_from_camera.matrix());
   EXPECT_EQ(views_on_sphere(1, 2.0, target).size(), 1u);
-  EXPECT_GRASPMAP_ERROR(views_on_sphere(0, 1.0, target), "'count'");
-  EXPECT_GRASPMAP_ERROR(views_on_sphere(3, 0.0, target), "'distance'");
+  EXPECT_GRASPMAP_ERROR(views_on_sphere(0, 1.0, target), "views_on_sphere::count: must be >= 1");
+  EXPECT_GRASPMAP_ERROR(views_on_sphere(3, 0.0, target),
+                        "view_from_direction::distance: must be finite and > 0");
 }
 
 TEST(SensorNoiseModel, AxialStdMatchesModel) {
@@ -268,6 +269,16 @@ TEST(SensorScan, DepthRangeAndErrors) {
   cam = {};
   cam.fy = -1;
   EXPECT_GRASPMAP_ERROR(scan_mesh(cube(kEdge), view, cam, off), "CameraIntrinsics::fy:");
+  // Values that would make ray directions overflow (Embree aborted on them).
+  for (auto [field, value] : {std::pair{"cx", -1e300}, {"cy", 1e300}, {"fx", 1e-300}, {"fy", 1e300}}) {
+    cam = {};
+    (std::string(field) == "cx"   ? cam.cx
+     : std::string(field) == "cy" ? cam.cy
+     : std::string(field) == "fx" ? cam.fx
+                                  : cam.fy) = value;
+    const std::string name = std::string("CameraIntrinsics::") + field;
+    EXPECT_GRASPMAP_ERROR(scan_mesh(cube(kEdge), view, cam, off), name.c_str(), "px");
+  }
   cam = {};
   cam.width = cam.height = 20000;
   EXPECT_GRASPMAP_ERROR(scan_mesh(cube(kEdge), view, cam, off), "CameraIntrinsics::width * height:");

@@ -23,14 +23,14 @@ namespace graspmap {
 struct CameraIntrinsics {
   int width = 640;         ///< pixels (> 0)
   int height = 480;        ///< pixels (> 0); width * height ≤ 1e8
-  double fx = 615.0;       ///< focal length in pixels (> 0)
-  double fy = 615.0;       ///< focal length in pixels (> 0)
-  double cx = 319.5;       ///< principal point, pixels
-  double cy = 239.5;       ///< principal point, pixels
+  double fx = 615.0;       ///< focal length in pixels, [1, 1e7]
+  double fy = 615.0;       ///< focal length in pixels, [1, 1e7]
+  double cx = 319.5;       ///< principal point, pixels, [-1e6, 1e6]
+  double cy = 239.5;       ///< principal point, pixels, [-1e6, 1e6]
   double min_depth = 0.2;  ///< returns nearer than this (true depth) are missing (≥ 0)
   double max_depth = 3.0;  ///< returns farther than this are missing (> min_depth)
 
-  /// Throws graspmap::Error "camera: '<field>' must be ..., got ..." for a bad value.
+  /// Throws graspmap::Error "CameraIntrinsics::<field>: must be ..., got ..." for a bad value.
   void validate() const;
 };
 

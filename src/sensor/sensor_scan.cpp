@@ -29,6 +29,8 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kMaxPixels = 1e8;
+constexpr double kMaxFocal = 1e7;      // px
+constexpr double kMaxPrincipal = 1e6;  // px
 
 void require_camera(bool ok, const char* field, const char* what, double got) {
   require_parameter(ok, "CameraIntrinsics", field, what, got);
@@ -269,10 +271,11 @@ void CameraIntrinsics::validate() const {
   require_camera(height > 0, "height", "> 0", height);
   require_camera(double(width) * double(height) <= kMaxPixels, "width * height", "<= 1e8",
                  double(width) * double(height));
-  require_camera(std::isfinite(fx) && fx > 0, "fx", "finite and > 0", fx);
-  require_camera(std::isfinite(fy) && fy > 0, "fy", "finite and > 0", fy);
-  require_camera(std::isfinite(cx), "cx", "finite", cx);
-  require_camera(std::isfinite(cy), "cy", "finite", cy);
+  // Bounds that keep every ray direction finite: (u - cx) / fx for a pixel u of the image.
+  require_camera(fx >= 1 && fx <= kMaxFocal, "fx", "within [1, 1e7] px", fx);
+  require_camera(fy >= 1 && fy <= kMaxFocal, "fy", "within [1, 1e7] px", fy);
+  require_camera(std::abs(cx) <= kMaxPrincipal, "cx", "within [-1e6, 1e6] px", cx);
+  require_camera(std::abs(cy) <= kMaxPrincipal, "cy", "within [-1e6, 1e6] px", cy);
   require_camera(std::isfinite(min_depth) && min_depth >= 0, "min_depth", "finite and >= 0", min_depth);
   require_camera(std::isfinite(max_depth) && max_depth > min_depth, "max_depth", "finite and > min_depth",
                  max_depth);
@@ -306,14 +309,14 @@ View look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, const Ei
 
 View view_from_direction(const Eigen::Vector3d& direction, double distance, const Eigen::Vector3d& target) {
   if (!direction.allFinite() || !(direction.norm() > 0))
-    throw Error("view: 'direction' must be a finite non-zero vector");
+    throw Error("view_from_direction::direction: must be a finite non-zero vector");
   if (!std::isfinite(distance) || !(distance > 0))
-    throw Error("view: 'distance' must be finite and > 0, got " + format_parameter(distance));
+    throw Error("view_from_direction::distance: must be finite and > 0, got " + format_parameter(distance));
   return look_at(target + distance * direction.normalized(), target);
 }
 
 std::vector<View> views_on_sphere(int n, double distance, const Eigen::Vector3d& target) {
-  if (n < 1) throw Error("views: 'count' must be >= 1, got " + std::to_string(n));
+  if (n < 1) throw Error("views_on_sphere::count: must be >= 1, got " + std::to_string(n));
   std::vector<View> views;
   views.reserve(std::size_t(n));
   const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
