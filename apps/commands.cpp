@@ -4,19 +4,19 @@
 #include <fmt/core.h>
 
 #include <cmath>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "graspmap/atomic_file.hpp"
 #include "graspmap/cloud_io.hpp"
 #include "graspmap/error.hpp"
 #include "graspmap/file_hash.hpp"
 #include "graspmap/grade_weights_io.hpp"
 #include "graspmap/gripper.hpp"
 #include "graspmap/gripper_io.hpp"
+#include "graspmap/input_file.hpp"
 #include "graspmap/map_io.hpp"
 #include "graspmap/queries.hpp"
 #include "progress_bar.hpp"
@@ -194,7 +194,11 @@ json counts_json(const MapCounts& c) {
 }  // namespace
 
 int run_compute(const ComputeOptions& options) {
-  GripperModel gripper = load_gripper(resolve_gripper(options.gripper));
+  const std::string gripper_file = resolve_gripper(options.gripper);
+  for (const std::string& input : {options.input, gripper_file, options.weights_file, options.reference})
+    protect_input(input);
+  check_output_path(options.output);  // before the long work: a bad -o fails at once
+  GripperModel gripper = load_gripper(gripper_file);
   ObjectInputParams object_params = options.object;
   MapParams params = options.map;
   if (!options.reference.empty()) {  // the reference map's object frame and grid
@@ -254,7 +258,23 @@ int run_compute(const ComputeOptions& options) {
   return 0;
 }
 
+namespace {
+
+/// Where `scan` writes view i of `count`: OUTPUT itself for one view, else view.pcd ->
+/// view-000.pcd, view-001.pcd, ...
+std::string scan_output_path(const std::string& output, std::size_t i, std::size_t count) {
+  if (count == 1) return output;
+  const fs::path out(output);
+  return (out.parent_path() / fmt::format("{}-{:03d}{}", out.stem().string(), i, out.extension().string()))
+      .string();
+}
+
+}  // namespace
+
 int run_scan(const ScanCommandOptions& options) {
+  protect_input(options.mesh);
+  const std::size_t count = options.views > 0 ? std::size_t(options.views) : 1;
+  for (std::size_t i = 0; i < count; ++i) check_output_path(scan_output_path(options.output, i, count));
   const Mesh mesh = read_mesh(options.mesh);
   Eigen::AlignedBox3d bounds;
   for (const auto& v : mesh.vertices) bounds.extend(v);
@@ -271,13 +291,8 @@ int run_scan(const ScanCommandOptions& options) {
   const std::vector<DepthScan> scans = scan_mesh(mesh, views, options.scan);
   PcdWriteOptions pcd;
   pcd.binary = !options.ascii;
-  const std::filesystem::path out(options.output);
   for (std::size_t i = 0; i < scans.size(); ++i) {
-    std::string path = options.output;
-    if (scans.size() > 1)  // view.pcd -> view-000.pcd, view-001.pcd, ...
-      path =
-          (out.parent_path() / fmt::format("{}-{:03d}{}", out.stem().string(), i, out.extension().string()))
-              .string();
+    const std::string path = scan_output_path(options.output, i, scans.size());
     write_pcd(scans[i], path, pcd);
     const Eigen::Vector3d eye = scans[i].view.origin();
     fmt::print("{}: {} x {} organised, {} valid points, viewpoint [{:+.4f} {:+.4f} {:+.4f}]\n", path,
@@ -386,11 +401,7 @@ int run_compare(const ViewOptions& options) {
 }
 
 int run_quality(const std::string& contacts_file) {
-  std::ifstream in(contacts_file, std::ios::binary);
-  if (!in) throw Error(fmt::format("cannot open '{}': {}", contacts_file, std::strerror(errno)));
-  std::stringstream text;
-  text << in.rdbuf();
-  std::cout << quality_report_json(text.str(), contacts_file) << "\n";
+  std::cout << quality_report_json(read_input_file(contacts_file), contacts_file) << "\n";
   return 0;
 }
 

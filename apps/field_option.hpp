@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "graspmap/parameters.hpp"
+#include "number_checks.hpp"
 #include "parameter_flags.hpp"
 
 namespace graspmap::cli {
@@ -38,20 +39,7 @@ inline std::string help_with_unit(std::string_view help, std::string_view unit) 
 /// A CLI11 check that accepts what `field` accepts.
 template <class Params>
 CLI::Validator field_validator(const ParamField<Params>& field) {
-  const std::string text = field.range_text();
-  return CLI::Validator(
-      [field, text](std::string& input) -> std::string {
-        double v = 0;
-        try {
-          std::size_t used = 0;
-          v = std::stod(input, &used);
-          if (used != input.size()) return "not a number: '" + input + "'";
-        } catch (const std::exception&) {
-          return "not a number: '" + input + "'";
-        }
-        return field.accepts(v) ? std::string() : "must be " + text + ", got " + input;
-      },
-      text);
+  return number_check(field.range_text(), [field](double v) { return field.accepts(v); });
 }
 
 /// One option per (field, flag) of `flags`, bound to `params`.

@@ -8,8 +8,10 @@
 
 #include "commands.hpp"
 #include "field_option.hpp"
+#include "graspmap/atomic_file.hpp"
 #include "graspmap/error.hpp"
 #include "graspmap/version.hpp"
+#include "number_checks.hpp"
 #include "parameter_flags.hpp"
 #include "validate_command.hpp"
 
@@ -49,9 +51,9 @@ void add_compute(CLI::App& app, graspmap::cli::ComputeOptions& o, ComputeText& t
       ->check(CLI::Range(1, 100000000));
   c->add_option("--mesh-spacing", o.object.sampling.spacing,
                 "Sample a mesh at this point spacing instead (m)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(at_least(0));
   c->add_option("--downsample", o.object.downsample, "Voxel-downsample the cloud to this spacing (m)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(at_least(0));
   c->add_flag("--segment", o.object.segment, "Remove the dominant plane and keep one cluster");
   c->add_option("--pick", t.pick, "With --segment: keep the cluster nearest x,y,z");
   c->add_option("--viewpoint", t.viewpoint, "Sensor position x,y,z (orients estimated normals)");
@@ -99,6 +101,16 @@ void add_view(CLI::App& app, const std::string& name, const std::string& help, g
   c->add_flag("--json", o.json, "JSON output");
 }
 
+/// CLI11's message, except for a first word that is no subcommand: CLI11 then says "A subcommand
+/// is required", which hides the typo.
+std::string usage_error_text(CLI::App& app, const CLI::ParseError& e, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-' || !app.get_subcommands().empty()) return e.what();
+  std::string names;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+    names += (names.empty() ? "" : ", ") + sub->get_name();
+  return "unknown subcommand '" + std::string(argv[1]) + "' (subcommands: " + names + ")";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -129,7 +141,7 @@ int main(int argc, char** argv) {
       ->default_val("1,0,0");
   sc->add_option("--distance", scan.distance, "Camera distance from the target (m)")
       ->default_val(0.6)
-      ->check(CLI::PositiveNumber);
+      ->check(graspmap::cli::positive());
   sc->add_option("--target", scan.target, "Point looked at x,y,z (default: the mesh's bounding-box centre)");
   sc->add_option("--views", scan.views, "Views spread on a sphere instead of one direction")
       ->check(CLI::Range(1, 10000));
@@ -160,9 +172,11 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "graspmap: usage error: " << e.what() << " (see graspmap --help)\n";
+    std::cerr << "graspmap: usage error: " << usage_error_text(app, e, argc, argv)
+              << " (see graspmap --help)\n";
     return 2;
   }
+  graspmap::install_temporary_file_cleanup();  // Ctrl-C or SIGTERM during a write: no temporary left
 
   try {
     const std::string sub = app.get_subcommands().front()->get_name();

@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "field_option.hpp"
+#include "graspmap/atomic_file.hpp"
 #include "graspmap/cloud.hpp"
 #include "graspmap/cloud_io.hpp"
 #include "graspmap/error.hpp"
@@ -19,6 +20,7 @@
 #include "graspmap/gripper_io.hpp"
 #include "graspmap/map_io.hpp"
 #include "graspmap/preprocess.hpp"
+#include "number_checks.hpp"
 #include "progress_bar.hpp"
 #include "shipped_grippers.hpp"
 #include "validation_report.hpp"
@@ -49,14 +51,14 @@ CLI::App* add_validate_command(CLI::App& app, ValidateOptions& o) {
       ->check(CLI::IsMember({"pieces", "spheres"}));
   c->add_option("--concavity", o.concavity, "Convex pieces: how far a piece may reach outside the points (m)")
       ->default_val(0.005)
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   c->add_option("--piece-depth", o.piece_depth,
                 "Convex pieces: how deep inward the points are copied (m; at most half the local wall)")
       ->default_val(0.03)
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   c->add_option("--sphere-radius", o.sphere_radius, "Spheres (--cloud-model spheres): radius and spacing (m)")
       ->default_val(0.004)
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   c->add_flag("--no-table", o.no_table,
               "Free-floating object, no table (default: the object rests on the map's support plane)");
   c->add_flag("--segment", o.segment,
@@ -79,15 +81,14 @@ CLI::App* add_validate_command(CLI::App& app, ValidateOptions& o) {
   c->add_option(
        "--mass", o.mass,
        "Object mass (kg; default: the map's object_mass, the mass its friction_load assumed, else 0.2)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive());
   c->add_option("--friction", o.friction, "Coulomb friction mu (default: the map's friction)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(at_least(0));
   // The protocol's options: name, help, unit, default and range from the PhysicsParams table.
   add_field_options(c, p, physics_param_fields(), physics_flags());
   c->add_flag("--record", o.params.record_all,
               "Write OUT/records/trial_<n>.json (trajectory) for every trial");
-  c->add_option("--record-trial", o.record_trial, "Write the trajectory of trial N only")
-      ->check(CLI::NonNegativeNumber);
+  c->add_option("--record-trial", o.record_trial, "Write the trajectory of trial N only")->check(at_least(0));
   c->add_option("--record-stride", o.params.record_stride, "Record every this many steps")
       ->default_val(10)
       ->check(CLI::Range(1, 1000000));
@@ -146,6 +147,7 @@ std::string rate_text(const RateStats& r) {
 }  // namespace
 
 int run_validate(ValidateOptions options) {
+  protect_input(options.map);
   const GraspMap map = read_map(options.map);
   if (map.cells.empty()) throw Error(options.map + ": the map has no graspable cells: nothing to validate");
 
@@ -163,7 +165,9 @@ int run_validate(ValidateOptions options) {
       throw Error(options.map + ": no gripper_yaml stored in the map: pass --gripper");
     gripper = parse_gripper(map.gripper_yaml, options.map + " (gripper_yaml)");
   } else {
-    gripper = load_gripper(resolve_gripper(options.gripper));
+    const std::string gripper_file = resolve_gripper(options.gripper);
+    protect_input(gripper_file);
+    gripper = load_gripper(gripper_file);
     if (gripper.yaml_text != map.gripper_yaml)
       warn(fmt::format("gripper '{}' ({}) differs from the gripper the map was built with ('{}')",
                        gripper.name, options.gripper, map.gripper_name));
@@ -179,6 +183,7 @@ int run_validate(ValidateOptions options) {
   }
   if (!fs::is_regular_file(options.object))
     throw Error(fmt::format("{}: object file does not exist (--object)", options.object));
+  protect_input(options.object);
   info.object_file = options.object;
   info.object_hash = file_fnv1a64(options.object);
   if (info.object_hash != map.input_hash)
@@ -228,6 +233,7 @@ int run_validate(ValidateOptions options) {
   if (ec || !fs::is_directory(out))
     throw Error(fmt::format("{}: cannot create the output folder (-o): {}", options.output,
                             ec ? ec.message() : "exists and is not a folder"));
+  check_validation_outputs(options.output);  // before the trials: a bad -o fails at once
 
   // The table: the map's support plane (object frame) unless --no-table.
   TableInfo& table = info.table;

@@ -429,6 +429,11 @@ std::string trial_record_json(const ValidationTrial& trial, const TrialRecord& r
   return j.dump() + "\n";
 }
 
+void check_validation_outputs(const std::string& out_dir) {
+  for (const char* name : {"trials.csv", "trials.json", "summary.json", "report.html"})
+    check_output_path((std::filesystem::path(out_dir) / name).string());
+}
+
 void write_validation_outputs(const GraspMap& map, const ValidationRun& run, const ValidationParams& params,
                               const ValidationInfo& info, const std::string& out_dir) {
   std::error_code ec;

@@ -12,6 +12,10 @@ namespace graspmap::cli {
 void write_validation_outputs(const GraspMap& map, const ValidationRun& run, const ValidationParams& params,
                               const ValidationInfo& info, const std::string& out_dir);
 
+/// check_output_path for each file write_validation_outputs writes into `out_dir` (an existing
+/// folder), so that a refused one fails before the trials.
+void check_validation_outputs(const std::string& out_dir);
+
 /// One line on the table of the trials: "plane 0 0 1 . p + 0 = 0 (the map's support plane);
 /// the object settled 0.1 mm, 0.2 deg" or "none: ... (free-floating trials)".
 std::string table_text(const TableInfo& table);

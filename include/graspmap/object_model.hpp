@@ -64,6 +64,8 @@ class ObjectModel {
   /// `d2` (fewer than k when the model is smaller). Thread-safe.
   void nearest(const Eigen::Vector3d& q, int k, std::vector<int>& ids, std::vector<double>& d2) const;
   std::size_t size() const { return points_.size(); }
+  /// The cloud's source (Cloud::source: its file), for messages; empty for a cloud made in memory.
+  const std::string& source() const { return source_; }
 
  private:
   std::vector<Eigen::Vector3d> points_, normals_;
@@ -73,6 +75,7 @@ class ObjectModel {
   std::optional<Eigen::Vector3d> viewpoint_;
   std::optional<SupportPlane> support_;
   std::unique_ptr<PointIndex> index_;
+  std::string source_;
 };
 
 }  // namespace graspmap

@@ -6,7 +6,9 @@
 
 namespace graspmap::detail {
 
-void fail(const std::string& file, const std::string& what) { throw Error(file + ": " + what); }
+void fail(const std::string& file, const std::string& what) {
+  throw Error(file.empty() ? what : file + ": " + what);  // a cloud made in memory has no source
+}
 
 std::string quote(std::string_view token) {
   constexpr std::size_t kMax = 40;

@@ -5,7 +5,7 @@
 
 namespace graspmap::detail {
 
-/// Throws graspmap::Error("<file>: <what>").
+/// Throws graspmap::Error("<file>: <what>"), or Error("<what>") when `file` is empty.
 [[noreturn]] void fail(const std::string& file, const std::string& what);
 
 /// The token quoted for a message: 'abc', control characters escaped, long tokens shortened.

@@ -163,6 +163,7 @@ ObjectModel::ObjectModel(const Cloud& cloud, const ObjectParams& params) {
   }
   if (cloud.viewpoint) viewpoint_ = R.transpose() * (*cloud.viewpoint - origin);
   if (params.support) support_ = params.support->transformed(input_from_object_.inverse(Eigen::Isometry));
+  source_ = cloud.source;
   index_ = std::make_unique<PointIndex>(points_);
   spacing_ = median_neighbour_distance(points_, *index_);
   noise_ = median_plane_residual(points_, *index_);

@@ -15,12 +15,7 @@ ObjectModel prepare_object(Cloud cloud, const ObjectInputParams& params) {
   }
   ObjectParams object = params.object;
   if (!object.support) object.support = choose_support(cloud, params.support, table);
-  try {
-    return ObjectModel(cloud, object);
-  } catch (const Error& e) {
-    if (cloud.source.empty()) throw;
-    throw Error(cloud.source + ": " + e.what());
-  }
+  return ObjectModel(cloud, object);  // its messages name cloud.source already
 }
 
 }  // namespace graspmap

@@ -9,19 +9,15 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <random>
 
 #include "graspmap/error.hpp"
+#include "io/output_policy.hpp"
 
 namespace graspmap {
 namespace {
 
-std::string folder_of(const std::string& path) {
-  const std::filesystem::path p(path);
-  const std::filesystem::path parent = p.parent_path();
-  return parent.empty() ? std::string(".") : parent.string();
-}
+using io::folder_of;
 
 std::string random_suffix() {
   static std::atomic<std::uint64_t> counter{0};
@@ -51,15 +47,11 @@ bool fsync_path(const std::string& path, int flags) {
 
 AtomicFile::AtomicFile(std::string final_path) : final_path_(std::move(final_path)) {
   if (final_path_.empty()) throw Error("output path is empty");
-  const std::string folder = folder_of(final_path_);
-  struct stat st {};
-  if (::stat(folder.c_str(), &st) != 0)
-    throw Error(final_path_ + ": cannot write: folder '" + folder + "' " +
-                (errno == ENOENT ? std::string("does not exist") : std::strerror(errno)));
-  if (!S_ISDIR(st.st_mode)) throw Error(final_path_ + ": cannot write: '" + folder + "' is not a folder");
-  if (::stat(final_path_.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
-    throw Error(final_path_ + ": cannot write: it is a folder");
-  temp_path_ = final_path_ + ".tmp-" + std::to_string(::getpid()) + "-" + random_suffix();
+  target_path_ = io::resolve_output_target(final_path_);
+  io::check_output_target(final_path_, target_path_);
+  io::sweep_stale_temporaries(target_path_);
+  temp_path_ = target_path_ + ".tmp-" + std::to_string(::getpid()) + "-" + random_suffix();
+  slot_ = io::register_temporary(temp_path_);
 }
 
 AtomicFile::~AtomicFile() {
@@ -70,6 +62,7 @@ void AtomicFile::discard() noexcept {
   if (committed_ || discarded_) return;
   discarded_ = true;
   ::unlink(temp_path_.c_str());  // ENOENT (never created) is fine
+  io::unregister_temporary(slot_);
 }
 
 void AtomicFile::commit() {
@@ -81,23 +74,39 @@ void AtomicFile::commit() {
     discard();
     throw Error(final_path_ + ": cannot replace: temporary file '" + temp_path_ + "': " + reason);
   }
+  try {  // the target may have changed since the constructor checked it
+    io::check_output_target(final_path_, target_path_);
+  } catch (const Error&) {
+    discard();
+    throw;
+  }
+  const int mode = io::existing_mode(target_path_);
+  if (mode >= 0 && ::chmod(temp_path_.c_str(), mode_t(mode)) != 0) {
+    const std::string reason = std::strerror(errno);
+    discard();
+    throw Error(final_path_ + ": cannot replace: setting the permissions of '" + temp_path_ + "': " + reason);
+  }
   if (!fsync_path(temp_path_, O_RDONLY)) {
     const std::string reason = std::strerror(errno);
     discard();
     throw Error(final_path_ + ": cannot replace: flushing '" + temp_path_ + "': " + reason);
   }
-  if (::rename(temp_path_.c_str(), final_path_.c_str()) != 0) {
+  if (::rename(temp_path_.c_str(), target_path_.c_str()) != 0) {
     const std::string reason = std::strerror(errno);
     discard();
     throw Error(final_path_ + ": cannot replace: " + reason);
   }
   committed_ = true;
-  fsync_path(folder_of(final_path_), O_RDONLY | O_DIRECTORY);  // best effort: persist the rename
+  io::unregister_temporary(slot_);
+  fsync_path(folder_of(target_path_), O_RDONLY | O_DIRECTORY);  // best effort: persist the rename
 }
 
 void AtomicFile::write(std::string_view contents) {
-  const int fd = ::open(temp_path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  // An existing target's bits from the start (never more open than it was), else 0666 less umask.
+  const int mode = io::existing_mode(target_path_);
+  const int fd = ::open(temp_path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, mode >= 0 ? 0600 : 0666);
   if (fd < 0) throw Error(final_path_ + ": cannot write: " + std::strerror(errno));
+  if (mode >= 0) ::fchmod(fd, mode_t(mode));  // commit() sets them again, and reports a failure
   const char* p = contents.data();
   std::size_t left = contents.size();
   while (left > 0) {

@@ -1,11 +1,14 @@
 #include "graspmap/file_hash.hpp"
 
+#include <sys/stat.h>
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <vector>
 
 #include "graspmap/error.hpp"
+#include "io/file_type.hpp"
 
 namespace graspmap {
 
@@ -24,6 +27,10 @@ std::string hex16(std::uint64_t value) {
 }
 
 std::string file_fnv1a64(const std::string& path) {
+  struct stat st {};  // a device or FIFO would never end (or never start)
+  if (::stat(path.c_str(), &st) != 0) throw Error(path + ": cannot read: " + std::strerror(errno));
+  if (!S_ISREG(st.st_mode))
+    throw Error(path + ": cannot read: it is " + io::file_type_name(st.st_mode) + ", not a regular file");
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) throw Error(path + ": cannot read: " + std::strerror(errno));
   std::vector<char> buf(1 << 16);

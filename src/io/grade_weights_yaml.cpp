@@ -7,15 +7,15 @@
 
 #include "graspmap/error.hpp"
 #include "graspmap/grade_weights_io.hpp"
+#include "graspmap/input_file.hpp"
 
 namespace graspmap {
 
 GradeWeights load_grade_weights(const std::string& path) {
+  const std::string text = read_input_file(path);  // a regular file: no hang on a FIFO or device
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw Error(path + ": cannot read the file");
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw Error(path + ": invalid YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }

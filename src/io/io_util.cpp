@@ -3,51 +3,20 @@
 #include <algorithm>
 #include <bit>
 #include <cctype>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
-#include <memory>
 
 #include "graspmap/error.hpp"
+#include "graspmap/input_file.hpp"
 
 namespace graspmap::io {
 
-namespace {
-struct FileCloser {
-  void operator()(std::FILE* f) const { std::fclose(f); }
-};
-using FilePtr = std::unique_ptr<std::FILE, FileCloser>;
-
-std::string read_stream(std::FILE* f, const std::string& path, std::size_t max_bytes) {
-  std::string data;
-  char buf[1 << 16];
-  while (data.size() < max_bytes) {
-    const std::size_t want = std::min(sizeof buf, max_bytes - data.size());
-    const std::size_t got = std::fread(buf, 1, want, f);
-    data.append(buf, got);
-    if (got < want) {
-      if (std::ferror(f)) throw Error("cannot read '" + path + "': " + std::strerror(errno));
-      break;
-    }
-  }
-  return data;
-}
-}  // namespace
-
-std::string read_file(const std::string& path) {
-  errno = 0;
-  FilePtr f(std::fopen(path.c_str(), "rb"));
-  if (!f) throw Error("cannot open '" + path + "': " + std::strerror(errno ? errno : ENOENT));
-  return read_stream(f.get(), path, std::string::npos);
-}
+std::string read_file(const std::string& path) { return read_input_file(path); }
 
 std::string read_file_prefix(const std::string& path, std::size_t max_bytes) {
-  FilePtr f(std::fopen(path.c_str(), "rb"));
-  if (!f) return {};
   try {
-    return read_stream(f.get(), path, max_bytes);
+    return read_input_file(path, max_bytes);
   } catch (const Error&) {
     return {};
   }

@@ -12,10 +12,12 @@
 #include <string>
 #include <vector>
 
+#include "common/messages.hpp"
 #include "graspmap/error.hpp"
 #include "graspmap/map.hpp"
 #include "graspmap/map_io.hpp"
 #include "graspmap/so3_grid.hpp"
+#include "io/file_type.hpp"
 #include "io/map_hdf5.hpp"
 
 namespace graspmap {
@@ -113,8 +115,30 @@ class Reader {
 
   Handle dataset(const std::string& p) const {
     if (!exists(p)) fail("missing dataset '" + p + "'");
-    return Handle::checked(H5Dopen2(file_, p.c_str(), H5P_DEFAULT), H5Dclose,
-                           [&] { fail("'" + p + "' is not a dataset"); });
+    Handle ds = Handle::checked(H5Dopen2(file_, p.c_str(), H5P_DEFAULT), H5Dclose,
+                                [&] { fail("'" + p + "' is not a dataset"); });
+    require_filters(ds, p);
+    return ds;
+  }
+
+  /// Refuses a dataset compressed with a mandatory filter this HDF5 library lacks (it would fail
+  /// to read as if the file were damaged). An optional one may have been skipped when writing.
+  void require_filters(const Handle& ds, const std::string& p) const {
+    const Handle dcpl = opened(H5Dget_create_plist(ds.get()), H5Pclose, "H5Dget_create_plist failed");
+    const int n = H5Pget_nfilters(dcpl.get());
+    for (int i = 0; i < n; ++i) {
+      unsigned flags = 0, config = 0;
+      std::size_t values = 0;
+      char name[64] = "";
+      const H5Z_filter_t id =
+          H5Pget_filter2(dcpl.get(), unsigned(i), &flags, &values, nullptr, sizeof name, name, &config);
+      if (id < 0) malformed("H5Pget_filter2 failed");
+      if ((flags & H5Z_FLAG_OPTIONAL) || H5Zfilter_avail(id) > 0) continue;
+      name[sizeof name - 1] = '\0';
+      fail("dataset '" + p + "' is compressed with HDF5 filter " + std::to_string(id) +
+           (name[0] ? " " + detail::quote(name) : std::string()) +
+           ", which this HDF5 library lacks (install its filter plugin, see HDF5_PLUGIN_PATH)");
+    }
   }
 
   static bool has_attribute(const Handle& obj, const std::string& name) {
@@ -453,7 +477,8 @@ GraspMap read_contents(const std::string& path, hid_t file) {
 GraspMap read_map(const std::string& path) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) throw Error(path + ": cannot open: " + std::strerror(errno));
-  if (S_ISDIR(st.st_mode)) throw Error(path + ": cannot open: it is a folder");
+  if (!S_ISREG(st.st_mode))  // a FIFO would block HDF5, a device feed it without end
+    throw Error(path + ": cannot open: it is " + io::file_type_name(st.st_mode) + ", not a regular file");
   const map_hdf5::Lock hdf5;
   const htri_t is_hdf5 = H5Fis_hdf5(path.c_str());
   if (is_hdf5 <= 0) throw Error(path + ": not an HDF5 file (or truncated)");

@@ -37,6 +37,15 @@ std::string fmt_shortest(double v) {
   return buf;
 }
 
+/// The object's size for a grid that is too large, with a units hint when it is implausible for a
+/// graspable object (docs/conventions.md: lengths in metres).
+std::string size_hint(const Eigen::AlignedBox3d& bounds) {
+  const double across = bounds.sizes().maxCoeff();
+  std::string hint = " (the object is " + fmt_g(across) + " m across";
+  if (across > 10) hint += ": is the file in millimetres? graspmap reads metres";
+  return hint + ")";
+}
+
 }  // namespace
 
 Eigen::Vector3i GridSpec::voxel_coords(std::int64_t index) const {
@@ -76,7 +85,7 @@ GridSpec make_grid(const Eigen::AlignedBox3d& bounds, double margin, double reso
   if (!(total <= double(max_cells)))
     throw Error("grid of " + fmt_g(total) + " cells exceeds the limit of " + fmt_g(double(max_cells)) +
                 " cells; raise MapParams::resolution (now " + fmt_shortest(resolution) +
-                " m) or lower MapParams::orientations");
+                " m) or lower MapParams::orientations" + size_hint(bounds));
 
   for (int a = 0; a < 3; ++a)
     if (voxels[a] > double(std::numeric_limits<int>::max()))

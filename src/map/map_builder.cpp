@@ -124,8 +124,13 @@ GridSpec map_grid(const ObjectModel& object, const GripperModel& gripper, const 
     return g;
   }
   const GraspSimulator simulator(object, gripper, params.simulation);
-  return make_grid(object.bounds(), std::max(simulator.reach(), gripper.reach()), params.resolution,
-                   params.orientations, params.max_cells);
+  try {
+    return make_grid(object.bounds(), std::max(simulator.reach(), gripper.reach()), params.resolution,
+                     params.orientations, params.max_cells);
+  } catch (const Error& e) {  // make_grid's messages name no file: name the object's
+    if (object.source().empty()) throw;
+    throw Error(object.source() + ": " + e.what());
+  }
 }
 
 GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const MapParams& params,

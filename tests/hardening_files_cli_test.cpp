@@ -1,0 +1,150 @@
+// The command line's files and messages (issue 14, items 2, 6 and 7): outputs checked before the
+// work and never an input, links written through, modes kept; readable usage errors; the
+// millimetre hint; the source named once.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "analytic_shapes.hpp"
+#include "cli_runner.hpp"
+#include "test_util.hpp"
+
+namespace graspmap {
+namespace {
+
+namespace fs = std::filesystem;
+using test::CliRun;
+using test::lines;
+using test::run_cli;
+using test::slurp;
+
+const std::string kCompute = " --gripper " + std::string(GRASPMAP_SOURCE_DIR) +
+                             "/grippers/robotiq-2f85.yaml --resolution 0.01 --orientations 72 -q";
+
+/// A 40 x 50 x 60 mm box with exact normals, lengths scaled by `scale` (1000: millimetres).
+std::string write_box(const test::TempDir& dir, const std::string& name, double scale = 1) {
+  Cloud box = test::box_cloud({0.04, 0.05, 0.06}, 0.0025);
+  for (Eigen::Vector3d& p : box.points) p *= scale;
+  return test::write_xyz(dir, name, box);
+}
+
+/// One line on stderr naming `part`, exit status 1.
+void expect_one_line_error(const CliRun& r, const std::string& part) {
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find(part), std::string::npos) << r.err;
+}
+
+TEST(CliFiles, OutputThatIsAnInputIsRefused) {
+  test::TempDir dir;
+  const std::string box = write_box(dir, "box.xyz");
+  const std::string before = slurp(box);
+  expect_one_line_error(run_cli("compute " + box + kCompute + " -o " + box, dir),
+                        box + ": cannot write: it is the input file '" + box + "'");
+  fs::create_symlink(box, dir.file("alias.h5"));
+  expect_one_line_error(run_cli("compute " + box + kCompute + " -o " + dir.file("alias.h5"), dir),
+                        "it is the input file");
+  const std::string gripper =
+      dir.write("g.yaml", slurp(std::string(GRASPMAP_SOURCE_DIR) + "/grippers/robotiq-2f85.yaml"));
+  expect_one_line_error(run_cli("compute " + box + " --gripper " + gripper + " -q -o " + gripper, dir),
+                        "it is the input file '" + gripper + "'");
+  EXPECT_EQ(slurp(box), before);
+  EXPECT_TRUE(fs::is_symlink(dir.file("alias.h5")));
+
+  const std::string mesh = dir.write(
+      "cube.obj", "v 0 0 0\nv 0.05 0 0\nv 0 0.05 0\nv 0 0 0.05\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+  const std::string mesh_before = slurp(mesh);
+  expect_one_line_error(run_cli("scan " + mesh + " -o " + mesh, dir), "it is the input file");
+  EXPECT_EQ(slurp(mesh), mesh_before);
+}
+
+TEST(CliFiles, OutputIsCheckedBeforeTheWork) {
+  test::TempDir dir;
+  // The input does not exist either: the output's folder is what the command reports, so it was
+  // checked first (before the issue it was reported after the whole compute).
+  CliRun r =
+      run_cli("compute " + dir.file("missing.xyz") + kCompute + " -o " + dir.file("missing_dir/map.h5"), dir);
+  expect_one_line_error(r, dir.file("missing_dir/map.h5") + ": cannot write: folder");
+  EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
+  const std::string fifo = dir.file("out.h5");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+  expect_one_line_error(run_cli("compute " + dir.file("missing.xyz") + kCompute + " -o " + fifo, dir),
+                        "it is a FIFO (named pipe), not a regular file (refusing to replace it)");
+  EXPECT_TRUE(fs::is_fifo(fifo));
+}
+
+TEST(CliFiles, LinkIsWrittenThroughAndModeKept) {
+  test::TempDir dir;
+  const std::string box = write_box(dir, "box.xyz");
+  const std::string real = dir.write("real.h5", "placeholder");
+  ASSERT_EQ(::chmod(real.c_str(), 0600), 0);
+  fs::create_symlink("real.h5", dir.file("link.h5"));
+  const CliRun r = run_cli("compute " + box + kCompute + " -o " + dir.file("link.h5"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::is_symlink(dir.file("link.h5")));
+  EXPECT_NE(slurp(real), "placeholder");
+  struct stat st {};
+  ASSERT_EQ(::stat(real.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 07777, 0600u);
+  EXPECT_EQ(run_cli("info " + dir.file("link.h5"), dir).code, 0);
+}
+
+TEST(CliFiles, InputThatIsAFolderIsOneLine) {
+  test::TempDir dir;
+  fs::create_directory(dir.file("cloud.pcd"));
+  expect_one_line_error(
+      run_cli("compute " + dir.file("cloud.pcd") + kCompute + " -o " + dir.file("m.h5"), dir),
+      "cloud.pcd': it is a folder, not a regular file");
+  fs::create_directory(dir.file("c.json"));
+  expect_one_line_error(run_cli("quality " + dir.file("c.json"), dir), "it is a folder, not a regular file");
+}
+
+TEST(CliMessages, UsageErrorsAreReadable) {
+  test::TempDir dir;
+  CliRun r = run_cli("compute x.xyz --friction -1", dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--friction: must be >= 0 (no upper limit), got -1"), std::string::npos) << r.err;
+  EXPECT_LT(r.err.size(), 200u) << r.err;  // no 309-digit DBL_MAX
+  r = run_cli("compute x.xyz --max-friction-load 0", dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--max-friction-load: must be > 0 (no upper limit), got 0"), std::string::npos)
+      << r.err;
+  r = run_cli("compute x.xyz --min-support 2", dir);
+  EXPECT_NE(r.err.find("--min-support: must be within [0, 1], got 2"), std::string::npos) << r.err;
+  r = run_cli("compute x.xyz --friction nan", dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--friction: must be >= 0"), std::string::npos) << r.err;
+  r = run_cli("validate m.h5 --friction -1", dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_LT(r.err.size(), 200u) << r.err;
+  r = run_cli("comptue x.xyz", dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("unknown subcommand 'comptue' (subcommands: compute, info, best, compare"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(run_cli("", dir).err.find("A subcommand is required"), std::string::npos);
+}
+
+TEST(CliMessages, MillimetreCloudIsNamedWithAUnitsHint) {
+  test::TempDir dir;
+  const std::string box = write_box(dir, "box_mm.xyz", 1000);
+  const CliRun r = run_cli("compute " + box + kCompute + " -o " + dir.file("m.h5"), dir);
+  expect_one_line_error(r, box + ": grid of ");
+  EXPECT_NE(r.err.find("exceeds the limit"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("the object is 60 m across: is the file in millimetres?"), std::string::npos) << r.err;
+}
+
+TEST(CliMessages, TooFewPointsNamesTheFileOnce) {
+  test::TempDir dir;
+  const std::string few =
+      dir.write("few.xyz", "0 0 0 0 0 1\n0.01 0 0 0 0 1\n0 0.01 0 0 0 1\n0 0 0.01 1 0 0\n");
+  const CliRun r = run_cli("compute " + few + kCompute + " -o " + dir.file("m.h5"), dir);
+  expect_one_line_error(r, few + ": too few points");
+  EXPECT_EQ(r.err.find(few), r.err.rfind(few)) << r.err;
+}
+
+}  // namespace
+}  // namespace graspmap
