@@ -2,9 +2,12 @@
 // work and never an input, links written through, modes kept; readable usage errors; the
 // millimetre hint; the source named once.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <filesystem>
 
 #include "analytic_shapes.hpp"
@@ -73,6 +76,42 @@ TEST(CliFiles, OutputIsCheckedBeforeTheWork) {
   expect_one_line_error(run_cli("compute " + dir.file("missing.xyz") + kCompute + " -o " + fifo, dir),
                         "it is a FIFO (named pipe), not a regular file (refusing to replace it)");
   EXPECT_TRUE(fs::is_fifo(fifo));
+}
+
+TEST(CliFiles, ValidateChecksItsOutputsBeforeTheTrials) {
+  test::TempDir dir;
+  const std::string box = write_box(dir, "box.xyz"), map = dir.file("box.h5");
+  ASSERT_EQ(run_cli("compute " + box + kCompute + " -o " + map, dir).code, 0);
+  fs::create_directory(dir.file("out"));
+  const std::string report = dir.file("out/report.html");
+  ASSERT_EQ(::mkfifo(report.c_str(), 0644), 0);
+  expect_one_line_error(run_cli("validate " + map + " -q -o " + dir.file("out"), dir),
+                        report + ": cannot write: it is a FIFO (named pipe), not a regular file");
+  EXPECT_EQ(test::TempDir::entries_of(dir.file("out")), std::vector<std::string>{"report.html"});
+  expect_one_line_error(run_cli("validate " + map + " -q -o " + map, dir), "cannot create the output folder");
+}
+
+TEST(CliFiles, SignalEndsTheCommandWithThatSignal) {
+  // The CLI's handlers remove temporaries, then re-raise: the exit status stays the signal's.
+  test::TempDir dir;
+  const std::string box = write_box(dir, "box.xyz"), out = dir.file("slow.h5");
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::freopen("/dev/null", "w", stdout);
+    ::freopen("/dev/null", "w", stderr);
+    ::execl(GRASPMAP_CLI, GRASPMAP_CLI, "compute", box.c_str(), "--resolution", "0.002", "--orientations",
+            "600", "--threads", "1", "-q", "-o", out.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::usleep(1500 * 1000);
+  ::kill(child, SIGTERM);
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  if (WIFEXITED(status))
+    GTEST_SKIP() << "the compute ended (status " << WEXITSTATUS(status) << ") before the signal";
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) << "status " << status;
+  EXPECT_EQ(test::TempDir::entries_of(dir.path()), std::vector<std::string>{"box.xyz"});
 }
 
 TEST(CliFiles, LinkIsWrittenThroughAndModeKept) {
