@@ -9,6 +9,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <utility>
 
 #include "analytic_shapes.hpp"
 #include "cli_runner.hpp"
@@ -141,23 +142,26 @@ TEST(CliFiles, InputThatIsAFolderIsOneLine) {
 }
 
 TEST(CliMessages, UsageErrorsAreReadable) {
+  // The options outside the field tables were CLI::NonNegativeNumber / PositiveNumber: CLI11
+  // printed their DBL_MAX bound in 309 digits and let NaN through.
   test::TempDir dir;
-  CliRun r = run_cli("compute x.xyz --friction -1", dir);
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("--friction: must be >= 0 (no upper limit), got -1"), std::string::npos) << r.err;
-  EXPECT_LT(r.err.size(), 200u) << r.err;  // no 309-digit DBL_MAX
-  r = run_cli("compute x.xyz --max-friction-load 0", dir);
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("--max-friction-load: must be > 0 (no upper limit), got 0"), std::string::npos)
-      << r.err;
-  r = run_cli("compute x.xyz --min-support 2", dir);
-  EXPECT_NE(r.err.find("--min-support: must be within [0, 1], got 2"), std::string::npos) << r.err;
-  r = run_cli("compute x.xyz --friction nan", dir);
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("--friction: must be >= 0"), std::string::npos) << r.err;
-  r = run_cli("validate m.h5 --friction -1", dir);
-  EXPECT_EQ(r.code, 2);
-  EXPECT_LT(r.err.size(), 200u) << r.err;
+  const std::pair<const char*, const char*> kChecks[] = {
+      {"compute x.xyz --downsample -1", "--downsample: must be >= 0, got -1"},
+      {"compute x.xyz --mesh-spacing -0.5", "--mesh-spacing: must be >= 0, got -0.5"},
+      {"compute x.xyz --downsample nan", "--downsample: must be >= 0, got nan"},
+      {"validate m.h5 --friction -1", "--friction: must be >= 0, got -1"},
+      {"validate m.h5 --mass 0", "--mass: must be > 0, got 0"},
+      {"validate m.h5 --record-trial -2", "--record-trial: must be >= 0, got -2"},
+      {"scan m.obj --distance -1", "--distance: must be > 0, got -1"},
+      {"compute x.xyz --friction -1", "--friction: must be within [0, 100], got -1"}};
+  CliRun r;
+  for (const auto& [args, message] : kChecks) {
+    r = run_cli(args, dir);
+    EXPECT_EQ(r.code, 2) << args;
+    EXPECT_NE(r.err.find(message), std::string::npos) << args << ": " << r.err;
+    EXPECT_LT(r.err.size(), 200u) << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+  }
   r = run_cli("comptue x.xyz", dir);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("unknown subcommand 'comptue' (subcommands: compute, info, best, compare"),
