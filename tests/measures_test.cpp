@@ -7,6 +7,7 @@
 #include "graspmap/error.hpp"
 #include "graspmap/grade_weights_io.hpp"
 #include "graspmap/measures.hpp"
+#include "test_util.hpp"
 
 using namespace graspmap;
 
@@ -391,6 +392,32 @@ TEST(MeasuresGrade, WeightFileErrorsNameTheField) {
   EXPECT_EQ(g.weights[kSupport], 1);
   EXPECT_EQ(g.weights[kAlignmentMin], 0);  // left out -> 0
   EXPECT_THROW(load_grade_weights(path + ".missing"), Error);
+}
+
+TEST(MeasuresGrade, WeightsWhoseSumOverflowsKeepTheirRatios) {
+  // Two weights of 1e308 sum to inf: the grade was inf / inf (0 or NaN for every cell).
+  GradeWeights huge, unit;
+  huge.weights[kSupport] = huge.weights[kPolygonArea] = 1e308;
+  unit.weights[kSupport] = unit.weights[kPolygonArea] = 1;
+  MeasureValues v{};
+  v[kAlignmentMin] = 1;
+  v[kSupport] = 0.8;
+  v[kPolygonArea] = 0.4;
+  EXPECT_NEAR(combine_grade(v, huge), 0.6, 1e-15);
+  EXPECT_NEAR(combine_grade(v, unit), 0.6, 1e-15);
+  EXPECT_EQ(unit.problem(), "");
+  EXPECT_EQ(huge.problem(), "the weights sum to inf (only their ratios matter: scale them down)");
+  unit.weights[kIsotropy] = std::nan("");
+  EXPECT_EQ(unit.problem(), "'isotropy' must be finite and >= 0, got nan");
+  unit.weights[kIsotropy] = -2;
+  EXPECT_EQ(unit.problem(), "'isotropy' must be finite and >= 0, got -2");
+  // The weights file refuses such a sum, naming the weight that overflows it.
+  const std::string path = ::testing::TempDir() + "graspmap_weights_sum_test.yaml";
+  std::ofstream(path) << "weights: {support: 1e308, polygon_area: 1e308}\n";
+  EXPECT_EQ(test::error_message([&] { load_grade_weights(path); }),
+            path +
+                ": field 'weights.polygon_area': 1e308 makes the weights' sum overflow (only their ratios "
+                "matter: scale them down)");
 }
 
 TEST(MeasuresEvaluate, IsDeterministic) {

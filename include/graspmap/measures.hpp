@@ -99,6 +99,10 @@ struct GradeWeights {
   MeasureValues weights{};  ///< weight per measure (kGrade's entry is ignored)
   /// The documented defaults.
   static GradeWeights defaults();
+  /// "" when every weight (kGrade's included) is finite and >= 0 and their sum is finite, else
+  /// the problem: "'support' must be finite and >= 0, got -1", "the weights sum to inf (only
+  /// their ratios matter: scale them down)".
+  std::string problem() const;
 };
 
 /// The friction_load measure of these patches holding `object`'s weight (mass, gravity, down,
@@ -121,7 +125,8 @@ MeasureValues evaluate_measures(const std::vector<FingerPatch>& patches, const O
 /// One measure mapped to [0,1] as the grade uses it (docs/measures.md, "Grade"); non-finite -> 0.
 double normalised_measure(Measure measure, double value);
 
-/// Normalises the measures to [0,1] and combines them with the weights into the grade.
+/// Normalises the measures to [0,1] and combines them with the weights into the grade. Weights
+/// that are not finite and > 0 count 0; finite ones whose sum overflows are scaled down first.
 double combine_grade(const MeasureValues& values, const GradeWeights& weights);
 
 }  // namespace graspmap

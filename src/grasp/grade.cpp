@@ -2,6 +2,7 @@
 // The weights file is read by io/grade_weights_yaml.cpp.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "graspmap/error.hpp"
@@ -43,14 +44,48 @@ GradeWeights GradeWeights::defaults() {
   return g;
 }
 
-double combine_grade(const MeasureValues& values, const GradeWeights& weights) {
-  double num = 0, den = 0;
+std::string GradeWeights::problem() const {
+  double total = 0;
+  for (int k = 0; k < kMeasureCount; ++k) {
+    const double w = weights[std::size_t(k)];
+    if (!std::isfinite(w) || w < 0) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.17g", w);
+      return "'" + std::string(measure_names()[std::size_t(k)]) + "' must be finite and >= 0, got " + buf;
+    }
+    total += w;
+  }
+  if (!std::isfinite(total)) return "the weights sum to inf (only their ratios matter: scale them down)";
+  return "";
+}
+
+namespace {
+
+/// The weighted mean of the normalised measures over the weights that are finite and > 0, each
+/// divided by `divisor` (1, or the largest weight, which keeps an overflowing sum finite).
+void weighted_sum(const MeasureValues& values, const GradeWeights& weights, double divisor, double& num,
+                  double& den) {
+  num = den = 0;
   for (int k = 0; k < kMeasureCount; ++k) {
     if (k == kGrade) continue;
     const double w = weights.weights[std::size_t(k)];
     if (!(w > 0) || !std::isfinite(w)) continue;
-    num += w * normalised_measure(Measure(k), values[std::size_t(k)]);
-    den += w;
+    num += w / divisor * normalised_measure(Measure(k), values[std::size_t(k)]);
+    den += w / divisor;
+  }
+}
+
+}  // namespace
+
+double combine_grade(const MeasureValues& values, const GradeWeights& weights) {
+  double num = 0, den = 0;
+  weighted_sum(values, weights, 1.0, num, den);
+  if (!std::isfinite(den)) {  // finite weights whose sum overflows: only their ratios matter
+    double largest = 0;
+    for (int k = 0; k < kMeasureCount; ++k)
+      if (k != kGrade && std::isfinite(weights.weights[std::size_t(k)]))
+        largest = std::max(largest, weights.weights[std::size_t(k)]);
+    weighted_sum(values, weights, largest, num, den);
   }
   // The weighted mean is gated by the worst finger's alignment (a finger whose force misses the
   // surface normal slips, whatever the grasp's other merits), by the share of the pads' friction

@@ -49,6 +49,9 @@ GradeWeights load_grade_weights(const std::string& path) {
                   kv.second.as<std::string>());
     g.weights[std::size_t(it - names.begin())] = value;
     total += value;
+    if (!std::isfinite(total))
+      throw Error(path + ": field 'weights." + key + "': " + kv.second.as<std::string>() +
+                  " makes the weights' sum overflow (only their ratios matter: scale them down)");
   }
   if (!(total > 0)) throw Error(path + ": field 'weights': at least one weight must be > 0");
   return g;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/parameter_check.hpp"
+#include "graspmap/error.hpp"
 #include "graspmap/map_builder.hpp"
 
 namespace graspmap {
@@ -101,6 +102,8 @@ void check(const MapParams& p) {
   require_fields(p.surface, surface_scan_param_fields(), "SurfaceScanParams");
   require_fields(p.acceptance, acceptance_param_fields(), "AcceptanceParams");
   require_parameter(p.measures.cone_edges >= 3, "MeasureParams", "cone_edges", ">= 3", p.measures.cone_edges);
+  if (const std::string problem = p.weights.problem(); !problem.empty())
+    throw Error("MapParams::weights: " + problem);
 }
 
 namespace {
