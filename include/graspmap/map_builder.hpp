@@ -76,7 +76,8 @@ struct MapParams {
   /// The grid to use instead of the one sized from the object (e.g. another map's grid, so that
   /// the two maps compare cell by cell); resolution and orientations are then ignored.
   std::optional<GridSpec> grid;
-  std::int64_t max_cells = std::int64_t(1) << 33;  ///< refuse grids larger than this (8.6e9 cells)
+  /// Refuse grids larger than this (8.6e9 cells; kMaxGridCells, 2^40, whatever the value).
+  std::int64_t max_cells = std::int64_t(1) << 33;
 };
 
 /// The field tables (parameters.hpp) of the map's own numeric fields (resolution, orientations,

@@ -7,6 +7,7 @@
 // resolution from gaining a voxel to rounding.
 #include "graspmap/grid.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -39,8 +40,36 @@ std::string fmt_shortest(double v) {
 
 }  // namespace
 
+std::optional<std::int64_t> checked_cell_count(const Eigen::Vector3i& dims, std::int64_t orientations) {
+  if ((dims.array() < 0).any() || orientations < 0) return std::nullopt;
+  std::int64_t n = orientations;
+  for (int a = 0; a < 3; ++a)
+    if (__builtin_mul_overflow(n, std::int64_t(dims[a]), &n)) return std::nullopt;
+  return n;
+}
+
+void GridSpec::overflow(const char* what) const {
+  throw Error("GridSpec: " + std::string(what) + " is undefined on a grid of " + std::to_string(dims.x()) +
+              " x " + std::to_string(dims.y()) + " x " + std::to_string(dims.z()) + " voxels x " +
+              std::to_string(orientation_count) +
+              " orientations (a negative or zero size, or a product past 64-bit integers)");
+}
+
+std::int64_t GridSpec::voxel_count() const {
+  const auto n = checked_cell_count(dims, 1);
+  if (!n) overflow("voxel_count");
+  return *n;
+}
+
+std::int64_t GridSpec::cell_count() const {
+  const auto n = checked_cell_count(dims, orientation_count);
+  if (!n) overflow("cell_count");
+  return *n;
+}
+
 Eigen::Vector3i GridSpec::voxel_coords(std::int64_t index) const {
   const std::int64_t nx = dims.x(), ny = dims.y();
+  if (nx <= 0 || ny <= 0) overflow("voxel_coords");
   const std::int64_t x = index % nx;
   const std::int64_t rest = index / nx;
   const std::int64_t y = rest % ny;
@@ -73,6 +102,7 @@ GridSpec make_grid(const Eigen::AlignedBox3d& bounds, double margin, double reso
     voxels[a] = std::max(1.0, std::ceil((hi[a] - lo[a]) / resolution - 1e-9));
     total *= voxels[a];
   }
+  max_cells = std::min(max_cells, kMaxGridCells);
   if (!(total <= double(max_cells)))
     throw Error("grid of " + fmt_g(total) + " cells exceeds the limit of " + fmt_g(double(max_cells)) +
                 " cells; raise MapParams::resolution (now " + fmt_shortest(resolution) +

@@ -118,9 +118,12 @@ GridSpec map_grid(const ObjectModel& object, const GripperModel& gripper, const 
     if (!is_valid_orientation_count(g.orientation_count))
       throw Error("grid: orientation_count must be one of " + valid_orientation_counts() + ", got " +
                   std::to_string(g.orientation_count));
-    if (double(g.voxel_count()) * g.orientation_count > double(params.max_cells))
-      throw Error("grid of " + std::to_string(g.cell_count()) + " cells exceeds the limit of " +
-                  std::to_string(params.max_cells) + " cells");
+    const std::int64_t limit = std::min(params.max_cells, kMaxGridCells);
+    const auto cells = checked_cell_count(g.dims, g.orientation_count);
+    if (!cells || *cells > limit)
+      throw Error("grid of " + std::to_string(g.dims.x()) + " x " + std::to_string(g.dims.y()) + " x " +
+                  std::to_string(g.dims.z()) + " voxels x " + std::to_string(g.orientation_count) +
+                  " orientations exceeds the limit of " + std::to_string(limit) + " cells");
     return g;
   }
   const GraspSimulator simulator(object, gripper, params.simulation);

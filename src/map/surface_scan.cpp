@@ -67,6 +67,8 @@ std::vector<std::int64_t> surface_scan_cells(const CellEvaluator& evaluator, con
   const double start = std::min(0.0, simulator.params().collision_margin);
   const int needed = std::min<int>(2, int(fingers.size()));
   const int n_orient = grid.orientation_count;
+  // Checked (GridSpec::voxel_count throws past int64); the mask is indexed by it.
+  const std::int64_t voxels = grid.voxel_count();
   std::vector<std::vector<std::int64_t>> per_orientation(static_cast<std::size_t>(n_orient));
   // One bit per finger and voxel (grippers have at most 31 fingers) plus a collision bit,
   // reused across orientations.
@@ -76,7 +78,7 @@ std::vector<std::int64_t> surface_scan_cells(const CellEvaluator& evaluator, con
   arena.execute([&] {
     tbb::parallel_for(0, n_orient, [&](int o) {
       std::vector<std::uint32_t>& mask = masks.local();
-      mask.assign(std::size_t(grid.voxel_count()), 0u);
+      mask.assign(std::size_t(voxels), 0u);
       const Eigen::Matrix3d rotation = evaluator.orientations()[std::size_t(o)].toRotationMatrix();
       for (std::size_t f = 0; f < fingers.size(); ++f) {
         const FingerGeometry& finger = fingers[f];
@@ -111,7 +113,7 @@ std::vector<std::int64_t> surface_scan_cells(const CellEvaluator& evaluator, con
         }
       }
       std::vector<std::int64_t>& cells = per_orientation[std::size_t(o)];
-      for (std::int64_t v = 0; v < grid.voxel_count(); ++v) {
+      for (std::int64_t v = 0; v < voxels; ++v) {
         const std::uint32_t m = mask[std::size_t(v)];
         if (m != 0 && !(m & kCollisionBit) && std::popcount(m) >= needed) cells.push_back(grid.cell_id(v, o));
       }
