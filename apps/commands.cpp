@@ -377,9 +377,13 @@ int run_compare(const ViewOptions& options) {
   }
   fmt::print("A = {} ({} graspable), B = {} ({} graspable), {} shared\n", options.map, c.a_graspable,
              options.other_map, c.b_graspable, c.shared);
-  fmt::print("recall of B's graspable cells in A: {:.4f}\n", c.recall);
-  fmt::print("grade-weighted recall:              {:.4f}\n", c.weighted_recall);
-  fmt::print("recall of B's top 10% cells:        {:.4f}\n", c.top10_recall);
+  // NaN: B has no graspable cell, so there is nothing to recall (JSON: null).
+  const auto recall = [](double r) {
+    return std::isnan(r) ? std::string("undefined (B has no graspable cells)") : fmt::format("{:.4f}", r);
+  };
+  fmt::print("recall of B's graspable cells in A: {}\n", recall(c.recall));
+  fmt::print("grade-weighted recall:              {}\n", recall(c.weighted_recall));
+  fmt::print("recall of B's top 10% cells:        {}\n", recall(c.top10_recall));
   fmt::print("shared cells identical:             {}{}\n", c.shared_identical ? "yes" : "no",
              c.shared_identical ? "" : fmt::format(" ({} differ)", c.shared_different));
   return 0;

@@ -294,11 +294,11 @@ void bind_maps(py::module_& m) {
       .def_readonly("b_graspable", &MapComparison::b_graspable, "cells in B")
       .def_readonly("a_graspable", &MapComparison::a_graspable, "cells in A")
       .def_readonly("shared", &MapComparison::shared, "cell ids in both")
-      .def_readonly("recall", &MapComparison::recall, "shared / b_graspable (1 when B is empty)")
+      .def_readonly("recall", &MapComparison::recall, "shared / b_graspable (NaN when B is empty)")
       .def_readonly("weighted_recall", &MapComparison::weighted_recall,
-                    "B's grade over shared cells / over all B cells")
+                    "B's grade over shared cells / over all B cells (NaN when B is empty)")
       .def_readonly("top10_recall", &MapComparison::top10_recall,
-                    "fraction of B's top ceil(10%) cells present in A")
+                    "fraction of B's top ceil(10%) cells present in A (NaN when B is empty)")
       .def_readonly("shared_identical", &MapComparison::shared_identical,
                     "every shared cell has bit-identical measures, pose, support and travel")
       .def_readonly("shared_different", &MapComparison::shared_different, "shared cells that differ")

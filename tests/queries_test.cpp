@@ -164,9 +164,10 @@ TEST(Queries, CompareEmptyMaps) {
   const GraspMap empty = make_map({});
   const MapComparison c = compare_maps(make_map({{4, 0.3}}), empty);
   EXPECT_EQ(c.b_graspable, 0);
-  EXPECT_EQ(c.recall, 1.0);
-  EXPECT_EQ(c.weighted_recall, 1.0);
-  EXPECT_EQ(c.top10_recall, 1.0);
+  // Nothing in B to recall: 0 / 0 is undefined (NaN), not a perfect 1 (issue 14).
+  EXPECT_TRUE(std::isnan(c.recall));
+  EXPECT_TRUE(std::isnan(c.weighted_recall));
+  EXPECT_TRUE(std::isnan(c.top10_recall));
   const MapComparison d = compare_maps(empty, make_map({{4, 0.3}}));
   EXPECT_EQ(d.recall, 0.0);
   EXPECT_EQ(d.weighted_recall, 0.0);

@@ -51,11 +51,12 @@ struct MapComparison {
   std::int64_t b_graspable = 0;  ///< cells in B
   std::int64_t a_graspable = 0;  ///< cells in A
   std::int64_t shared = 0;       ///< cell ids in both
-  double recall = 1;             ///< shared / b_graspable (1 when B is empty)
-  /// sum of B's grades over shared cells / sum of B's grades over all B cells (1 when B is empty;
-  /// equals recall when B's grades sum to 0).
+  /// shared / b_graspable. The three recalls are NaN (undefined: 0 / 0) when B has no cells.
+  double recall = 1;
+  /// sum of B's grades over shared cells / sum of B's grades over all B cells (equals recall when
+  /// B's grades sum to 0; NaN when B is empty).
   double weighted_recall = 1;
-  /// Fraction of B's top ceil(10%) cells (best_cells order, at least 1) present in A (1 when B
+  /// Fraction of B's top ceil(10%) cells (best_cells order, at least 1) present in A (NaN when B
   /// is empty).
   double top10_recall = 1;
   /// Every shared cell has bit-identical measures, position, quaternion, finger_support and

@@ -139,7 +139,9 @@ MapComparison compare_maps(const GraspMap& a, const GraspMap& b) {
     }
   }
   r.shared_identical = r.shared_different == 0;
-  if (r.b_graspable > 0) {
+  if (r.b_graspable == 0) {  // no cell of B to find: the recalls are 0 / 0, undefined
+    r.recall = r.weighted_recall = r.top10_recall = std::numeric_limits<double>::quiet_NaN();
+  } else {
     r.recall = double(r.shared) / double(r.b_graspable);
     r.weighted_recall = b_total > 0 ? b_shared / b_total : r.recall;
     const int top = int(std::max<std::int64_t>(1, (r.b_graspable + 9) / 10));
