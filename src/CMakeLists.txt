@@ -31,7 +31,7 @@ graspmap_component(io
   io/io_util.cpp io/lzf.cpp io/cloud_pcd.cpp io/cloud_ply.cpp io/cloud_text.cpp io/mesh_obj.cpp
   io/mesh_off.cpp io/mesh_stl.cpp io/cloud_read.cpp io/pcd_write.cpp io/object_input.cpp
   io/gripper_yaml.cpp io/gripper_file.cpp io/grade_weights_yaml.cpp io/atomic_file.cpp io/file_hash.cpp
-  io/map_names.cpp io/map_write.cpp io/map_read.cpp)
+  io/map_names.cpp io/map_write.cpp io/map_read.cpp io/map_reader.cpp io/map_checks.cpp)
 # HDF5 by its library paths, not FindHDF5's targets: a consumer then needs no find_package(HDF5),
 # which would require the C language in its project.
 target_include_directories(graspmap_io SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})

@@ -8,6 +8,7 @@ set(GRASPMAP_UNIT_TESTS
   map_builder_test.cpp map_io_test.cpp queries_test.cpp sensor_test.cpp physics_test.cpp
   physics_table_test.cpp physics_pieces_test.cpp gripper_drive_test.cpp validation_test.cpp
   support_test.cpp map_params_test.cpp)
+list(APPEND GRASPMAP_UNIT_TESTS map_validation_test.cpp)  # read_map's checks of sizes and values
 set(GRASPMAP_CLI_TESTS cli_test.cpp validation_cli_test.cpp reference_map_test.cpp observation_test.cpp)
 set(GRASPMAP_DATA_TESTS ycb_maps_test.cpp)
 

@@ -11,6 +11,7 @@
 #include "graspmap/cloud_io.hpp"
 #include "graspmap/map.hpp"
 #include "graspmap/map_io.hpp"
+#include "map_samples.hpp"
 #include "parameter_flags.hpp"
 #include "test_util.hpp"
 
@@ -267,6 +268,47 @@ TEST(Cli, ScanMakesPartialCloudsThatComputeMaps) {
   EXPECT_EQ(lines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find("fx"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir.file("bad.pcd")));
+}
+
+TEST(Cli, MapWhoseGridOverflowsIsRefusedByEveryCommand) {
+  // dims 2097152 x 2097152 x 4194304 (2^64 voxels): the counts wrapped to 0, compute --reference
+  // crashed in the surface scan, --method volume wrote a map of 0 cells.
+  test::TempDir dir;
+  const std::string map = test::overflow_map(dir), box = write_box(dir), out = dir.file("out.h5");
+  const std::string reference =
+      "compute " + box + " --gripper " + kGripper + " -q -o " + out + " --reference " + map;
+  for (const std::string& args : {"info " + map, "info " + map + " --json", "best " + map,
+                                  "compare " + map + " " + map, reference, reference + " --method volume"}) {
+    const CliRun r = run_cli(args, dir);
+    EXPECT_EQ(r.code, 1) << args;
+    EXPECT_EQ(lines(r.err), 1) << args << ": " << r.err;
+    EXPECT_EQ(
+        r.err.rfind("graspmap: error: " + map + ": attribute 'dims' on '/grid': 2097152 x 2097152 x 4194304",
+                    0),
+        0u)
+        << args << ": " << r.err;
+    EXPECT_EQ(r.out, "") << args;
+    EXPECT_FALSE(std::filesystem::exists(out)) << args;
+  }
+}
+
+TEST(Cli, CompareAgainstAMapWithoutCellsHasNoRecall) {
+  test::TempDir dir;
+  const std::string a = dir.file("a.h5"), b = dir.file("empty.h5");
+  write_map(test::sample_map(6), a);
+  write_map(test::sample_map(0), b);
+  CliRun r = run_cli("compare " + a + " " + b, dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("recall of B's graspable cells in A: undefined (B has no graspable cells)\n"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.out.find("1.0000"), std::string::npos) << r.out;
+  r = run_cli("compare " + a + " " + b + " --json", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto cmp = nlohmann::json::parse(r.out);
+  EXPECT_EQ(cmp["b_graspable"], 0);
+  for (const char* key : {"recall", "weighted_recall", "top10_recall"})
+    EXPECT_TRUE(cmp[key].is_null()) << key;
 }
 
 }  // namespace

@@ -25,6 +25,7 @@
 #include "graspmap/map.hpp"
 #include "graspmap/map_io.hpp"
 #include "graspmap/so3_grid.hpp"
+#include "map_samples.hpp"
 #include "test_util.hpp"
 
 namespace graspmap {
@@ -32,6 +33,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
+using test::edited_map;
+using test::sample_map;
 using test::TempDir;
 
 std::string read_text(const std::string& path) {
@@ -42,51 +45,6 @@ std::string read_text(const std::string& path) {
 void write_text(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
   out << text;
-}
-
-/// A map on a 4x3x2 grid of 72 orientations with `cells` cells spread over it.
-GraspMap sample_map(int cells, int fingers = 3, unsigned seed = 7) {
-  GraspMap m;
-  m.grid = make_grid(Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.03, 0.02, 0.01)), 0.005,
-                     0.01, 72);
-  m.method = ScanMethod::Surface;
-  m.version = "0.1.0-test";
-  m.gripper_name = "test-jaw \u00e9";  // non-ASCII on purpose
-  m.gripper_yaml = "name: test-jaw\nkind: parallel\n# comment with \"quotes\"\n";
-  m.input_file = "/data/objects/mug.pcd";
-  m.input_hash = "0123456789abcdef";
-  m.input_from_object = Eigen::Matrix4d::Identity();
-  m.input_from_object.block<3, 3>(0, 0) =
-      Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
-  m.input_from_object.block<3, 1>(0, 3) = Eigen::Vector3d(0.1, -0.2, 0.3);
-  m.object_points = 12345;
-  m.object_radius = 0.0712;
-  m.finger_count = fingers;
-  for (int k = 0; k < kMeasureCount; ++k) m.weights.weights[std::size_t(k)] = 0.1 * k + 1.0 / 3;
-  m.timings = {{"load", 0.25}, {"evaluate", 12.5}, {"total", 13.0}};
-  m.parameters = {{"friction", 0.5}, {"threads", 8}, {"compliance", 0.002}};
-  const std::vector<Eigen::Quaterniond> rots = hopf_grid(72);
-  std::mt19937_64 rng(seed);
-  const std::int64_t total = m.grid.cell_count();
-  std::int64_t id = 0;
-  for (int i = 0; i < cells; ++i) {
-    id += 1 + std::int64_t(rng() % std::uint64_t(std::max<std::int64_t>(1, total / (cells + 1))));
-    if (id >= total) break;
-    MapCell c;
-    c.cell_id = id;
-    c.position = m.grid.voxel_center(id / 72);
-    c.rotation = rots[std::size_t(id % 72)];
-    for (int k = 0; k < kMeasureCount; ++k)
-      c.measures[std::size_t(k)] = double(rng() % 1000000) / 1000001.0 + 1e-17 * k;
-    c.measures[kGrade] = double(rng() % 1000) / 999.0;
-    for (int f = 0; f < fingers; ++f) {
-      c.finger_support.push_back(int(rng() % 50));
-      c.finger_travel.push_back(float(rng() % 1000) * 1.1e-5f);
-    }
-    m.cells.push_back(c);
-  }
-  m.counts = {total, total / 2, total / 3, std::int64_t(m.cells.size())};
-  return m;
 }
 
 template <class T>
@@ -156,7 +114,7 @@ TEST(MapIo, RoundTripSeveralCellsBitIdentical) {
   // Awkward values survive bit for bit.
   m.cells[0].measures[kEpsilonL1] = -0.0;
   m.cells[1].measures[kIsotropy] = std::numeric_limits<double>::denorm_min();
-  m.cells[2].measures[kPolygonArea] = std::numeric_limits<double>::quiet_NaN();
+  m.cells[2].measures[kEpsilonLinf] = std::numeric_limits<double>::quiet_NaN();  // NaN: not computed
   m.cells[3].position.x() = 1.0 / 3.0;
   write_map(m, dir.file("map.h5"));
   expect_identical(m, read_map(dir.file("map.h5")));
@@ -397,18 +355,6 @@ TEST(MapIoRead, TruncatedCopiesAreRefused) {
     write_text(cut, bytes.substr(0, keep));
     EXPECT_EQ(test::error_message([&] { read_map(cut); }), cut + ": not an HDF5 file (or truncated)") << keep;
   }
-}
-
-/// Writes a valid map, then edits it with raw HDF5 calls.
-std::string edited_map(const TempDir& dir, const std::function<void(hid_t)>& edit) {
-  const std::string path = dir.file("edited.h5");
-  fs::remove(path);
-  write_map(sample_map(6), path);
-  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-  EXPECT_GE(file, 0);
-  edit(file);
-  H5Fclose(file);
-  return path;
 }
 
 TEST(MapIoRead, MissingDatasetIsNamed) {

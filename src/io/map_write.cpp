@@ -17,6 +17,7 @@
 #include "graspmap/map.hpp"
 #include "graspmap/map_io.hpp"
 #include "graspmap/so3_grid.hpp"
+#include "io/map_checks.hpp"
 #include "io/map_hdf5.hpp"
 
 namespace graspmap {
@@ -160,10 +161,8 @@ std::vector<std::string> measure_name_list() {
 /// Checks the map before anything is written; returns the cells in cell_id order.
 std::vector<const MapCell*> checked_cells(const GraspMap& map, const std::string& path) {
   const GridSpec& g = map.grid;
-  if (!is_valid_orientation_count(g.orientation_count))
-    throw Error(path + ": cannot write: grid orientation_count must be one of " + valid_orientation_counts() +
-                ", got " + std::to_string(g.orientation_count));
-  if ((g.dims.array() < 0).any()) throw Error(path + ": cannot write: grid dims must be >= 0");
+  const auto refuse = [&](const std::string& problem) { throw Error(path + ": cannot write: " + problem); };
+  if (const std::string problem = map_checks::grid_problem(g); !problem.empty()) refuse(problem);
   if (map.finger_count < 0) throw Error(path + ": cannot write: finger_count must be >= 0");
   std::vector<const MapCell*> cells;
   cells.reserve(map.cells.size());
@@ -184,10 +183,10 @@ std::vector<const MapCell*> checked_cells(const GraspMap& map, const std::string
                   std::to_string(c.finger_support.size()) + " finger_support and " +
                   std::to_string(c.finger_travel.size()) + " finger_travel values, expected " +
                   "finger_count = " + std::to_string(map.finger_count));
-    if (map.finger_count < 8 && (c.unobserved >> map.finger_count) != 0)
-      throw Error(path + ": cannot write: cell " + std::to_string(c.cell_id) + " has unobserved bits " +
-                  "for fingers beyond finger_count = " + std::to_string(map.finger_count));
+    if (const std::string problem = map_checks::cell_problem(c, map.finger_count); !problem.empty())
+      refuse(problem);
   }
+  if (const std::string problem = map_checks::metadata_problem(map); !problem.empty()) refuse(problem);
   if (map.viewpoint && !map.viewpoint->allFinite())
     throw Error(path + ": cannot write: the viewpoint is not finite");
   if (map.support && !map.support->valid())
