@@ -3,6 +3,7 @@
 // it reports, on opposite sides of the object for the parallel jaws.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <set>
 
 #include <filesystem>
@@ -100,11 +101,18 @@ TEST(YcbMaps, SurfaceScanIsASubsetOfTheVolumeScanOnARealScan) {
   const GripperModel gripper = load_gripper(std::string(GRASPMAP_SOURCE_DIR) + "/grippers/robotiq-2f85.yaml");
   ObjectInputParams in;
   in.sampling.point_count = 1500;
-  const ObjectModel object = load_object(meshes.front().string(), in);  // 002 master chef can
+  // The tomato soup can: the master chef can (the first scan) is wider than the 2F-85 opens, and
+  // against its empty volume map the recalls are undefined (they read 1 before issue 14).
+  const auto can = std::find_if(meshes.begin(), meshes.end(), [](const fs::path& m) {
+    return m.parent_path().filename() == "005_tomato_soup_can";
+  });
+  ASSERT_NE(can, meshes.end());
+  const ObjectModel object = load_object(can->string(), in);
   MapParams params;
   params.resolution = 0.015;
   params.method = ScanMethod::Volume;
   const GraspMap volume = build_map(object, gripper, params);
+  ASSERT_FALSE(volume.cells.empty());
   params.method = ScanMethod::Surface;
   const GraspMap surface = build_map(object, gripper, params);
   const MapComparison c = compare_maps(surface, volume);
