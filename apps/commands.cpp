@@ -19,6 +19,7 @@
 #include "graspmap/input_file.hpp"
 #include "graspmap/map_io.hpp"
 #include "graspmap/queries.hpp"
+#include "parameter_flags.hpp"
 #include "progress_bar.hpp"
 #include "quality_report.hpp"
 #include "shipped_grippers.hpp"
@@ -212,7 +213,19 @@ int run_compute(const ComputeOptions& options) {
     else
       object_params.support.mode = SupportMode::None;
   }
-  const ObjectModel object = load_object(options.input, object_params);
+  const auto warn = [](const std::string& w) {
+    std::cerr << "graspmap: warning: " << with_option_names(w) << "\n";
+  };
+  const ObjectModel object = [&] {
+    ProgressBar bar("graspmap normals", !options.quiet);
+    return load_object(
+        options.input, object_params,
+        [&](std::int64_t done, std::int64_t total) {
+          bar.update(done, total);
+          return true;
+        },
+        warn);
+  }();
   if (!options.weights_file.empty()) params.weights = load_grade_weights(options.weights_file);
   GraspMap map;
   {
@@ -255,6 +268,8 @@ int run_compute(const ComputeOptions& options) {
           "every touching cell\n");
     fmt::print("map written to {}\n", options.output);
   }
+  if (map.cells.empty() && !object.warnings().empty())
+    warn("the map has no graspable cell; the warning above on " + options.input + " may be why");
   return 0;
 }
 

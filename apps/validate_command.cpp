@@ -209,7 +209,8 @@ int run_validate(ValidateOptions options) {
   info.geometry = geometry.source;
 
   PhysicsParams& physics = options.params.physics;
-  if (options.friction >= 0) {
+  // Given (NaN included, which PhysicsParams' check then refuses) unless left at the -1 default.
+  if (options.friction != -1) {
     physics.friction = options.friction;
   } else if (auto it = map.parameters.find("friction");
              it != map.parameters.end() && std::isfinite(it->second)) {
@@ -219,7 +220,7 @@ int run_validate(ValidateOptions options) {
   }
   // The mass the map judged the grasps for (friction_load), unless given; maps written before it
   // keep the protocol's 0.2 kg.
-  if (options.mass > 0) {
+  if (options.mass != -1) {
     physics.object_mass = options.mass;
   } else if (auto it = map.parameters.find("object_mass");
              it != map.parameters.end() && std::isfinite(it->second) && it->second > 0) {

@@ -145,7 +145,7 @@ ObjectModel prepare_from_cloud(const Cloud& cloud, const ObjectInputParams& para
   Cloud copy = cloud;  // copied under the GIL, prepared without it
   const ObjectInputParams p = params;
   py::gil_scoped_release release;
-  return prepare_object(std::move(copy), p);
+  return prepare_object(std::move(copy), p);  // warnings: ObjectModel.warnings
 }
 
 }  // namespace
@@ -300,6 +300,11 @@ void bind_inputs(py::module_& m) {
       .def_property_readonly(
           "support", [](const ObjectModel& o) { return o.support(); },
           "SupportPlane the object rests on, object frame, or None")
+      .def_property_readonly("warnings", &ObjectModel::warnings,
+                             "list of str: what the checks noticed without refusing the cloud (a flat cloud, "
+                             "a viewpoint inside the points' hull)")
+      .def_property_readonly("viewpoint_ignored", &ObjectModel::viewpoint_ignored,
+                             "True when the cloud's viewpoint lay inside its hull and was dropped")
       .def(
           "nearest",
           [](const ObjectModel& o, const DoubleArray& q, int k) {
@@ -333,7 +338,10 @@ void bind_inputs(py::module_& m) {
       "The same from numpy: points (N, 3) in metres, optional outward normals (N, 3) (estimated\n"
       "when None), optional sensor viewpoint (3,) for a single view; the data are taken as\n"
       "Cloud(points, normals, viewpoint) takes them (non-finite rows dropped, normals unit).");
-  m.def("load_object", &load_object, py::arg("path"),
+  m.def(
+      "load_object",
+      [](const std::string& path, const ObjectInputParams& params) { return load_object(path, params); },
+      py::arg("path"),
         py::arg_v("params", ObjectInputParams{}, "ObjectInputParams()"), Release(),
         "Reads (read_object_file with params.sampling) and prepares (prepare_object) an object file:\n"
         "what `graspmap compute` does with its input. Raises graspmap.Error naming the file.");

@@ -18,7 +18,7 @@ graspmap_component(core
   common/messages.cpp
   geometry/point_index.cpp geometry/point_grid.cpp geometry/downsample.cpp geometry/normals.cpp
   geometry/make_cloud.cpp geometry/segmentation.cpp geometry/mesh_sampling.cpp geometry/object_model.cpp
-  geometry/prepare_object.cpp geometry/support.cpp geometry/convex_solid.cpp
+  geometry/prepare_object.cpp geometry/support.cpp geometry/convex_solid.cpp geometry/cloud_checks.cpp
   gripper/gripper.cpp gripper/gripper_geometry.cpp
   grasp/grasp_simulation.cpp grasp/wrench.cpp grasp/geometric_measures.cpp grasp/grade.cpp grasp/stability.cpp
   map/grid.cpp map/so3_grid.cpp map/observation.cpp map/cell_evaluator.cpp map/surface_scan.cpp

@@ -13,6 +13,7 @@
 #include "graspmap/observation.hpp"
 #include "graspmap/physics.hpp"
 #include "graspmap/preprocess.hpp"
+#include "graspmap/progress.hpp"
 #include "graspmap/queries.hpp"
 #include "graspmap/sensor.hpp"
 #include "graspmap/so3_grid.hpp"

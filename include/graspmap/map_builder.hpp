@@ -15,6 +15,7 @@
 #include "graspmap/map.hpp"
 #include "graspmap/measures.hpp"
 #include "graspmap/observation.hpp"
+#include "graspmap/progress.hpp"
 
 namespace graspmap {
 
@@ -96,10 +97,6 @@ void check(const MapParams& params);
 /// resolution and orientations, the measures' resolved grip_force and object_mass).
 std::map<std::string, double> stored_parameters(const MapParams& resolved);
 
-/// Called now and then with (work done, total work); from any thread, never concurrently.
-/// Return false to cancel: the work stops at the next block and graspmap::Cancelled is thrown.
-using ProgressFn = std::function<bool(std::int64_t done, std::int64_t total)>;
-
 /// Per-thread scratch memory of CellEvaluator (the Model/Data split): the simulation's buffers,
 /// the last simulated grasp, the contact patches and the wrench measures' Qhull context. Reused
 /// across calls, so evaluating does not allocate once it has warmed up. One per thread.
@@ -178,7 +175,8 @@ class CellEvaluator {
 /// object's bounds grown by the gripper's reach.
 GridSpec map_grid(const ObjectModel& object, const GripperModel& gripper, const MapParams& params);
 
-/// Cell ids the surface scan evaluates, ascending.
+/// Cell ids the surface scan evaluates, ascending. Throws graspmap::Error naming the field for
+/// params outside surface_scan_param_fields().
 std::vector<std::int64_t> surface_scan_cells(const CellEvaluator& evaluator, const SurfaceScanParams& params,
                                              int threads);
 

@@ -8,8 +8,10 @@
 
 namespace graspmap {
 
-/// Reads (read_object_file with params.sampling) and prepares (prepare_object) an object. Throws
-/// graspmap::Error naming the file and the problem.
-ObjectModel load_object(const std::string& path, const ObjectInputParams& params);
+/// Checks the parameters (check(ObjectInputParams)), reads (read_object_file with
+/// params.sampling) and prepares (prepare_object, with its progress and warning callbacks) an
+/// object. Throws graspmap::Error naming the file and the problem.
+ObjectModel load_object(const std::string& path, const ObjectInputParams& params,
+                        const ProgressFn& progress = {}, const WarningFn& warning = {});
 
 }  // namespace graspmap

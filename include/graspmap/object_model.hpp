@@ -27,6 +27,20 @@ struct ObjectParams {
   /// given, the object frame's z is its normal: x is the input x (FrameMode::Input) or the major
   /// principal axis (FrameMode::PCA) projected onto the plane.
   std::optional<SupportPlane> support;
+  /// Shape checks (docs/conventions.md, "Units"): the largest side of the points' bounding box
+  /// must lie within [min_extent, max_extent] (m), else the cloud is refused with a units hint
+  /// (millimetres or kilometres read as metres). 0 and inf switch them off.
+  double min_extent = 1e-3;
+  double max_extent = 10;
+  /// A principal axis whose standard deviation is below flat_ratio x the largest one's counts as
+  /// flat. Points on a line or at one point (covariance rank <= 1) are refused; points in a plane
+  /// (rank 2) are kept with a warning unless the cloud is a single view (one face of a box seen
+  /// by a sensor is a legitimate view), since a whole object that flat gives an empty map.
+  double flat_ratio = 1e-3;
+  /// Float32 coordinates far from the origin (georeferenced, e.g. UTM) keep only steps of
+  /// |x| x 2^-23: a cloud whose float32 step exceeds this (m; from about 16 km from the origin) is
+  /// refused, its shape is lost.
+  double max_float32_step = 1e-3;
 };
 
 class PointIndex;  // k-d tree over the model's points (src/geometry/point_index.hpp)
@@ -36,7 +50,8 @@ class PointIndex;  // k-d tree over the model's points (src/geometry/point_index
 class ObjectModel {
  public:
   /// Builds the model. The cloud must have normals (see estimate_normals). Throws
-  /// graspmap::Error when the cloud has too few points or its normals are missing.
+  /// graspmap::Error when the cloud has too few points, its normals are missing or its shape fails
+  /// the checks of ObjectParams (one point, a line, an absurd extent, float32 precision lost).
   ObjectModel(const Cloud& cloud, const ObjectParams& params = {});
   ~ObjectModel();
   ObjectModel(ObjectModel&&) noexcept;
@@ -60,6 +75,12 @@ class ObjectModel {
   const std::optional<Eigen::Vector3d>& viewpoint() const { return viewpoint_; }
   /// The plane the object rests on, object frame; none = no support.
   const std::optional<SupportPlane>& support() const { return support_; }
+  /// What the checks noticed about the cloud without refusing it, one line each naming the source:
+  /// a flat cloud (ObjectParams::flat_ratio), a viewpoint that cannot be a sensor's.
+  const std::vector<std::string>& warnings() const { return warnings_; }
+  /// True when the cloud's viewpoint was dropped because it lies inside the points' convex hull
+  /// (PCL writes VIEWPOINT 0 0 0 1 0 0 0 into every file): the object is then a complete model.
+  bool viewpoint_ignored() const { return viewpoint_ignored_; }
   /// The k nearest points to q (nearest first): their indices in `ids` and squared distances in
   /// `d2` (fewer than k when the model is smaller). Thread-safe.
   void nearest(const Eigen::Vector3d& q, int k, std::vector<int>& ids, std::vector<double>& d2) const;
@@ -74,6 +95,8 @@ class ObjectModel {
   Eigen::AlignedBox3d bounds_;
   std::optional<Eigen::Vector3d> viewpoint_;
   std::optional<SupportPlane> support_;
+  std::vector<std::string> warnings_;
+  bool viewpoint_ignored_ = false;
   std::unique_ptr<PointIndex> index_;
   std::string source_;
 };

@@ -60,8 +60,9 @@ struct PhysicsParams {
 constexpr double kDefaultFingerForce = 20.0;  // N
 constexpr double kDefaultCloseSpeed = 0.1;    // m/s
 
-/// `params` with finger_force and close_speed resolved: a value > 0 in `params` wins (a CLI
-/// flag), else the gripper's `force` / `close_speed`, else the defaults above.
+/// `params` with finger_force and close_speed resolved: a value other than 0 in `params` wins (a
+/// CLI flag; NaN or a negative value is kept for check() to refuse), else the gripper's `force` /
+/// `close_speed`, else the defaults above.
 PhysicsParams resolve_drive(PhysicsParams params, const GripperModel& gripper);
 
 /// The field table of PhysicsParams (parameters.hpp), in declaration order.

@@ -6,6 +6,7 @@
 
 #include "graspmap/cloud.hpp"
 #include "graspmap/object_model.hpp"
+#include "graspmap/progress.hpp"
 #include "graspmap/support.hpp"
 
 namespace graspmap {
@@ -23,8 +24,12 @@ struct NormalParams {
 /// covariance) and orients them: toward `params.viewpoint` (or cloud.viewpoint) when given,
 /// else outward (away from the interior) for a full model, by propagating orientation over the
 /// k-NN graph from points whose outward side is certain (extreme points along the principal axes).
-/// Replaces cloud.normals. Throws graspmap::Error when there are fewer than 3 points.
-void estimate_normals(Cloud& cloud, const NormalParams& params);
+/// A viewpoint inside the points' convex hull cannot be a sensor's and is ignored (outward
+/// normals; ObjectModel then drops it with a warning). Replaces cloud.normals. Reports progress
+/// (points fitted, then points oriented) and is cancelled (graspmap::Cancelled) through `progress`;
+/// the normals do not depend on it nor on the thread count. Throws graspmap::Error when there are
+/// fewer than 3 points.
+void estimate_normals(Cloud& cloud, const NormalParams& params, const ProgressFn& progress = {});
 
 struct SegmentParams {
   double plane_distance = 0.005;        ///< RANSAC inlier distance of the dominant plane (m)
@@ -55,9 +60,20 @@ struct ObjectInputParams {
   ObjectParams object;
 };
 
-/// The cloud -> object-model part of the pipeline, in this order: viewpoint override,
-/// segmentation, downsampling, normals (estimated when missing or when recompute_normals),
-/// support (choose_support), ObjectModel. Throws graspmap::Error, prefixed with cloud.source when it is set.
-ObjectModel prepare_object(Cloud cloud, const ObjectInputParams& params);
+/// Throws graspmap::Error naming the field ("ObjectInputParams::downsample: must be ...") unless
+/// every numeric field is finite and in range: downsample and sampling.spacing >= 0,
+/// sampling.point_count >= 1, normals.k >= 3, the segmentation's distances > 0 and counts >= 1,
+/// the viewpoint and pick point finite.
+void check(const ObjectInputParams& params);
+
+/// The cloud -> object-model part of the pipeline, in this order: parameter check (check()),
+/// viewpoint override, segmentation, downsampling, shape checks (ObjectParams), normals (estimated
+/// when missing or when recompute_normals; `progress` reports and cancels them), support
+/// (choose_support), ObjectModel. `warning` receives each of the model's warnings and, before the
+/// normals are estimated, a hint to downsample a cloud of a million points or more whose points
+/// are on average closer than 0.5 mm (far finer than a gripper's pads resolve). Throws
+/// graspmap::Error, prefixed with cloud.source when it is set.
+ObjectModel prepare_object(Cloud cloud, const ObjectInputParams& params, const ProgressFn& progress = {},
+                           const WarningFn& warning = {});
 
 }  // namespace graspmap

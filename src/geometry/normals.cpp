@@ -10,6 +10,8 @@
 #include <tuple>
 
 #include "common/messages.hpp"
+#include "common/progress.hpp"
+#include "geometry/cloud_checks.hpp"
 #include "geometry/point_index.hpp"
 #include "geometry/point_stats.hpp"
 #include "graspmap/preprocess.hpp"
@@ -78,7 +80,9 @@ std::vector<std::vector<int>> components(const Graph& g, std::size_t n) {
 /// propagated over a minimum spanning tree; finally the whole component is flipped if the
 /// flux sum(n . (p - c)) is negative (it is positive, 3 x volume, for a closed outward surface).
 void orient_component(const std::vector<Eigen::Vector3d>& pts, std::vector<Eigen::Vector3d>& nrm,
-                      const Graph& g, const std::vector<int>& comp) {
+                      const Graph& g, const std::vector<int>& comp, detail::Progress& progress) {
+  constexpr std::int64_t kReport = 1 << 16;  // points oriented between progress reports
+  std::int64_t unreported = 0;
   const PointStats stats = point_stats(pts, &comp);
   int seed = comp[0];
   Eigen::Vector3d seed_dir = Eigen::Vector3d::UnitX();
@@ -107,6 +111,11 @@ void orient_component(const std::vector<Eigen::Vector3d>& pts, std::vector<Eigen
     const std::size_t u = std::size_t(i);
     if (done[u]) continue;
     done[u] = 1;
+    if (++unreported == kReport) {
+      progress.add(unreported);
+      progress.check();
+      unreported = 0;
+    }
     if (parent >= 0 && nrm[u].dot(nrm[std::size_t(parent)]) < 0) nrm[u] = -nrm[u];
     for (std::size_t e = g.start[u]; e < g.start[u + 1]; ++e) {
       const int j = g.adj[e];
@@ -114,6 +123,7 @@ void orient_component(const std::vector<Eigen::Vector3d>& pts, std::vector<Eigen
     }
   }
 
+  progress.add(unreported);
   double flux = 0;
   for (int i : comp) flux += nrm[std::size_t(i)].dot(pts[std::size_t(i)] - stats.centroid);
   if (flux < 0)
@@ -122,7 +132,7 @@ void orient_component(const std::vector<Eigen::Vector3d>& pts, std::vector<Eigen
 
 }  // namespace
 
-void estimate_normals(Cloud& cloud, const NormalParams& params) {
+void estimate_normals(Cloud& cloud, const NormalParams& params, const ProgressFn& progress_fn) {
   const auto& pts = cloud.points;
   const std::size_t n = pts.size();
   if (n < 3)
@@ -131,12 +141,19 @@ void estimate_normals(Cloud& cloud, const NormalParams& params) {
     detail::fail(cloud.source, "normal estimation needs k >= 3 neighbours, got " + std::to_string(params.k));
   for (std::size_t i = 0; i < n; ++i)
     if (!pts[i].allFinite()) detail::fail(cloud.source, "point " + std::to_string(i) + " is not finite");
+  std::optional<Eigen::Vector3d> viewpoint = params.viewpoint ? params.viewpoint : cloud.viewpoint;
+  if (viewpoint && !viewpoint->allFinite()) detail::fail(cloud.source, "the viewpoint is not finite");
+  // A viewpoint inside the points' hull cannot be a sensor's: orient outward (ObjectModel warns).
+  if (viewpoint && inside_hull(pts, *viewpoint)) viewpoint.reset();
   const std::size_t k = std::min<std::size_t>(std::size_t(params.k), n);
 
+  // Progress: one unit per point fitted, and (without a viewpoint) one per point oriented.
+  detail::Progress progress(progress_fn, std::int64_t(viewpoint ? n : 2 * n), "normal estimation");
   const PointIndex index(pts);
   std::vector<int> knn(n * k, -1);
   std::vector<Eigen::Vector3d> nrm(n);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256), [&](const auto& range) {
+    if (progress.cancelled()) return;
     std::vector<int> ids;
     std::vector<double> d2;
     for (std::size_t i = range.begin(); i != range.end(); ++i) {
@@ -144,15 +161,16 @@ void estimate_normals(Cloud& cloud, const NormalParams& params) {
       std::copy(ids.begin(), ids.end(), knn.begin() + std::ptrdiff_t(i * k));
       nrm[i] = point_stats(pts, &ids).axes.col(2);
     }
+    progress.add(std::int64_t(range.size()));
   });
+  progress.check();
 
-  const std::optional<Eigen::Vector3d> viewpoint = params.viewpoint ? params.viewpoint : cloud.viewpoint;
   if (viewpoint) {
     for (std::size_t i = 0; i < n; ++i)
       if (nrm[i].dot(*viewpoint - pts[i]) < 0) nrm[i] = -nrm[i];
   } else {
     const Graph g = symmetric_graph(knn, n, k);
-    for (const auto& comp : components(g, n)) orient_component(pts, nrm, g, comp);
+    for (const auto& comp : components(g, n)) orient_component(pts, nrm, g, comp, progress);
   }
   cloud.normals = std::move(nrm);
 }

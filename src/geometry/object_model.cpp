@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "common/messages.hpp"
+#include "geometry/cloud_checks.hpp"
 #include "geometry/point_index.hpp"
 #include "geometry/point_stats.hpp"
 #include "graspmap/error.hpp"
@@ -125,6 +126,14 @@ ObjectModel::ObjectModel(const Cloud& cloud, const ObjectParams& params) {
 
   if (params.support && !params.support->valid())
     detail::fail(cloud.source, "the support plane must have a finite unit normal and a finite offset");
+  std::optional<Eigen::Vector3d> viewpoint = cloud.viewpoint;
+  if (viewpoint && !viewpoint->allFinite()) detail::fail(cloud.source, "the viewpoint is not finite");
+  if (viewpoint && inside_hull(cloud.points, *viewpoint)) {
+    warnings_.push_back(inner_viewpoint_warning(cloud.source, *viewpoint));
+    viewpoint.reset();
+    viewpoint_ignored_ = true;
+  }
+  check_shape(cloud.points, params, viewpoint.has_value(), cloud.source, warnings_);
   Eigen::Matrix3d R;
   Eigen::Vector3d origin;
   if (params.input_from_object) {
@@ -161,7 +170,7 @@ ObjectModel::ObjectModel(const Cloud& cloud, const ObjectParams& params) {
     radius_ = std::max(radius_, points_.back().norm());
     bounds_.extend(points_.back());
   }
-  if (cloud.viewpoint) viewpoint_ = R.transpose() * (*cloud.viewpoint - origin);
+  if (viewpoint) viewpoint_ = R.transpose() * (*viewpoint - origin);
   if (params.support) support_ = params.support->transformed(input_from_object_.inverse(Eigen::Isometry));
   source_ = cloud.source;
   index_ = std::make_unique<PointIndex>(points_);

@@ -215,6 +215,13 @@ void read_ascii(std::string_view text, const Header& h, const Wanted& w, const s
   if (i < h.points)
     fail(path,
          "truncated: expected " + std::to_string(h.points) + " points, file ends after " + std::to_string(i));
+  // More data than POINTS declares: a wrong header, not points to drop silently.
+  while (lines.next(line)) {
+    split_tokens(line, tok);
+    if (!tok.empty() && tok[0].front() != '#')
+      fail(path, "line " + std::to_string(lines.line_number()) + ": more data than the header's POINTS " +
+                     std::to_string(h.points) + " (WIDTH x HEIGHT) declares");
+  }
 }
 
 /// Binary layouts: the value of field f for point i is at base[f] + i * stride[f] in `data`.
@@ -260,6 +267,12 @@ Cloud parse_pcd(std::string_view text, const std::string& path) {
       if (need > left)
         fail(path, "truncated: expected " + std::to_string(h.points) + " points, file ends after " +
                        std::to_string(left / point_step));
+      // PCL writes binary data exactly; a whole point more is a wrong header (binary_compressed
+      // files are padded by PCL, and their uncompressed size must match POINTS exactly).
+      if (left - std::size_t(need) >= point_step && point_step > 0)
+        fail(path, "binary data of " + std::to_string(left) + " bytes holds at least " +
+                       std::to_string(left / point_step) + " points, more than the header's POINTS " +
+                       std::to_string(h.points) + " (WIDTH x HEIGHT) declares");
       read_binary(text.data() + h.data_start, h, w, false, pts, nrm);
     } else {
       if (left < 8) fail(path, "truncated: binary_compressed data has no size header");

@@ -48,12 +48,23 @@ Mesh read_ascii_stl(std::string_view text, const std::string& path) {
   std::vector<std::string_view> tok;
   std::vector<int> loop;
   Welder w;
-  bool in_loop = false;
+  bool in_loop = false, in_facet = false, in_solid = false;
+  std::size_t last_line = 0;
   while (lines.next(line)) {
     split_tokens(line, tok);
     if (tok.empty()) continue;
+    last_line = lines.line_number();
     const auto at = [&] { return "line " + std::to_string(lines.line_number()) + ": "; };
-    if (tok[0] == "outer") {
+    if (tok[0] == "solid") {
+      in_solid = true;
+    } else if (tok[0] == "endsolid") {
+      if (in_facet || in_loop) fail(path, at() + "'endsolid' inside a facet");
+      in_solid = false;
+    } else if (tok[0] == "facet") {
+      in_facet = true;
+    } else if (tok[0] == "endfacet") {
+      in_facet = false;
+    } else if (tok[0] == "outer") {
       in_loop = true;
       loop.clear();
     } else if (tok[0] == "vertex") {
@@ -70,7 +81,10 @@ Mesh read_ascii_stl(std::string_view text, const std::string& path) {
       in_loop = false;
     }
   }
-  if (in_loop) fail(path, "truncated: file ends inside a facet");
+  const std::string end = "line " + std::to_string(last_line) + ": truncated: ";
+  if (in_loop || in_facet) fail(path, end + "the file ends inside a facet");
+  if (in_solid) fail(path, end + "the file ends without 'endsolid' (" + std::to_string(w.mesh.faces.size()) +
+                               " faces read)");
   return std::move(w.mesh);
 }
 

@@ -3,10 +3,12 @@
 
 namespace graspmap {
 
-ObjectModel load_object(const std::string& path, const ObjectInputParams& params) {
+ObjectModel load_object(const std::string& path, const ObjectInputParams& params, const ProgressFn& progress,
+                        const WarningFn& warning) {
+  check(params);
   Cloud cloud = read_object_file(path, params.sampling);
   cloud.source = path;
-  return prepare_object(std::move(cloud), params);
+  return prepare_object(std::move(cloud), params, progress, warning);
 }
 
 }  // namespace graspmap

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "common/parameter_check.hpp"
+#include "common/progress.hpp"
 #include "graspmap/error.hpp"
 #include "graspmap/map_builder.hpp"
 #include "graspmap/so3_grid.hpp"
@@ -37,28 +38,7 @@ struct BlockOutput {
   std::int64_t evaluated = 0, collision_free = 0;
 };
 
-class Progress {
- public:
-  Progress(const ProgressFn& fn, std::int64_t total) : fn_(fn), total_(total) {}
-  void add(std::int64_t n) {
-    if (!fn_) return;
-    std::lock_guard<std::mutex> lock(mutex_);
-    done_ += n;
-    if (!fn_(done_, total_)) cancelled_ = true;
-  }
-  bool cancelled() const { return cancelled_; }
-  /// Throws graspmap::Cancelled when the callback asked to stop.
-  void check() const {
-    if (cancelled_) throw Cancelled("map building cancelled");
-  }
-
- private:
-  const ProgressFn& fn_;
-  std::int64_t total_;
-  std::int64_t done_ = 0;
-  std::mutex mutex_;
-  std::atomic<bool> cancelled_{false};
-};
+using detail::Progress;
 
 // Runs `body(item, state, out)` over items [0, n) in fixed blocks; returns the block outputs.
 template <class Body>
@@ -170,7 +150,7 @@ GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const
   std::vector<BlockOutput> outputs;
   if (params.method == ScanMethod::Volume) {
     // Every cell of the grid, simulated: the exhaustive baseline.
-    Progress progress(progress_fn, map.grid.voxel_count());
+    Progress progress(progress_fn, map.grid.voxel_count(), "map building");
     outputs = run_blocks(map.grid.voxel_count(), 64, params.threads, progress,
                          [&](std::int64_t voxel, ThreadState& state, BlockOutput& out) {
                            for (int o = 0; o < orientations; ++o)
@@ -181,7 +161,7 @@ GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const
     const auto t0 = Clock::now();
     const std::vector<std::int64_t> cells = surface_scan_cells(evaluator, params.surface, params.threads);
     map.timings["candidates"] = seconds_since(t0);
-    Progress progress(progress_fn, std::int64_t(cells.size()));
+    Progress progress(progress_fn, std::int64_t(cells.size()), "map building");
     outputs = run_blocks(std::int64_t(cells.size()), 256, params.threads, progress,
                          [&](std::int64_t i, ThreadState& state, BlockOutput& out) {
                            evaluate_into(evaluator, cells[std::size_t(i)], state, out);
@@ -199,6 +179,8 @@ GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const
   map.parameters["surface_noise"] = object.noise();
   map.parameters["contact_band"] = evaluator.simulator().contact_band();
   map.parameters["acceptance_applied"] = evaluator.applies_acceptance() ? 1.0 : 0.0;
+  // The cloud's viewpoint lay inside its hull and was dropped (ObjectModel::viewpoint_ignored).
+  if (object.viewpoint_ignored()) map.parameters["viewpoint_ignored"] = 1.0;
   if (const ObservationModel* obs = evaluator.observation()) {
     map.parameters["observation_tolerance"] = obs->tolerance();
     map.parameters["observation_bin"] = obs->bin_size();

@@ -10,6 +10,7 @@
 #include <bit>
 #include <cmath>
 
+#include "common/parameter_check.hpp"
 #include "graspmap/map_builder.hpp"
 #include "graspmap/preprocess.hpp"
 #include "gripper/box_raster.hpp"
@@ -53,6 +54,7 @@ void rasterise_box(const GridSpec& grid, const Eigen::Matrix3d& M, const Eigen::
 
 std::vector<std::int64_t> surface_scan_cells(const CellEvaluator& evaluator, const SurfaceScanParams& params,
                                              int threads) {
+  require_fields(params, surface_scan_param_fields(), "SurfaceScanParams");
   const GridSpec& grid = evaluator.grid();
   const GraspSimulator& simulator = evaluator.simulator();
   const auto& fingers = simulator.geometry().fingers;

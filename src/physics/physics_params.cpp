@@ -57,8 +57,9 @@ const std::vector<ParamField<PhysicsParams>>& physics_param_fields() {
 }
 
 PhysicsParams resolve_drive(PhysicsParams params, const GripperModel& gripper) {
-  if (!(params.finger_force > 0)) params.finger_force = gripper.force.value_or(kDefaultFingerForce);
-  if (!(params.close_speed > 0)) params.close_speed = gripper.close_speed.value_or(kDefaultCloseSpeed);
+  // Only 0 means "the gripper's": NaN or a negative value stays and fails check().
+  if (params.finger_force == 0) params.finger_force = gripper.force.value_or(kDefaultFingerForce);
+  if (params.close_speed == 0) params.close_speed = gripper.close_speed.value_or(kDefaultCloseSpeed);
   return params;
 }
 
