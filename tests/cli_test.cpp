@@ -232,6 +232,80 @@ TEST(Cli, AcceptanceAndMarginOptions) {
   EXPECT_EQ(read_map(dir.file("strict.h5")).grid.orientation_count, 88);
 }
 
+// Issue 14: NaN in any floating option is refused by the library's checks, reported with the flag.
+TEST(Cli, NaNInEveryFloatingOptionIsRefusedNamingTheFlag) {
+  test::TempDir dir;
+  const std::string box = write_box(dir);
+  const std::string map = dir.file("m.h5");
+  for (const char* flag :
+       {"--resolution", "--mesh-spacing", "--downsample", "--approach-clearance", "--friction", "--compliance",
+        "--collision-margin", "--min-support", "--max-centroid-distance", "--max-push", "--max-friction-load",
+        "--mass", "--density", "--torsional-friction", "--acceleration", "--angular-acceleration",
+        "--grip-force", "--normal-cone", "--sample-spacing", "--margin-factor"}) {
+    const CliRun r = run_cli("compute " + box + " -q -o " + map + " " + flag + " nan", dir);
+    EXPECT_EQ(r.code, 1) << flag << ": " << r.err;
+    EXPECT_EQ(lines(r.err), 1) << flag << ": " << r.err;
+    EXPECT_NE(r.err.find("graspmap: error: " + std::string(flag)), std::string::npos) << flag << ": " << r.err;
+    EXPECT_NE(r.err.find("must be"), std::string::npos) << flag << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(map)) << flag;
+  }
+  const std::string mesh = std::string(GRASPMAP_SOURCE_DIR) + "/examples/005_tomato_soup_can.obj";
+  for (const char* flag : {"--distance", "--fx", "--fy", "--cx", "--cy"}) {
+    const CliRun r = run_cli("scan " + mesh + " -o " + dir.file("v.pcd") + " " + flag + " nan", dir);
+    EXPECT_EQ(r.code, 1) << flag << ": " << r.err;
+    EXPECT_EQ(lines(r.err), 1) << flag << ": " << r.err;
+  }
+  ASSERT_EQ(run_cli("compute " + box + " -q --resolution 0.01 -o " + map, dir).code, 0);
+  for (const char* flag : {"--mass", "--friction", "--force", "--close-speed", "--timestep", "--max-slip"}) {
+    const CliRun r = run_cli("validate " + map + " -q --trials 1 --top-k 0 --top10-sample 0 -o " +
+                                 dir.file("val") + " " + flag + " nan",
+                             dir);
+    EXPECT_EQ(r.code, 1) << flag << ": " << r.err;
+    EXPECT_NE(r.err.find(std::string(flag) + ": must be"), std::string::npos) << flag << ": " << r.err;
+  }
+}
+
+// Issue 14: degenerate clouds are refused with the reason, a flat one warned about, and PCL's
+// default viewpoint inside a complete object is ignored with a warning.
+TEST(Cli, DegenerateCloudsAndAnInnerViewpointAreExplained) {
+  test::TempDir dir;
+  Cloud same;
+  same.points.assign(2000, Eigen::Vector3d(0.1, 0.2, 0.3));
+  same.normals.assign(2000, Eigen::Vector3d::UnitZ());
+  CliRun r = run_cli("compute " + write_xyz(dir, "same.xyz", same) + " -q -o " + dir.file("m.h5"), dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("same point"), std::string::npos) << r.err;
+  Cloud mm = test::box_cloud({40, 50, 60}, 2.5);  // a box in millimetres
+  r = run_cli("compute " + write_xyz(dir, "mm.xyz", mm) + " -q -o " + dir.file("m.h5"), dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("millimetres"), std::string::npos) << r.err;
+  Cloud plate;
+  for (int i = 0; i < 30; ++i)
+    for (int j = 0; j < 30; ++j) {
+      plate.points.emplace_back(0.003 * i, 0.003 * j, 0.0);
+      plate.normals.push_back(Eigen::Vector3d::UnitZ());
+    }
+  r = run_cli("compute " + write_xyz(dir, "plate.xyz", plate) + " -q --resolution 0.01 -o " + dir.file("p.h5"),
+              dir);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("graspmap: warning: " + dir.file("plate.xyz") + ": the points lie in a plane"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("the map has no graspable cell"), std::string::npos) << r.err;
+
+  Cloud box = test::box_cloud({0.04, 0.05, 0.06}, 0.0025);  // centred at the origin
+  box.normals.clear();
+  write_pcd(box, dir.file("box.pcd"));  // VIEWPOINT 0 0 0 1 0 0 0, as PCL writes it
+  r = run_cli("compute " + dir.file("box.pcd") + " -q --resolution 0.01 --json -o " + dir.file("b.h5"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("the viewpoint (0, 0, 0) lies inside the points' convex hull"), std::string::npos)
+      << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["observation"], "complete");
+  EXPECT_EQ(read_map(dir.file("b.h5")).parameters.at("viewpoint_ignored"), 1.0);
+}
+
 TEST(Cli, QualityPrintsEveryWrenchMeasure) {
   test::TempDir dir;
   // Three contacts at 120 degrees on a unit circle, normals toward the centre.

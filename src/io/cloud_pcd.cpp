@@ -24,6 +24,7 @@ struct Header {
   std::optional<Eigen::Vector3d> viewpoint;
   std::string data;            // ascii | binary | binary_compressed
   std::size_t data_start = 0;  // offset of the first byte after the DATA line
+  std::size_t data_line = 0;   // line number of the DATA line
 };
 
 long long parse_count(const std::string& path, std::string_view key, std::string_view token) {
@@ -121,6 +122,7 @@ Header parse_header(std::string_view text, const std::string& path) {
       if (h.data != "ascii" && h.data != "binary" && h.data != "binary_compressed")
         fail(path, "header field 'DATA': expected ascii, binary or binary_compressed, got " + quote(tok[1]));
       h.data_start = lines.position();
+      h.data_line = lines.line_number();
       break;
     } else {
       fail(path, "header line " + std::to_string(lines.line_number()) + ": unknown keyword " + quote(key) +
@@ -219,7 +221,7 @@ void read_ascii(std::string_view text, const Header& h, const Wanted& w, const s
   while (lines.next(line)) {
     split_tokens(line, tok);
     if (!tok.empty() && tok[0].front() != '#')
-      fail(path, "line " + std::to_string(lines.line_number()) + ": more data than the header's POINTS " +
+      fail(path, "line " + std::to_string(h.data_line + lines.line_number()) + ": more data than the header's POINTS " +
                      std::to_string(h.points) + " (WIDTH x HEIGHT) declares");
   }
 }
