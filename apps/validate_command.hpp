@@ -23,8 +23,8 @@ struct ValidateOptions {
   double sphere_radius = 0.004;        ///< m, the sphere approximation (--cloud-model spheres)
   bool no_table = false;               ///< free-floating trials even when the map has a support
   bool segment = false;                ///< segment a scene cloud before building spheres
-  double mass = -1;                    ///< -1 (not given): the map's object_mass parameter, else PhysicsParams' 0.2
-  double friction = -1;                ///< -1 (not given): the map's friction parameter
+  double mass = -1;      ///< -1 (not given): the map's object_mass parameter, else PhysicsParams' 0.2
+  double friction = -1;  ///< -1 (not given): the map's friction parameter
   ValidationParams params;
   bool quiet = false;
   bool json = false;

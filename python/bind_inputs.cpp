@@ -341,10 +341,9 @@ void bind_inputs(py::module_& m) {
   m.def(
       "load_object",
       [](const std::string& path, const ObjectInputParams& params) { return load_object(path, params); },
-      py::arg("path"),
-        py::arg_v("params", ObjectInputParams{}, "ObjectInputParams()"), Release(),
-        "Reads (read_object_file with params.sampling) and prepares (prepare_object) an object file:\n"
-        "what `graspmap compute` does with its input. Raises graspmap.Error naming the file.");
+      py::arg("path"), py::arg_v("params", ObjectInputParams{}, "ObjectInputParams()"), Release(),
+      "Reads (read_object_file with params.sampling) and prepares (prepare_object) an object file:\n"
+      "what `graspmap compute` does with its input. Raises graspmap.Error naming the file.");
 
   // ---- grippers
   py::class_<Box>(m, "Box", "An axis-aligned box in a local frame: centre and full side lengths (m).")

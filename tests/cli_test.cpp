@@ -237,11 +237,26 @@ TEST(Cli, NaNInEveryFloatingOptionIsRefusedNamingTheFlag) {
   test::TempDir dir;
   const std::string box = write_box(dir);
   const std::string map = dir.file("m.h5");
-  for (const char* flag :
-       {"--resolution", "--mesh-spacing", "--downsample", "--approach-clearance", "--friction", "--compliance",
-        "--collision-margin", "--min-support", "--max-centroid-distance", "--max-push", "--max-friction-load",
-        "--mass", "--density", "--torsional-friction", "--acceleration", "--angular-acceleration",
-        "--grip-force", "--normal-cone", "--sample-spacing", "--margin-factor"}) {
+  for (const char* flag : {"--resolution",
+                           "--mesh-spacing",
+                           "--downsample",
+                           "--approach-clearance",
+                           "--friction",
+                           "--compliance",
+                           "--collision-margin",
+                           "--min-support",
+                           "--max-centroid-distance",
+                           "--max-push",
+                           "--max-friction-load",
+                           "--mass",
+                           "--density",
+                           "--torsional-friction",
+                           "--acceleration",
+                           "--angular-acceleration",
+                           "--grip-force",
+                           "--normal-cone",
+                           "--sample-spacing",
+                           "--margin-factor"}) {
     const CliRun r = run_cli("compute " + box + " -q -o " + map + " " + flag + " nan", dir);
     EXPECT_EQ(r.code, 1) << flag << ": " << r.err;
     EXPECT_EQ(lines(r.err), 1) << flag << ": " << r.err;
@@ -286,8 +301,8 @@ TEST(Cli, DegenerateCloudsAndAnInnerViewpointAreExplained) {
       plate.points.emplace_back(0.003 * i, 0.003 * j, 0.0);
       plate.normals.push_back(Eigen::Vector3d::UnitZ());
     }
-  r = run_cli("compute " + write_xyz(dir, "plate.xyz", plate) + " -q --resolution 0.01 -o " + dir.file("p.h5"),
-              dir);
+  r = run_cli(
+      "compute " + write_xyz(dir, "plate.xyz", plate) + " -q --resolution 0.01 -o " + dir.file("p.h5"), dir);
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("graspmap: warning: " + dir.file("plate.xyz") + ": the points lie in a plane"),
             std::string::npos)

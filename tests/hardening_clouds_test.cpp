@@ -26,7 +26,9 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
 
 template <class Params>
 struct Setter {
@@ -44,12 +46,48 @@ const ObjectModel& small_sphere() {
 TEST(HardeningParams, TheIssuesNaNParametersAreRefusedByBuildMap) {
   using P = MapParams;
   const std::vector<Setter<P>> fields = {
+<<<<<<< HEAD
       {"MeasureParams::friction", [](P& p, double v) { p.measures.friction = v; }, {-0.1, 1e300, kInf}},
+=======
+      {"MapParams::resolution", [](P& p, double v) { p.resolution = v; }, {0, -1, kInf}},
+      {"SimulationParams::collision_margin",
+       [](P& p, double v) { p.simulation.collision_margin = v; },
+       {1, kInf}},
+      {"SimulationParams::compliance", [](P& p, double v) { p.simulation.compliance = v; }, {-1, kInf}},
+      {"SimulationParams::noise_band", [](P& p, double v) { p.simulation.noise_band = v; }, {-1, kInf}},
+      {"SimulationParams::approach_clearance",
+       [](P& p, double v) { p.simulation.approach_clearance = v; },
+       {-1, 2, kInf}},
+      {"MeasureParams::friction", [](P& p, double v) { p.measures.friction = v; }, {-0.1, 1e300, kInf}},
+      {"MeasureParams::grip_force", [](P& p, double v) { p.measures.grip_force = v; }, {-1, kInf}},
+      {"MeasureParams::object_mass", [](P& p, double v) { p.measures.object_mass = v; }, {-1, kInf}},
+      {"MeasureParams::density", [](P& p, double v) { p.measures.density = v; }, {0, kInf}},
+      {"MeasureParams::torsional_friction",
+       [](P& p, double v) { p.measures.torsional_friction = v; },
+       {-1, kInf}},
+      {"MeasureParams::acceleration", [](P& p, double v) { p.measures.acceleration = v; }, {-1, kInf}},
+      {"MeasureParams::angular_acceleration",
+       [](P& p, double v) { p.measures.angular_acceleration = v; },
+       {-1, kInf}},
+>>>>>>> aa23d5c (docs: cloud checks (conventions), an inner viewpoint (observation, map-format), NaN options and warnings (cli), ObjectModel.warnings (python); clang-format)
       {"SurfaceScanParams::normal_cone", [](P& p, double v) { p.surface.normal_cone = v; }, {-0.1, 2, kInf}},
-      {"SurfaceScanParams::sample_spacing", [](P& p, double v) { p.surface.sample_spacing = v; },
+      {"SurfaceScanParams::sample_spacing",
+       [](P& p, double v) { p.surface.sample_spacing = v; },
        {-1, 1e300, kInf}},
-      {"SurfaceScanParams::margin_factor", [](P& p, double v) { p.surface.margin_factor = v; },
+      {"SurfaceScanParams::margin_factor",
+       [](P& p, double v) { p.surface.margin_factor = v; },
        {-1, 1e300, kInf}},
+<<<<<<< HEAD
+=======
+      {"AcceptanceParams::min_support", [](P& p, double v) { p.acceptance.min_support = v; }, {-1, 2}},
+      {"AcceptanceParams::max_centroid_distance",
+       [](P& p, double v) { p.acceptance.max_centroid_distance = v; },
+       {-1}},
+      {"AcceptanceParams::max_push", [](P& p, double v) { p.acceptance.max_push = v; }, {-1}},
+      {"AcceptanceParams::max_friction_load",
+       [](P& p, double v) { p.acceptance.max_friction_load = v; },
+       {0}},
+>>>>>>> aa23d5c (docs: cloud checks (conventions), an inner viewpoint (observation, map-format), NaN options and warnings (cli), ObjectModel.warnings (python); clang-format)
   };
   const GripperModel gripper = test::parallel_gripper();
   for (const auto& f : fields) {
@@ -77,12 +115,16 @@ TEST(HardeningParams, EveryFloatingObjectInputParameterRefusesNaN) {
       {"ObjectInputParams::downsample", [](P& p, double v) { p.downsample = v; }, {-1, kInf}},
       {"SamplingParams::spacing", [](P& p, double v) { p.sampling.spacing = v; }, {-1, kInf}},
       {"SegmentParams::plane_distance", [](P& p, double v) { p.segmentation.plane_distance = v; }, {0, kInf}},
-      {"SegmentParams::cluster_distance", [](P& p, double v) { p.segmentation.cluster_distance = v; }, {0, kInf}},
+      {"SegmentParams::cluster_distance",
+       [](P& p, double v) { p.segmentation.cluster_distance = v; },
+       {0, kInf}},
       {"ObjectParams::min_extent", [](P& p, double v) { p.object.min_extent = v; }, {-1, kInf}},
       {"ObjectParams::max_extent", [](P& p, double v) { p.object.max_extent = v; }, {0}},
       {"ObjectParams::flat_ratio", [](P& p, double v) { p.object.flat_ratio = v; }, {-1, 1}},
       {"ObjectParams::max_float32_step", [](P& p, double v) { p.object.max_float32_step = v; }, {0, -1}},
-      {"ObjectInputParams::viewpoint", [](P& p, double v) { p.viewpoint = Eigen::Vector3d(v, 0, 0); }, {kInf}},
+      {"ObjectInputParams::viewpoint",
+       [](P& p, double v) { p.viewpoint = Eigen::Vector3d(v, 0, 0); },
+       {kInf}},
   };
   for (const auto& f : fields) {
     std::vector<double> values = f.bad;
@@ -165,7 +207,8 @@ TEST(HardeningClouds, AbsurdExtentsGetAUnitsHint) {
   Cloud mm = test::sphere_cloud(0.04, 800);
   for (auto& q : mm.points) q *= 1000;
   mm.source = "mm.xyz";
-  EXPECT_GRASPMAP_ERROR(ObjectModel(mm), "mm.xyz: ", "the points span 79.9 m", "ObjectParams::max_extent", "millimetres");
+  EXPECT_GRASPMAP_ERROR(ObjectModel(mm), "mm.xyz: ", "the points span 79.9 m", "ObjectParams::max_extent",
+                        "millimetres");
   Cloud km = test::sphere_cloud(0.04, 800);
   for (auto& q : km.points) q /= 1000;
   km.source = "km.xyz";
@@ -205,8 +248,8 @@ TEST(HardeningReaders, TruncatedAsciiStlIsRefusedWithItsLine) {
       "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\n";
   EXPECT_GRASPMAP_ERROR(read_mesh(dir.write("t.stl", "solid t\n" + facet + facet)), "t.stl: ", "line 15",
                         "truncated", "without 'endsolid'");
-  EXPECT_GRASPMAP_ERROR(read_mesh(dir.write("u.stl", "solid t\n" + facet + "facet normal 0 0 1\n")), "u.stl: ",
-                        "line 9", "inside a facet");
+  EXPECT_GRASPMAP_ERROR(read_mesh(dir.write("u.stl", "solid t\n" + facet + "facet normal 0 0 1\n")),
+                        "u.stl: ", "line 9", "inside a facet");
   // Complete files, one solid or two, still read.
   EXPECT_EQ(read_mesh(dir.write("a.stl", "solid t\n" + facet + "endsolid t\n")).faces.size(), 1u);
   EXPECT_EQ(
@@ -225,11 +268,12 @@ TEST(HardeningReaders, PcdDataBeyondPointsIsRefused) {
   EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("a.pcd", pcd_header("ascii", 2) + "1 2 3\n4 5 6\n7 8 9\n")),
                         "a.pcd: ", "line 13", "more data than the header's POINTS 2");
   // Blank lines and comments after the data are fine.
-  EXPECT_EQ(read_cloud(dir.write("b.pcd", pcd_header("ascii", 2) + "1 2 3\n4 5 6\n\n# end\n")).points.size(), 2u);
+  EXPECT_EQ(read_cloud(dir.write("b.pcd", pcd_header("ascii", 2) + "1 2 3\n4 5 6\n\n# end\n")).points.size(),
+            2u);
   std::string binary;
   for (int i = 0; i < 3 * 3; ++i) test::append_bytes(binary, float(i));
-  EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("c.pcd", pcd_header("binary", 2) + binary)), "c.pcd: ",
-                        "holds at least 3 points", "POINTS 2");
+  EXPECT_GRASPMAP_ERROR(read_cloud(dir.write("c.pcd", pcd_header("binary", 2) + binary)),
+                        "c.pcd: ", "holds at least 3 points", "POINTS 2");
   // A trailing partial point (a newline, padding) is not a point.
   EXPECT_EQ(read_cloud(dir.write("d.pcd", pcd_header("binary", 3) + binary + "\n")).points.size(), 3u);
 }
@@ -270,8 +314,7 @@ TEST(HardeningViewpoint, AViewpointInsideTheHullIsIgnoredAndSaid) {
   without.viewpoint.reset();
 
   std::vector<std::string> said;
-  const ObjectModel with_vp =
-      prepare_object(read, {}, {}, [&](const std::string& w) { said.push_back(w); });
+  const ObjectModel with_vp = prepare_object(read, {}, {}, [&](const std::string& w) { said.push_back(w); });
   const ObjectModel no_vp = prepare_object(without, {});
   EXPECT_FALSE(with_vp.viewpoint().has_value());
   EXPECT_TRUE(with_vp.viewpoint_ignored());

@@ -13,7 +13,8 @@ namespace graspmap::detail {
 class Progress {
  public:
   /// `what` names the stage in the Cancelled message ("map building").
-  Progress(const ProgressFn& fn, std::int64_t total, const char* what) : fn_(fn), total_(total), what_(what) {}
+  Progress(const ProgressFn& fn, std::int64_t total, const char* what)
+      : fn_(fn), total_(total), what_(what) {}
   void add(std::int64_t n) {
     if (!fn_) return;
     std::lock_guard<std::mutex> lock(mutex_);

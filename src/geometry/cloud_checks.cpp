@@ -92,13 +92,13 @@ void check_shape(const std::vector<Eigen::Vector3d>& points, const ObjectParams&
                              " m): the object's shape is lost; save the cloud relative to an origin near the "
                              "object, or as float64");
   if (extent > params.max_extent)
-    detail::fail(source, "the points span " + num(extent) + " m (more than ObjectParams::max_extent = " +
-                             num(params.max_extent) +
+    detail::fail(source, "the points span " + num(extent) +
+                             " m (more than ObjectParams::max_extent = " + num(params.max_extent) +
                              " m), too large for a graspable object: is the file in millimetres? graspmap "
                              "reads metres");
   if (extent < params.min_extent)
-    detail::fail(source, "the points span only " + num(extent) + " m (less than ObjectParams::min_extent = " +
-                             num(params.min_extent) +
+    detail::fail(source, "the points span only " + num(extent) +
+                             " m (less than ObjectParams::min_extent = " + num(params.min_extent) +
                              " m), too small for a graspable object: is the file in kilometres? graspmap "
                              "reads metres");
   const PointStats stats = point_stats(points);

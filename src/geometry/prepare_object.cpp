@@ -43,8 +43,8 @@ void check(const ObjectInputParams& p) {
                     p.sampling.point_count);
   require_parameter(p.normals.k >= 3, "NormalParams", "k", ">= 3", p.normals.k);
   const SegmentParams& s = p.segmentation;
-  require_parameter(std::isfinite(s.plane_distance) && s.plane_distance > 0, "SegmentParams", "plane_distance",
-                    "finite and > 0", s.plane_distance);
+  require_parameter(std::isfinite(s.plane_distance) && s.plane_distance > 0, "SegmentParams",
+                    "plane_distance", "finite and > 0", s.plane_distance);
   require_parameter(std::isfinite(s.cluster_distance) && s.cluster_distance > 0, "SegmentParams",
                     "cluster_distance", "finite and > 0", s.cluster_distance);
   require_parameter(s.plane_iterations >= 1, "SegmentParams", "plane_iterations", ">= 1", s.plane_iterations);

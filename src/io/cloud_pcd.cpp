@@ -221,8 +221,9 @@ void read_ascii(std::string_view text, const Header& h, const Wanted& w, const s
   while (lines.next(line)) {
     split_tokens(line, tok);
     if (!tok.empty() && tok[0].front() != '#')
-      fail(path, "line " + std::to_string(h.data_line + lines.line_number()) + ": more data than the header's POINTS " +
-                     std::to_string(h.points) + " (WIDTH x HEIGHT) declares");
+      fail(path, "line " + std::to_string(h.data_line + lines.line_number()) +
+                     ": more data than the header's POINTS " + std::to_string(h.points) +
+                     " (WIDTH x HEIGHT) declares");
   }
 }
 

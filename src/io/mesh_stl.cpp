@@ -83,8 +83,9 @@ Mesh read_ascii_stl(std::string_view text, const std::string& path) {
   }
   const std::string end = "line " + std::to_string(last_line) + ": truncated: ";
   if (in_loop || in_facet) fail(path, end + "the file ends inside a facet");
-  if (in_solid) fail(path, end + "the file ends without 'endsolid' (" + std::to_string(w.mesh.faces.size()) +
-                               " faces read)");
+  if (in_solid)
+    fail(path,
+         end + "the file ends without 'endsolid' (" + std::to_string(w.mesh.faces.size()) + " faces read)");
   return std::move(w.mesh);
 }
 
