@@ -258,16 +258,16 @@ TEST(Cli, NaNInEveryFloatingOptionIsRefusedNamingTheFlag) {
                            "--sample-spacing",
                            "--margin-factor"}) {
     const CliRun r = run_cli("compute " + box + " -q -o " + map + " " + flag + " nan", dir);
-    EXPECT_EQ(r.code, 1) << flag << ": " << r.err;
+    EXPECT_NE(r.code, 0) << flag << ": " << r.err;  // 2 where the option's range is checked at parsing
     EXPECT_EQ(lines(r.err), 1) << flag << ": " << r.err;
-    EXPECT_NE(r.err.find("graspmap: error: " + std::string(flag)), std::string::npos) << flag << ": " << r.err;
+    EXPECT_NE(r.err.find(std::string(flag) + ": must be"), std::string::npos) << flag << ": " << r.err;
     EXPECT_NE(r.err.find("must be"), std::string::npos) << flag << ": " << r.err;
     EXPECT_FALSE(std::filesystem::exists(map)) << flag;
   }
   const std::string mesh = std::string(GRASPMAP_SOURCE_DIR) + "/examples/005_tomato_soup_can.obj";
   for (const char* flag : {"--distance", "--fx", "--fy", "--cx", "--cy"}) {
     const CliRun r = run_cli("scan " + mesh + " -o " + dir.file("v.pcd") + " " + flag + " nan", dir);
-    EXPECT_EQ(r.code, 1) << flag << ": " << r.err;
+    EXPECT_NE(r.code, 0) << flag << ": " << r.err;
     EXPECT_EQ(lines(r.err), 1) << flag << ": " << r.err;
   }
   ASSERT_EQ(run_cli("compute " + box + " -q --resolution 0.01 -o " + map, dir).code, 0);
@@ -275,7 +275,7 @@ TEST(Cli, NaNInEveryFloatingOptionIsRefusedNamingTheFlag) {
     const CliRun r = run_cli("validate " + map + " -q --trials 1 --top-k 0 --top10-sample 0 -o " +
                                  dir.file("val") + " " + flag + " nan",
                              dir);
-    EXPECT_EQ(r.code, 1) << flag << ": " << r.err;
+    EXPECT_NE(r.code, 0) << flag << ": " << r.err;
     EXPECT_NE(r.err.find(std::string(flag) + ": must be"), std::string::npos) << flag << ": " << r.err;
   }
 }

@@ -46,30 +46,7 @@ const ObjectModel& small_sphere() {
 TEST(HardeningParams, TheIssuesNaNParametersAreRefusedByBuildMap) {
   using P = MapParams;
   const std::vector<Setter<P>> fields = {
-<<<<<<< HEAD
       {"MeasureParams::friction", [](P& p, double v) { p.measures.friction = v; }, {-0.1, 1e300, kInf}},
-=======
-      {"MapParams::resolution", [](P& p, double v) { p.resolution = v; }, {0, -1, kInf}},
-      {"SimulationParams::collision_margin",
-       [](P& p, double v) { p.simulation.collision_margin = v; },
-       {1, kInf}},
-      {"SimulationParams::compliance", [](P& p, double v) { p.simulation.compliance = v; }, {-1, kInf}},
-      {"SimulationParams::noise_band", [](P& p, double v) { p.simulation.noise_band = v; }, {-1, kInf}},
-      {"SimulationParams::approach_clearance",
-       [](P& p, double v) { p.simulation.approach_clearance = v; },
-       {-1, 2, kInf}},
-      {"MeasureParams::friction", [](P& p, double v) { p.measures.friction = v; }, {-0.1, 1e300, kInf}},
-      {"MeasureParams::grip_force", [](P& p, double v) { p.measures.grip_force = v; }, {-1, kInf}},
-      {"MeasureParams::object_mass", [](P& p, double v) { p.measures.object_mass = v; }, {-1, kInf}},
-      {"MeasureParams::density", [](P& p, double v) { p.measures.density = v; }, {0, kInf}},
-      {"MeasureParams::torsional_friction",
-       [](P& p, double v) { p.measures.torsional_friction = v; },
-       {-1, kInf}},
-      {"MeasureParams::acceleration", [](P& p, double v) { p.measures.acceleration = v; }, {-1, kInf}},
-      {"MeasureParams::angular_acceleration",
-       [](P& p, double v) { p.measures.angular_acceleration = v; },
-       {-1, kInf}},
->>>>>>> aa23d5c (docs: cloud checks (conventions), an inner viewpoint (observation, map-format), NaN options and warnings (cli), ObjectModel.warnings (python); clang-format)
       {"SurfaceScanParams::normal_cone", [](P& p, double v) { p.surface.normal_cone = v; }, {-0.1, 2, kInf}},
       {"SurfaceScanParams::sample_spacing",
        [](P& p, double v) { p.surface.sample_spacing = v; },
@@ -77,17 +54,6 @@ TEST(HardeningParams, TheIssuesNaNParametersAreRefusedByBuildMap) {
       {"SurfaceScanParams::margin_factor",
        [](P& p, double v) { p.surface.margin_factor = v; },
        {-1, 1e300, kInf}},
-<<<<<<< HEAD
-=======
-      {"AcceptanceParams::min_support", [](P& p, double v) { p.acceptance.min_support = v; }, {-1, 2}},
-      {"AcceptanceParams::max_centroid_distance",
-       [](P& p, double v) { p.acceptance.max_centroid_distance = v; },
-       {-1}},
-      {"AcceptanceParams::max_push", [](P& p, double v) { p.acceptance.max_push = v; }, {-1}},
-      {"AcceptanceParams::max_friction_load",
-       [](P& p, double v) { p.acceptance.max_friction_load = v; },
-       {0}},
->>>>>>> aa23d5c (docs: cloud checks (conventions), an inner viewpoint (observation, map-format), NaN options and warnings (cli), ObjectModel.warnings (python); clang-format)
   };
   const GripperModel gripper = test::parallel_gripper();
   for (const auto& f : fields) {
