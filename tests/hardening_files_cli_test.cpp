@@ -173,11 +173,17 @@ TEST(CliMessages, UsageErrorsAreReadable) {
 
 TEST(CliMessages, MillimetreCloudIsNamedWithAUnitsHint) {
   test::TempDir dir;
+  // The object model refuses an extent over ObjectParams::max_extent (10 m) before any grid is made.
   const std::string box = write_box(dir, "box_mm.xyz", 1000);
-  const CliRun r = run_cli("compute " + box + kCompute + " -o " + dir.file("m.h5"), dir);
-  expect_one_line_error(r, box + ": grid of ");
+  CliRun r = run_cli("compute " + box + kCompute + " -o " + dir.file("m.h5"), dir);
+  expect_one_line_error(r, box + ": the points span 60 m");
+  EXPECT_NE(r.err.find("is the file in millimetres?"), std::string::npos) << r.err;
+  // Below it, a grid over the limit still names the file and the object's size.
+  const std::string big = write_box(dir, "box_big.xyz", 150);
+  r = run_cli("compute " + big + kCompute + " -o " + dir.file("m.h5"), dir);
+  expect_one_line_error(r, big + ": grid of ");
   EXPECT_NE(r.err.find("exceeds the limit"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("the object is 60 m across: is the file in millimetres?"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("the object is 9 m across"), std::string::npos) << r.err;
 }
 
 TEST(CliMessages, TooFewPointsNamesTheFileOnce) {
