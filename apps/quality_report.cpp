@@ -19,6 +19,9 @@ using json = nlohmann::ordered_json;
   throw Error(source + ": " + field + ": " + what);
 }
 
+// Farther than this, lever arms and the torque scale lose their meaning (and overflow).
+constexpr double kMaxCoordinate = 1e6;  // m
+
 Eigen::Vector3d vec3(const json& j, const std::string& source, const std::string& field,
                      const char* requirement) {
   if (!j.is_array() || j.size() != 3) fail(source, field, requirement);
@@ -68,7 +71,9 @@ std::string quality_report_json(const std::string& json_text, const std::string&
     if (!c.contains("position")) fail(source, name + ".position", "missing");
     if (!c.contains("normal")) fail(source, name + ".normal", "missing");
     Contact k;
-    k.position = vec3(c["position"], source, name + ".position", "must be a finite 3-vector");
+    k.position = vec3(c["position"], source, name + ".position", "must be a finite 3-vector (m)");
+    if (k.position.cwiseAbs().maxCoeff() > kMaxCoordinate)
+      fail(source, name + ".position", "must lie within 1e6 m of the origin (is it in metres?)");
     k.normal = vec3(c["normal"], source, name + ".normal", "must be a non-zero finite 3-vector");
     const double len = k.normal.norm();
     if (!(len > 0) || !std::isfinite(len))

@@ -43,6 +43,10 @@ if(SYSTEM_PYTHON3)
   set_tests_properties(python_checks PROPERTIES
     ENVIRONMENT "GRASPMAP_CLI=$<TARGET_FILE:graspmap>;PYTHONPATH=${PROJECT_BINARY_DIR}/python;GRASPMAP_PYTHON_MODULE=$<TARGET_EXISTS:graspmap_python>"
     LABELS cli TIMEOUT 600)
+  # The bad-input sweep (issue 14): hundreds of bad inputs, each one error line and exit 1 or 2.
+  add_test(NAME bad_input_sweep
+           COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/hardening/sweep.py --cli $<TARGET_FILE:graspmap>)
+  set_tests_properties(bad_input_sweep PROPERTIES LABELS cli TIMEOUT 900)
 endif()
 
 # The installed package, used from a project outside the tree (CMake and pkg-config).

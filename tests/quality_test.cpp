@@ -87,6 +87,10 @@ TEST(QualityReport, ErrorsNameTheSourceAndTheField) {
   EXPECT_NE(error_of(R"({"contacts":[{"position":[0,0],"normal":[1,0,0]}]})").find("contacts[0].position"),
             std::string::npos);
   EXPECT_NE(error_of(R"({"contacts":[{"position":[0,0,0]}]})").find("contacts[0].normal"), std::string::npos);
+  // Absurd lever arms (their torque scale overflowed to a null in the report).
+  EXPECT_EQ(error_of(R"({"contacts":[{"position":[1e308,0,0],"normal":[1,0,0]},
+    {"position":[-1e308,0,0],"normal":[1,0,0]}]})"),
+            "contacts.json: contacts[0].position: must lie within 1e6 m of the origin (is it in metres?)");
   EXPECT_NE(
       error_of(R"({"contacts":[{"position":[0,0,0],"normal":[1,0,0],"force":1}]})").find("contacts[0].force"),
       std::string::npos);

@@ -32,11 +32,12 @@ MEMORY_LIMIT = 4 << 30  # address space per case
 
 
 class Case:
-    def __init__(self, name, args, names, good=False, stdin=None):
+    def __init__(self, name, args, names, good=False, warn=False, stdin=None):
         self.name = name        # unique, "class/what"
         self.args = args        # argv after the CLI
         self.names = names      # the error line must contain one of these (file base name, option, field)
         self.good = good        # a good input: exit 0 expected
+        self.warn = warn        # a doubtful input: exit 0 and one warning line naming it
         self.stdin = stdin
 
 
@@ -55,6 +56,13 @@ def run_case(cli, case, cwd, use_limits):
         return f"no answer within {TIME_LIMIT_S} s (hang)", "", time.monotonic() - t0
     seconds = time.monotonic() - t0
     err_lines = [l for l in p.stderr.splitlines() if l.strip()]
+    if case.warn:
+        warnings = [l for l in err_lines if l.startswith("graspmap: warning:")]
+        if p.returncode != 0:
+            return f"exit {p.returncode} where a warning was expected", p.stderr, seconds
+        if not warnings or not all(any(n in l for l in warnings) for n in case.names):
+            return f"no warning naming {case.names}", p.stderr, seconds
+        return None, p.stderr, seconds
     if case.good:
         return (None if p.returncode == 0 else f"good input refused (exit {p.returncode})"), p.stderr, seconds
     if p.returncode < 0:
@@ -110,10 +118,10 @@ def main():
         for c, problem, stderr in failures:
             print(f"FAIL {c.name}: {problem}\n  $ graspmap {' '.join(c.args)}\n  " +
                   "\n  ".join(stderr.strip().splitlines()[-4:]))
-        bad = sum(1 for c in cases if not c.good)
+        bad = sum(1 for c in cases if not c.good and not c.warn)
         print("sweep: " + ", ".join(f"{k} {v[0]}/{v[1]}" for k, v in sorted(by_class.items())))
         print(f"sweep: {len(cases) - len(failures)}/{len(cases)} cases pass ({bad} bad inputs, "
-              f"{len(cases) - bad} good ones) in {time.monotonic() - t0:.0f} s; "
+              f"{len(cases) - bad} good or doubtful ones) in {time.monotonic() - t0:.0f} s; "
               f"slowest {slowest[0]:.1f} s ({slowest[1]})")
         return 1 if failures else 0
     finally:

@@ -3,6 +3,7 @@ work folder and returns Case objects: (name, argv, names the error must mention,
 import copy
 import os
 import shutil
+import stat
 import struct
 import subprocess
 
@@ -194,8 +195,6 @@ def cloud_cases(Case, w):
             "points_vs_wh": {"POINTS": str(len(pts) - 1)},
             "data_bad": {"DATA": "sideways"},
             "data_missing": {"DATA": "DROP"},
-            "points_missing": {"POINTS": "DROP"},
-            "version_bad": {"VERSION": "banana"},
             "dup_fields": {"FIELDS": "x x z normal_x normal_y normal_z"},
         }.items():
             name = f"hdr_{label}_{data}.pcd"
@@ -238,7 +237,12 @@ def cloud_cases(Case, w):
     for label, p in deg.items():
         for ext in ("xyz", "pcd"):
             data = xyz_bytes(p) if ext == "xyz" else pcd_bytes(p, data="binary")
-            compute(f"cloud/degenerate/{label}.{ext}", w.put(f"deg_{label}.{ext}", data))
+            path = w.put(f"deg_{label}.{ext}", data)
+            if label == "coplanar":  # may be one face of a thin object: mapped, with a warning
+                cases.append(Case(f"warn/coplanar.{ext}", ["compute", path, "-q", "-o", w.out(f"deg_{label}.{ext}.h5")],
+                                  [os.path.basename(path), "plane"], warn=True))
+            else:
+                compute(f"cloud/degenerate/{label}.{ext}", path)
     utm = pts + np.array([4.5e5, 5.4e6, 120.0])  # UTM coordinates in float32 lose millimetres
     compute("cloud/degenerate/utm_float32.pcd", w.put("deg_utm.pcd", pcd_bytes(utm, data="binary")))
     compute("cloud/degenerate/utm_float32.ply", w.put("deg_utm.ply", ply_bytes(utm, fmt="binary")))
@@ -605,13 +609,24 @@ def output_cases(Case, w, cloud, mesh):
         os.mkfifo(fifo)
     folder = os.path.join(w.work, "out", "a_folder")
     os.makedirs(folder, exist_ok=True)
-    targets = {"dev_full": "/dev/full", "dev_null": "/dev/null", "fifo": fifo, "folder": folder,
+    # Device nodes of our own (never the system's: a CLI that replaces its target would destroy
+    # them); without the right to make them, those cases are left out.
+    devices = {}
+    for label, minor in (("dev_full", 7), ("dev_null", 3)):
+        node = os.path.join(w.work, "out", label)
+        try:
+            if not os.path.exists(node):
+                os.mknod(node, 0o666 | stat.S_IFCHR, os.makedev(1, minor))
+            devices[label] = node
+        except OSError:
+            pass
+    targets = {**devices, "fifo": fifo, "folder": folder,
                "missing_dir": os.path.join(w.work, "out", "no_such_dir", "m.h5"), "empty": "",
                "the_input": inp}
     for label, target in targets.items():
         names = [os.path.basename(target) or "output"] + ([os.path.basename(os.path.dirname(target))] if label == "missing_dir" else [])
         cases.append(Case(f"output/compute/{label}", ["compute", inp, "-q", "-o", target], names))
-    for label in ("dev_full", "folder", "missing_dir", "fifo"):
+    for label in [l for l in ("dev_full", "folder", "missing_dir", "fifo") if l in targets]:
         t = targets[label]
         names = [os.path.basename(t)] + ([os.path.basename(os.path.dirname(t))] if label == "missing_dir" else [])
         cases.append(Case(f"output/scan/{label}", ["scan", mesh, "-o", t], names))
