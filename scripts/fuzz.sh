@@ -14,7 +14,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-ALL_TARGETS=(fuzz_pcd fuzz_ply fuzz_obj fuzz_stl fuzz_off fuzz_gripper)
+ALL_TARGETS=(fuzz_pcd fuzz_ply fuzz_obj fuzz_stl fuzz_off fuzz_gripper fuzz_map)
 BUILD_DIR="${BUILD_DIR:-build-fuzz}"
 JOBS="${JOBS:-$(nproc)}"
 FUZZ_SECONDS="${FUZZ_SECONDS:-20}"

@@ -212,8 +212,27 @@ closing: symmetric
     return seeds
 
 
+def map_seeds():
+    """Edits of fuzz_map's well-formed map: target (1 byte), element (2), value (8)."""
+    def edit(target, element, value):
+        raw = struct.pack("<q", value) if isinstance(value, int) else struct.pack("<d", value)
+        return struct.pack("<BH", target, element) + raw
+    return {
+        "none.bin": b"",
+        "grade_half.bin": edit(5, 0, 0.25),
+        "grade_nan.bin": edit(5, 16, math.nan),
+        "position_inf.bin": edit(3, 4, math.inf),
+        "quaternion_zero.bin": edit(4, 0, 0.0) + edit(4, 1, 0.0) + edit(4, 2, 0.0) + edit(4, 3, 0.0),
+        "cell_id_swap.bin": edit(0, 1, 3),
+        "dims_huge.bin": edit(14, 0, 2 ** 31 - 1) + edit(14, 1, 2 ** 31 - 1),
+        "resolution_zero.bin": edit(12, 0, 0.0),
+        "orientation_count.bin": edit(15, 0, 7),
+        "counts_negative.bin": edit(16, 0, -1),
+    }
+
+
 def main():
-    targets = {"fuzz_pcd": pcd_seeds(), "fuzz_ply": ply_seeds(), "fuzz_obj": obj_seeds(),
+    targets = {"fuzz_map": map_seeds(), "fuzz_pcd": pcd_seeds(), "fuzz_ply": ply_seeds(), "fuzz_obj": obj_seeds(),
                "fuzz_stl": stl_seeds(), "fuzz_off": off_seeds(), "fuzz_gripper": gripper_seeds()}
     for target, seeds in targets.items():
         folder = OUT / target

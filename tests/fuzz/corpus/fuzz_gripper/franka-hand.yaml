@@ -8,3 +8,5 @@ finger_length: 0.0463
 link_width: 0.021
 closing: symmetric
 pad: {width: 0.018, height: 0.018, thickness: 0.011}
+force: 70
+close_speed: 0.05

@@ -8,3 +8,5 @@ closed_radius: 0.012
 finger_length: 0.075
 link_width: 0.022
 pad: {width: 0.02, height: 0.044, thickness: 0.01}
+force: 40
+close_speed: 0.05

@@ -8,3 +8,5 @@ finger_length: 0.0594
 link_width: 0.022
 closing: symmetric
 pad: {width: 0.022, height: 0.0375, thickness: 0.008}
+force: 235
+close_speed: 0.15
