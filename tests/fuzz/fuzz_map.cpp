@@ -86,7 +86,8 @@ GraspMap base_map() {
 }
 
 std::string temp_folder() {
-  return std::filesystem::is_directory("/dev/shm") ? "/dev/shm" : std::filesystem::temp_directory_path().string();
+  return std::filesystem::is_directory("/dev/shm") ? "/dev/shm"
+                                                   : std::filesystem::temp_directory_path().string();
 }
 
 // Writes `value` into element `element` (modulo its size) of the target.
@@ -173,6 +174,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     apply(file, kTargets[data[at] % kTargets.size()], element, data + at + 3);
   }
   H5Fclose(file);
-  fuzz::expect_result_or_error(path, [&] { return read_map(path); }, check_map);
+  fuzz::expect_result_or_error(
+      path, [&] { return read_map(path); }, check_map);
   return 0;
 }
