@@ -113,6 +113,7 @@ std::string usage_error_text(CLI::App& app, const CLI::ParseError& e, int argc, 
 
 }  // namespace
 
+// NOLINTNEXTLINE(bugprone-exception-escape): only std::bad_alloc can escape, before any output
 int main(int argc, char** argv) {
   CLI::App app{"graspmap: graspability maps from object point clouds", "graspmap"};
   app.require_subcommand(1);

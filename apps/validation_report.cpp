@@ -305,6 +305,7 @@ std::string roc_svg(const ValidationRun& run) {
   for (const MeasureAuc& a : run.summary.auc) {
     if (!a.auc) continue;
     std::vector<double> values;
+    values.reserve(feasible.size());
     for (const ValidationTrial* t : feasible) values.push_back(t->cell.measures[a.measure]);
     const std::vector<RocPoint> curve = roc_curve(values, success);
     if (curve.empty()) continue;

@@ -71,8 +71,9 @@ GraspMap py_build_map(const std::shared_ptr<ObjectModel>& object, const GripperM
                       const MapParams& params, const py::object& progress) {
   if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
     throw py::type_error("build_map: progress must be a callable (done, total) -> bool, or None");
-  const GripperModel g = gripper;  // copies taken under the GIL: Python may change the originals
-  const MapParams p = params;
+  // Copies taken under the GIL: Python may change the originals while the map is built.
+  const GripperModel g = gripper;  // NOLINT(performance-unnecessary-copy-initialization)
+  const MapParams p = params;      // NOLINT(performance-unnecessary-copy-initialization)
   ProgressBridge bridge(progress);
   try {
     py::gil_scoped_release release;

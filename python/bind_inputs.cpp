@@ -142,8 +142,8 @@ std::vector<Eigen::Vector3i> array_to_faces(
 }
 
 ObjectModel prepare_from_cloud(const Cloud& cloud, const ObjectInputParams& params) {
-  Cloud copy = cloud;  // copied under the GIL, prepared without it
-  const ObjectInputParams p = params;
+  Cloud copy = cloud;                  // copied under the GIL, prepared without it
+  const ObjectInputParams p = params;  // NOLINT(performance-unnecessary-copy-initialization): under the GIL
   py::gil_scoped_release release;
   return prepare_object(std::move(copy), p);  // warnings: ObjectModel.warnings
 }

@@ -100,7 +100,9 @@ PYBIND11_MODULE(graspmap, m) {
   // (a graspmap.Error). pybind11 tries the most recently registered translator first, so the
   // subclass comes second.
   // (Leaked on purpose: they live as long as the interpreter, and must not be released after it.)
+  // NOLINTNEXTLINE(bugprone-throw-keyword-missing): registers the Python type, not an exception to throw
   error_type = new py::exception<graspmap::Error>(m, "Error", PyExc_RuntimeError);
+  // NOLINTNEXTLINE(bugprone-throw-keyword-missing): as above
   cancelled_type = new py::exception<graspmap::Cancelled>(m, "Cancelled", error_type->ptr());
   auto& error = *error_type;
   auto& cancelled = *cancelled_type;
@@ -109,6 +111,7 @@ PYBIND11_MODULE(graspmap, m) {
       "message is one line naming the file and/or field, then the problem.";
   cancelled.doc() =
       "Map building was cancelled: the progress callback returned False (C++ graspmap::Cancelled).";
+  // NOLINTNEXTLINE(performance-unnecessary-value-param): pybind11 takes void(*)(std::exception_ptr)
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);

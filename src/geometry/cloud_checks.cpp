@@ -38,7 +38,7 @@ bool float32_exact(const std::vector<Eigen::Vector3d>& points) {
 bool inside_hull(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& q) {
   if (points.empty()) return false;
   const std::size_t step = std::max<std::size_t>(1, points.size() / 20000);
-  const Eigen::Vector3d base = points.front();  // relative coordinates keep the hull precise
+  const Eigen::Vector3d& base = points.front();  // relative coordinates keep the hull precise
   std::vector<Eigen::Vector3d> subset;
   subset.reserve(points.size() / step + 1);
   for (std::size_t i = 0; i < points.size(); i += step) subset.push_back(points[i] - base);

@@ -243,6 +243,7 @@ MeasureValues evaluate_measures(const std::vector<FingerPatch>& patches, const O
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
     const Eigen::Vector3d e0 = es.eigenvectors().col(2), e1 = es.eigenvectors().col(1);
     std::vector<Eigen::Vector2d> q;
+    q.reserve(c.size());
     for (const auto& p : c) q.emplace_back((p - mean).dot(e0), (p - mean).dot(e1));
     std::vector<std::size_t> order(k);
     std::iota(order.begin(), order.end(), 0);

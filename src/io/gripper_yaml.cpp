@@ -577,7 +577,7 @@ GripperModel parse_gripper(const std::string& yaml_text, const std::string& sour
   const YAML::Node kind_node = const_root["kind"];
   if (!kind_node.IsDefined()) rep.fail("missing required field 'kind'", root);
   if (!kind_node.IsScalar()) rep.field("kind", "expected a string, got " + describe(kind_node), kind_node);
-  const std::string kind = kind_node.Scalar();
+  const std::string& kind = kind_node.Scalar();
   const std::vector<std::string_view>* specific = nullptr;
   if (kind == "parallel")
     specific = &kParallelKeys;

@@ -178,7 +178,8 @@ GraspMap read_contents(const std::string& path, hid_t file, std::uint64_t file_s
   {
     const auto m4 = r.get_array<double>("/metadata/input_from_object", H5T_NATIVE_DOUBLE, 2, 4, 4);
     for (int i = 0; i < 4; ++i)
-      for (int j = 0; j < 4; ++j) map.input_from_object(i, j) = m4[std::size_t(4 * i + j)];
+      for (int j = 0; j < 4; ++j)
+        map.input_from_object(i, j) = m4[std::size_t(4) * std::size_t(i) + std::size_t(j)];
   }
   {
     hsize_t wd[2];

@@ -102,6 +102,7 @@ void put_strings(hid_t obj, const char* name, const std::vector<std::string>& va
   const Handle t = vlen_string_type();
   const Handle space = simple_space({values.size()});
   std::vector<const char*> ptrs;
+  ptrs.reserve(values.size());
   for (const std::string& v : values) ptrs.push_back(v.c_str());
   put_attribute(obj, name, t.get(), t.get(), space.get(), ptrs.data());
 }

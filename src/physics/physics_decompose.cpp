@@ -42,10 +42,11 @@ std::vector<double> inward_depths(const std::vector<Eigen::Vector3d>& points,
   for (std::size_t i = 0; i < points.size(); ++i) {
     int axis = 0;
     normals[i].cwiseAbs().maxCoeff(&axis);
-    groups[std::size_t(2 * axis + (normals[i][axis] < 0))].push_back(i);
+    groups[2 * std::size_t(axis) + (normals[i][axis] < 0 ? 1 : 0)].push_back(i);
   }
   for (const std::vector<std::size_t>& group : groups) {
     std::vector<Eigen::Vector3d> members;
+    members.reserve(group.size());
     for (std::size_t i : group) members.push_back(points[i]);
     for (std::size_t m : thin_points(members, 0.5 * lateral)) grid[key(points[group[m]])].push_back(group[m]);
   }
