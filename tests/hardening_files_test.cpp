@@ -24,6 +24,7 @@
 #include "graspmap/input_file.hpp"
 #include "graspmap/map_io.hpp"
 #include "graspmap/so3_grid.hpp"
+#include "map_cells.hpp"
 #include "test_util.hpp"
 
 namespace graspmap {
@@ -347,16 +348,7 @@ TEST(MapFilters, MissingFilterIsNamedWithItsDataset) {
       make_grid(Eigen::AlignedBox3d(Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(0.02)), 0.0, 0.01, 72);
   m.finger_count = 2;
   const std::vector<Eigen::Quaterniond> rots = hopf_grid(72);
-  for (std::int64_t id : {3, 77}) {
-    MapCell c;
-    c.cell_id = id;
-    c.position = m.grid.voxel_center(id / 72);
-    c.rotation = rots[std::size_t(id % 72)];
-    c.measures.fill(0.5);
-    c.finger_support = {10, 12};
-    c.finger_travel = {0.01f, 0.02f};
-    m.cells.push_back(c);
-  }
+  for (std::int64_t id : {3, 77}) m.cells.push_back(test::plausible_cell(m.grid, rots, id));
   const std::string path = dir.file("filtered.h5");
   write_map(m, path);
 

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "../map_cells.hpp"
 #include "fuzz_check.hpp"
 #include "graspmap/map.hpp"
 #include "graspmap/map_io.hpp"
@@ -71,16 +72,8 @@ GraspMap base_map() {
   m.weights = GradeWeights::defaults();
   m.support = SupportPlane{Eigen::Vector3d::UnitZ(), 0.01};
   const std::vector<Eigen::Quaterniond> rots = hopf_grid(72);
-  for (std::int64_t id = 5; id < m.grid.cell_count() && m.cells.size() < 12; id += 977) {
-    MapCell c;
-    c.cell_id = id;
-    c.position = m.grid.voxel_center(id / 72);
-    c.rotation = rots[std::size_t(id % 72)];
-    c.measures.fill(0.5);
-    c.finger_support = {10, 12};
-    c.finger_travel = {0.01f, 0.02f};
-    m.cells.push_back(c);
-  }
+  for (std::int64_t id = 5; id < m.grid.cell_count() && m.cells.size() < 12; id += 977)
+    m.cells.push_back(test::plausible_cell(m.grid, rots, id));
   m.counts = {m.grid.cell_count(), 1000, 100, std::int64_t(m.cells.size())};
   return m;
 }
