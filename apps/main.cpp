@@ -22,12 +22,14 @@ constexpr double kDegree = 3.14159265358979323846 / 180.0;
 struct ComputeText {  // compute options parsed after CLI11
   std::string frame, method, pick, viewpoint, support = "auto", up;
   double cone_deg = 0;  // set from SurfaceScanParams::normal_cone
+  bool keep_outside_cone = false;
 };
 
 void add_compute(CLI::App& app, graspmap::cli::ComputeOptions& o, ComputeText& t) {
   using namespace graspmap::cli;
   auto* c = app.add_subcommand("compute", "Build a graspability map from a point cloud or mesh");
-  c->add_option("INPUT", o.input, "Object cloud (.pcd .ply .xyz .txt) or mesh (.obj .stl .ply .off), metres")
+  c->add_option("INPUT", o.input,
+                "Object cloud (.pcd .ply .xyz .txt .pts) or mesh (.obj .stl .off, .ply with faces), metres")
       ->required();
   c->add_option("--gripper,-g", o.gripper,
                 "Gripper YAML, or the name of a shipped one (robotiq-2f85, franka-hand, radial-3f)")
@@ -66,7 +68,7 @@ void add_compute(CLI::App& app, graspmap::cli::ComputeOptions& o, ComputeText& t
   add_field_options(c, o.map.simulation, graspmap::simulation_param_fields(), simulation_flags());
   add_field_options(c, o.map.measures, graspmap::measure_param_fields(), measure_flags());
   add_field_options(c, o.map.acceptance, graspmap::acceptance_param_fields(), acceptance_flags());
-  c->add_flag("--keep-outside-friction-cone{false}", o.map.acceptance.friction_cone,
+  c->add_flag("--keep-outside-friction-cone", t.keep_outside_cone,
               "Keep grasps that fail the friction-cone test too");
   c->add_flag(
       "--accept-single-view", o.map.acceptance.single_view,
@@ -187,6 +189,7 @@ int main(int argc, char** argv) {
           t.method == "volume" ? graspmap::ScanMethod::Volume : graspmap::ScanMethod::Surface;
       compute.object.object.frame = t.frame == "pca" ? graspmap::FrameMode::PCA : graspmap::FrameMode::Input;
       compute.map.surface.normal_cone = t.cone_deg * kDegree;
+      if (t.keep_outside_cone) compute.map.acceptance.friction_cone = false;
       if (!t.pick.empty()) compute.object.segmentation.pick = graspmap::cli::parse_vector3(t.pick, "--pick");
       if (!t.viewpoint.empty())
         compute.object.viewpoint = graspmap::cli::parse_vector3(t.viewpoint, "--viewpoint");

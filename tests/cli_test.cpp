@@ -42,6 +42,9 @@ TEST(Cli, HelpAndUsageErrors) {
     EXPECT_NE(r.out.find("--help"), std::string::npos) << sub;
   }
   EXPECT_NE(run_cli("compute --help", dir).out.find("--resolution"), std::string::npos);
+  const std::string compute_help = run_cli("compute --help", dir).out;
+  EXPECT_NE(compute_help.find(".pts"), std::string::npos);  // every input format is named
+  EXPECT_EQ(compute_help.find("{false}"), std::string::npos) << "CLI11's flag syntax leaked into the help";
   EXPECT_EQ(run_cli("", dir).code, 2);
   EXPECT_EQ(run_cli("frobnicate", dir).code, 2);
   EXPECT_EQ(run_cli("compute", dir).code, 2);  // INPUT is required
