@@ -76,14 +76,8 @@ void add_compute(CLI::App& app, graspmap::cli::ComputeOptions& o, ComputeText& t
   const auto& cone = find_field(graspmap::surface_scan_param_fields(), "normal_cone");
   c->add_option("--normal-cone", t.cone_deg, std::string(cone.help) + " (degrees)")
       ->default_val(o.map.surface.normal_cone / kDegree)
-      ->check(CLI::Validator(
-          [max = cone.max / kDegree](std::string& in) -> std::string {
-            char* end = nullptr;
-            const double v = std::strtod(in.c_str(), &end);
-            return *end == 0 && v >= 0 && v <= max + 1e-9 ? std::string()
-                                                          : "must be within [0, 90], got " + in;
-          },
-          "within [0, 90]"));
+      ->check(number_check("within [0, 90]",
+                           [max = cone.max / kDegree](double v) { return v >= 0 && v <= max + 1e-9; }));
   add_field_options(c, o.map.surface, graspmap::surface_scan_param_fields(), surface_flags());
   c->add_option("--weights", o.weights_file, "Grade weights YAML (see config/grade-weights.yaml)");
   c->add_flag("--wrench", o.map.measures.wrench,
