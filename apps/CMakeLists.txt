@@ -1,7 +1,7 @@
 # The CLI. Everything that prints, parses options or writes reports lives here; graspmap_cli is
 # the same code as a library so that the tests can call the report writers directly.
 add_library(graspmap_cli STATIC
-  commands.cpp progress_bar.cpp quality_report.cpp validate_command.cpp validation_report.cpp
+  commands.cpp json_output.cpp progress_bar.cpp quality_report.cpp validate_command.cpp validation_report.cpp
   shipped_grippers.cpp parameter_flags.cpp number_checks.cpp)
 target_include_directories(graspmap_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(graspmap_cli PUBLIC graspmap::core graspmap::io graspmap::sensor graspmap::physics

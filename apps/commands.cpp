@@ -19,6 +19,7 @@
 #include "graspmap/input_file.hpp"
 #include "graspmap/map_io.hpp"
 #include "graspmap/queries.hpp"
+#include "json_output.hpp"
 #include "parameter_flags.hpp"
 #include "progress_bar.hpp"
 #include "quality_report.hpp"
@@ -93,34 +94,7 @@ std::string support_text(const GraspMap& map) {
       s.normal.x(), s.normal.y(), s.normal.z(), s.offset);
 }
 
-json support_json(const GraspMap& map) {
-  if (!map.support) return nullptr;
-  return {{"normal", {map.support->normal.x(), map.support->normal.y(), map.support->normal.z()}},
-          {"offset", map.support->offset}};
-}
-
 namespace {
-
-// Pose of a cell as JSON: position + quaternion (w, x, y, z) in the object and input frames.
-json pose_json(const GraspMap& map, const MapCell& cell) {
-  const Eigen::Isometry3d input_pose = cell_pose_in_input(map, cell);
-  const Eigen::Quaterniond qi(input_pose.linear());
-  const Eigen::Quaterniond& q = cell.rotation;
-  json j;
-  j["cell_id"] = cell.cell_id;
-  j["object_frame"] = {{"position", {cell.position.x(), cell.position.y(), cell.position.z()}},
-                       {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
-  const Eigen::Vector3d t = input_pose.translation();
-  j["input_frame"] = {{"position", {t.x(), t.y(), t.z()}},
-                      {"quaternion_wxyz", {qi.w(), qi.x(), qi.y(), qi.z()}}};
-  json measures;
-  for (int m = 0; m < kMeasureCount; ++m) measures[std::string(measure_names()[m])] = cell.measures[m];
-  j["measures"] = measures;
-  j["finger_support"] = cell.finger_support;
-  j["finger_travel"] = cell.finger_travel;
-  j["unobserved"] = cell.unobserved;  // bit i: finger i closes through unobserved space
-  return j;
-}
 
 // The flag column of a cell line: only for maps whose flags were computed.
 std::string unobserved_text(const GraspMap& map, const MapCell& cell) {
@@ -153,10 +127,6 @@ std::string observation_text(const GraspMap& map, std::int64_t flagged) {
   return "unobserved: not computed (the map predates observation flags)";
 }
 
-std::string observation_name(const GraspMap& map) {
-  return map.observation == Observation::Unknown ? std::string("unknown") : to_string(map.observation);
-}
-
 std::int64_t count_unobserved(const GraspMap& map) {
   std::int64_t n = 0;
   for (const MapCell& c : map.cells) n += c.unobserved != 0;
@@ -183,13 +153,6 @@ void print_cell_text(const GraspMap& map, const MapCell& cell, int rank) {
     if (!std::isnan(cell.measures[m]))
       line += fmt::format("{}={:.4g} ", measure_names()[m], cell.measures[m]);
   fmt::print("{}\n", line);
-}
-
-json counts_json(const MapCounts& c) {
-  return {{"cells_in_grid", c.cells_in_grid},
-          {"cells_evaluated", c.cells_evaluated},
-          {"cells_collision_free", c.cells_collision_free},
-          {"cells_graspable", c.cells_graspable}};
 }
 
 }  // namespace
@@ -240,12 +203,8 @@ int run_compute(const ComputeOptions& options) {
   write_map(map, options.output);
   const auto best = best_cells(map, 1);
   if (options.json) {
-    json j = {{"output", options.output},           {"method", to_string(map.method)},
-              {"counts", counts_json(map.counts)},  {"timings", map.timings},
-              {"object_points", map.object_points}, {"observation", observation_name(map)},
-              {"support", support_json(map)},       {"cells_unobserved", count_unobserved(map)}};
-    if (!options.reference.empty()) j["reference"] = options.reference;
-    if (!best.empty()) j["best"] = pose_json(map, *best.front());
+    json j = map_summary_json(map, options.output, summarize(map, 1));
+    j["reference"] = options.reference.empty() ? json(nullptr) : json(options.reference);
     std::cout << j.dump(2) << "\n";
   } else {
     fmt::print("graspmap {}: {} scan of {} ({} points) with {}\n", map.version, to_string(map.method),
@@ -306,13 +265,22 @@ int run_scan(const ScanCommandOptions& options) {
   const std::vector<DepthScan> scans = scan_mesh(mesh, views, options.scan);
   PcdWriteOptions pcd;
   pcd.binary = !options.ascii;
+  json written = json::array();
   for (std::size_t i = 0; i < scans.size(); ++i) {
     const std::string path = scan_output_path(options.output, i, scans.size());
     write_pcd(scans[i], path, pcd);
     const Eigen::Vector3d eye = scans[i].view.origin();
-    fmt::print("{}: {} x {} organised, {} valid points, viewpoint [{:+.4f} {:+.4f} {:+.4f}]\n", path,
-               scans[i].width, scans[i].height, scans[i].valid_count(), eye.x(), eye.y(), eye.z());
+    if (options.json)
+      written.push_back({{"file", path},
+                         {"width", scans[i].width},
+                         {"height", scans[i].height},
+                         {"valid_points", scans[i].valid_count()},
+                         {"viewpoint", {eye.x(), eye.y(), eye.z()}}});
+    else
+      fmt::print("{}: {} x {} organised, {} valid points, viewpoint [{:+.4f} {:+.4f} {:+.4f}]\n", path,
+                 scans[i].width, scans[i].height, scans[i].valid_count(), eye.x(), eye.y(), eye.z());
   }
+  if (options.json) std::cout << json{{"mesh", options.mesh}, {"views", written}}.dump(2) << "\n";
   return 0;
 }
 
@@ -320,22 +288,7 @@ int run_info(const ViewOptions& options) {
   const GraspMap map = read_map(options.map);
   const MapSummary summary = summarize(map, options.k);
   if (options.json) {
-    json j = {{"file", options.map},
-              {"method", to_string(map.method)},
-              {"version", map.version},
-              {"gripper", map.gripper_name},
-              {"input_file", map.input_file},
-              {"input_hash", map.input_hash},
-              {"counts", counts_json(map.counts)},
-              {"grade_histogram", summary.grade_histogram},
-              {"timings", map.timings},
-              {"observation", observation_name(map)},
-              {"support", support_json(map)},
-              {"cells_unobserved", summary.cells_unobserved}};
-    if (map.viewpoint) j["viewpoint"] = {map.viewpoint->x(), map.viewpoint->y(), map.viewpoint->z()};
-    json top = json::array();
-    for (const MapCell& c : summary.top_cells) top.push_back(pose_json(map, c));
-    j["best"] = top;
+    const json j = map_summary_json(map, options.map, summary);
     std::cout << j.dump(2) << "\n";
     return 0;
   }
@@ -368,13 +321,11 @@ int run_best(const ViewOptions& options) {
   filter.observed_only = options.observed_only;
   const auto best = best_cells(map, options.k, filter);
   if (options.json) {
-    json top = json::array();
-    for (const MapCell* c : best) top.push_back(pose_json(map, *c));
     std::cout << json{{"file", options.map},
                       {"quaternion_order", "wxyz"},
                       {"observation", observation_name(map)},
                       {"observed_only", options.observed_only},
-                      {"best", top}}
+                      {"best", grasps_json(map, best)}}
                      .dump(2)
               << "\n";
     return 0;

@@ -27,6 +27,7 @@ struct ViewOptions {
   std::string other_map;
   int k = 10;
   bool json = false;
+  bool quiet = false;          ///< accepted for symmetry: these commands show no progress
   bool observed_only = false;  ///< best: skip cells flagged unobserved
 };
 
@@ -39,6 +40,8 @@ struct ScanCommandOptions {
   int views = 0;                    ///< > 0: this many views spread on a sphere instead
   ScanOptions scan;
   bool ascii = false;
+  bool json = false;   ///< print the views written as JSON (docs/schemas/scan.schema.json)
+  bool quiet = false;  ///< no progress
 };
 
 int run_compute(const ComputeOptions& options);

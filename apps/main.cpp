@@ -2,16 +2,21 @@
 // Exit codes: 0 ok, 1 input or runtime error (one-line message), 2 usage error.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <limits>
+#include <nlohmann/json.hpp>
+#include <string_view>
 
 #include "commands.hpp"
 #include "field_option.hpp"
 #include "graspmap/atomic_file.hpp"
 #include "graspmap/error.hpp"
 #include "graspmap/version.hpp"
+#include "json_output.hpp"
 #include "number_checks.hpp"
+#include "output_flags.hpp"
 #include "parameter_flags.hpp"
 #include "validate_command.hpp"
 
@@ -84,17 +89,17 @@ void add_compute(CLI::App& app, graspmap::cli::ComputeOptions& o, ComputeText& t
               "Also compute the classical wrench measures (force closure, epsilon, GWS volume, "
               "grasp matrix) for every cell: milliseconds per cell");
   c->add_flag("--linf", o.map.measures.linf, "With --wrench: also epsilon_linf (seconds per cell)");
-  c->add_flag("--quiet,-q", o.quiet, "No progress output");
-  c->add_flag("--json", o.json, "Print the summary as JSON");
+  graspmap::cli::add_output_flags(c, o.json, o.quiet,
+                                  "Print the map summary as JSON (docs/schemas/map-summary.schema.json)");
 }
 
 void add_view(CLI::App& app, const std::string& name, const std::string& help, graspmap::cli::ViewOptions& o,
-              int k, bool two_maps) {
+              int k, bool two_maps, const std::string& schema) {
   auto* c = app.add_subcommand(name, help);
   c->add_option("MAP", o.map, "Map file (HDF5)")->required();
   if (two_maps) c->add_option("MAP_B", o.other_map, "Second map (the reference)")->required();
   if (k > 0) c->add_option("-k", o.k, "Number of poses")->default_val(k)->check(CLI::Range(0, 100000000));
-  c->add_flag("--json", o.json, "JSON output");
+  graspmap::cli::add_output_flags(c, o.json, o.quiet, "JSON output (docs/schemas/" + schema + ")");
 }
 
 /// CLI11's message, except for a first word that is no subcommand: CLI11 then says "A subcommand
@@ -105,6 +110,42 @@ std::string usage_error_text(CLI::App& app, const CLI::ParseError& e, int argc, 
   for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
     names += (names.empty() ? "" : ", ") + sub->get_name();
   return "unknown subcommand '" + std::string(argv[1]) + "' (subcommands: " + names + ")";
+}
+
+/// Prints an error as one line on stderr, as JSON (docs/schemas/error.schema.json) in --json mode;
+/// returns the exit code.
+int report(bool json, const std::string& kind, const std::string& message, int exit_code) {
+  if (json)
+    std::cerr << graspmap::cli::error_json(kind, message, exit_code).dump() << "\n";
+  else
+    std::cerr << "graspmap: " << (kind == "usage" ? "usage error: " : "error: ") << message << "\n";
+  return exit_code;
+}
+
+/// Every subcommand's options: names, default, whether a flag, help. The source that the test of
+/// docs/cli.md reads (`graspmap --options-json`).
+nlohmann::json options_json(CLI::App& app) {
+  nlohmann::json out = nlohmann::json::object();
+  for (CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+    nlohmann::json options = nlohmann::json::array();
+    for (const CLI::Option* o : sub->get_options()) {
+      if (o->get_lnames().size() == 1 && o->get_lnames()[0] == "help") continue;
+      nlohmann::json names = nlohmann::json::array();
+      for (const std::string& n : o->get_lnames()) names.push_back("--" + n);
+      for (const std::string& n : o->get_snames()) names.push_back("-" + n);
+      if (o->get_positional() && names.empty()) names.push_back(o->get_name(true));
+      const std::string def = o->get_default_str();
+      options.push_back(
+          {{"names", names},
+           {"positional", o->get_positional() && o->get_lnames().empty() && o->get_snames().empty()},
+           {"flag", o->get_expected_min() == 0},
+           {"required", o->get_required()},
+           {"default", def.empty() ? nlohmann::json(nullptr) : nlohmann::json(def)},
+           {"help", o->get_description()}});
+    }
+    out[sub->get_name()] = {{"help", sub->get_description()}, {"options", options}};
+  }
+  return out;
 }
 
 }  // namespace
@@ -119,11 +160,14 @@ int main(int argc, char** argv) {
   ComputeText compute_text;
   add_compute(app, compute, compute_text);
   graspmap::cli::ViewOptions info, best, compare;
-  add_view(app, "info", "Summarise a map: counts, grade histogram, best poses, timings", info, 5, false);
-  add_view(app, "best", "Best poses of a map (position + quaternion w,x,y,z, both frames)", best, 10, false);
+  add_view(app, "info", "Summarise a map: counts, grade histogram, best poses, timings", info, 5, false,
+           "map-summary.schema.json");
+  add_view(app, "best", "Best poses of a map (position + quaternion w,x,y,z, both frames)", best, 10, false,
+           "best.schema.json");
   app.get_subcommand("best")->add_flag("--observed-only", best.observed_only,
                                        "Skip cells with a finger closing through unobserved space");
-  add_view(app, "compare", "Compare map A with reference map B on the same grid", compare, 0, true);
+  add_view(app, "compare", "Compare map A with reference map B on the same grid", compare, 0, true,
+           "comparison.schema.json");
   graspmap::cli::ValidateOptions validate;
   graspmap::cli::add_validate_command(app, validate);
   graspmap::cli::ScanCommandOptions scan;
@@ -151,15 +195,26 @@ int main(int argc, char** argv) {
   sc->add_option("--seed", scan.scan.noise.seed, "Noise seed (view i uses seed + i)")->default_val(1);
   sc->add_flag("--no-noise", no_noise, "Exact depths: no noise, quantisation or grazing-angle drop");
   sc->add_flag("--ascii", scan.ascii, "Write ascii PCD instead of binary");
+  graspmap::cli::add_output_flags(sc, scan.json, scan.quiet,
+                                  "Print the views written as JSON (docs/schemas/scan.schema.json)");
 
   std::string contacts;
-  bool quality_json = true;
+  bool quality_json = true, quality_quiet = false;
   auto* quality = app.add_subcommand("quality", "Wrench-space measures of a contact set (JSON in, JSON out)");
   quality
       ->add_option("CONTACTS", contacts, "JSON file with {\"contacts\": [{\"position\", \"normal\"}, ...]}")
       ->required();
-  quality->add_flag("--json", quality_json, "JSON output (the default and only format)");
+  graspmap::cli::add_output_flags(
+      quality, quality_json, quality_quiet,
+      "JSON output, the default and only format (docs/schemas/quality.schema.json)");
 
+  if (argc == 2 && std::string_view(argv[1]) == "--options-json") {  // docs/development.md
+    std::cout << options_json(app).dump(2) << "\n";
+    return 0;
+  }
+  // --json anywhere on the line: errors too are JSON, also those found while parsing.
+  const bool json_errors =
+      std::any_of(argv + 1, argv + argc, [](const char* a) { return std::string_view(a) == "--json"; });
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -169,9 +224,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "graspmap: usage error: " << usage_error_text(app, e, argc, argv)
-              << " (see graspmap --help)\n";
-    return 2;
+    return report(json_errors, "usage", usage_error_text(app, e, argc, argv) + " (see graspmap --help)", 2);
   }
   graspmap::install_temporary_file_cleanup();  // Ctrl-C or SIGTERM during a write: no temporary left
 
@@ -201,11 +254,9 @@ int main(int argc, char** argv) {
     if (sub == "quality") return graspmap::cli::run_quality(contacts);
     if (sub == "validate") return graspmap::cli::run_validate(validate);
   } catch (const graspmap::Error& e) {
-    std::cerr << "graspmap: error: " << graspmap::cli::with_option_names(e.what()) << "\n";
-    return 1;
+    return report(json_errors, "error", graspmap::cli::with_option_names(e.what()), 1);
   } catch (const std::exception& e) {
-    std::cerr << "graspmap: error: " << e.what() << "\n";
-    return 1;
+    return report(json_errors, "error", e.what(), 1);
   }
   return 2;
 }

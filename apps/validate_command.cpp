@@ -21,6 +21,7 @@
 #include "graspmap/map_io.hpp"
 #include "graspmap/preprocess.hpp"
 #include "number_checks.hpp"
+#include "output_flags.hpp"
 #include "progress_bar.hpp"
 #include "shipped_grippers.hpp"
 #include "validation_report.hpp"
@@ -92,8 +93,9 @@ CLI::App* add_validate_command(CLI::App& app, ValidateOptions& o) {
   c->add_option("--record-stride", o.params.record_stride, "Record every this many steps")
       ->default_val(10)
       ->check(CLI::Range(1, 1000000));
-  c->add_flag("--quiet,-q", o.quiet, "No progress output");
-  c->add_flag("--json", o.json, "Print summary.json instead of the text summary");
+  add_output_flags(
+      c, o.json, o.quiet,
+      "Print summary.json instead of the text summary (docs/schemas/validation-summary.schema.json)");
   return c;
 }
 

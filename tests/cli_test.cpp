@@ -386,10 +386,12 @@ TEST(Cli, MapWhoseGridOverflowsIsRefusedByEveryCommand) {
     const CliRun r = run_cli(args, dir);
     EXPECT_EQ(r.code, 1) << args;
     EXPECT_EQ(lines(r.err), 1) << args << ": " << r.err;
-    EXPECT_EQ(
-        r.err.rfind("graspmap: error: " + map + ": attribute 'dims' on '/grid': 2097152 x 2097152 x 4194304",
-                    0),
-        0u)
+    const std::string message = map + ": attribute 'dims' on '/grid': 2097152 x 2097152 x 4194304";
+    const bool json = args.find("--json") != std::string::npos;  // the error as a JSON object
+    EXPECT_EQ(r.err.rfind(json ? "{\"error\":{\"exit_code\":1,\"kind\":\"error\",\"message\":\"" + message
+                               : "graspmap: error: " + message,
+                          0),
+              0u)
         << args << ": " << r.err;
     EXPECT_EQ(r.out, "") << args;
     EXPECT_FALSE(std::filesystem::exists(out)) << args;
