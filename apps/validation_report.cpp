@@ -9,6 +9,7 @@
 
 #include "graspmap/atomic_file.hpp"
 #include "graspmap/error.hpp"
+#include "json_output.hpp"
 #include "validation_report.hpp"
 
 namespace graspmap::cli {
@@ -102,19 +103,12 @@ std::string trials_csv(const ValidationRun& run) {
   return out;
 }
 
-json trial_json(const ValidationTrial& t) {
-  json measures;
-  for (int m = 0; m < kMeasureCount; ++m) measures[std::string(measure_names()[m])] = num(t.cell.measures[m]);
-  const Eigen::Vector3d& p = t.cell.position;
-  const Eigen::Quaterniond& q = t.cell.rotation;
+// A trial: the grasp tried (the shape of docs/schemas/grasp.schema.json) and what happened.
+json trial_json(const GraspMap& map, const ValidationTrial& t) {
   return {{"trial", t.index},
-          {"cell_id", t.cell.cell_id},
           {"source", to_string(t.source)},
           {"decile", t.decile},
-          {"position", {p.x(), p.y(), p.z()}},
-          {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}},
-          {"grade", num(t.cell.measures[kGrade])},
-          {"measures", measures},
+          {"grasp", grasp_json(map, t.cell)},
           {"outcome", to_string(t.result.outcome)},
           {"success", t.result.success()},
           {"detail", t.result.detail},
@@ -408,7 +402,7 @@ std::string validation_summary_json(const GraspMap& map, const ValidationRun& ru
   return summary_json(map, run, params, info).dump(2) + "\n";
 }
 
-std::string trial_record_json(const ValidationTrial& trial, const TrialRecord& record) {
+std::string trial_record_json(const GraspMap& map, const ValidationTrial& trial, const TrialRecord& record) {
   json samples = json::array();
   for (std::size_t i = 0; i < record.time.size(); ++i) {
     json s = {{"t", record.time[i]}};
@@ -422,7 +416,7 @@ std::string trial_record_json(const ValidationTrial& trial, const TrialRecord& r
     }
     samples.push_back(std::move(s));
   }
-  json j = trial_json(trial);
+  json j = trial_json(map, trial);
   j["frame"] = "object";
   j["quaternion_order"] = "wxyz";
   j["stride"] = record.stride;
@@ -444,21 +438,22 @@ void write_validation_outputs(const GraspMap& map, const ValidationRun& run, con
   const std::filesystem::path dir(out_dir);
   write_file_atomically((dir / "trials.csv").string(), trials_csv(run));
   json trials = json::array();
-  for (const ValidationTrial& t : run.trials) trials.push_back(trial_json(t));
+  for (const ValidationTrial& t : run.trials) trials.push_back(trial_json(map, t));
   write_file_atomically(
       (dir / "trials.json").string(),
-      json{{"frame", "object"}, {"quaternion_order", "wxyz"}, {"trials", trials}}.dump(1) + "\n");
+      json{{"map", info.map_file}, {"quaternion_order", "wxyz"}, {"trials", trials}}.dump(1) + "\n");
   write_file_atomically((dir / "summary.json").string(), validation_summary_json(map, run, params, info));
   write_file_atomically((dir / "report.html").string(), report_html(map, run, params, info));
 }
 
-TrialRecordFn trial_record_writer(const std::string& records_dir) {
+TrialRecordFn trial_record_writer(const GraspMap& map, const std::string& records_dir) {
   std::error_code ec;
   std::filesystem::create_directories(records_dir, ec);
   if (ec) throw Error(fmt::format("{}: cannot create folder: {}", records_dir, ec.message()));
-  return [dir = std::filesystem::path(records_dir)](const ValidationTrial& trial, const TrialRecord& record) {
+  return [&map, dir = std::filesystem::path(records_dir)](const ValidationTrial& trial,
+                                                          const TrialRecord& record) {
     write_file_atomically((dir / fmt::format("trial_{}.json", trial.index)).string(),
-                          trial_record_json(trial, record));
+                          trial_record_json(map, trial, record));
   };
 }
 

@@ -24,12 +24,14 @@ std::string table_text(const TableInfo& table);
 std::string validation_summary_json(const GraspMap& map, const ValidationRun& run,
                                     const ValidationParams& params, const ValidationInfo& info);
 
-/// The JSON of one recorded trajectory (poses as position + quaternion w,x,y,z, object frame).
+/// The JSON of one recorded trajectory of a trial of `map` (the trial with its grasp, as in
+/// trials.json, and samples of poses as position + quaternion w,x,y,z, object frame).
 /// `trial.result` is the trial's outcome (stored with the trajectory).
-std::string trial_record_json(const ValidationTrial& trial, const TrialRecord& record);
+std::string trial_record_json(const GraspMap& map, const ValidationTrial& trial, const TrialRecord& record);
 
-/// A TrialRecordFn that writes each trajectory to DIR/trial_<index>.json atomically (the folder
-/// is created now). Throws graspmap::Error naming the folder when it cannot be created.
-TrialRecordFn trial_record_writer(const std::string& records_dir);
+/// A TrialRecordFn that writes each trajectory of a validation of `map` (kept by reference: it
+/// must outlive the function) to DIR/trial_<index>.json atomically (the folder is created now).
+/// Throws graspmap::Error naming the folder when it cannot be created.
+TrialRecordFn trial_record_writer(const GraspMap& map, const std::string& records_dir);
 
 }  // namespace graspmap::cli

@@ -104,7 +104,7 @@ for obj in sorted(os.listdir(out)):
         summary = json.load(open(os.path.join(d, "summary.json")))
         trials = json.load(open(os.path.join(d, "trials.json")))["trials"]
         feasible = [t for t in trials if t["outcome"] not in ("infeasible", "table_collision")]
-        g = [t["grade"] if t["grade"] is not None else float("nan") for t in feasible]
+        g = [t["grasp"]["grade"] if t["grasp"]["grade"] is not None else float("nan") for t in feasible]
         y = [t["success"] for t in feasible]
         a = auc(g, y)
         c_auc = summary["auc"]["grade"]["auc"]

@@ -560,7 +560,7 @@ TEST(ValidationRunner, OutputsIdenticalForAnyThreadCount) {
     params.threads = k == 0 ? 1 : 3;
     const std::string out = dir.file("out" + std::to_string(k));
     const ValidationRun run =
-        run_validation(map, fake_factory(), params, cli::trial_record_writer(out + "/records"));
+        run_validation(map, fake_factory(), params, cli::trial_record_writer(map, out + "/records"));
     ASSERT_EQ(run.trials.size(), 55u);
     for (std::size_t i = 0; i < run.trials.size(); ++i) {
       EXPECT_EQ(run.trials[i].index, i);
@@ -599,7 +599,7 @@ TEST(ValidationRunner, OutputsIdenticalForAnyThreadCount) {
 
     const auto rec = nlohmann::json::parse(slurp(out + "/records/trial_3.json"));
     EXPECT_EQ(rec["trial"], 3);
-    EXPECT_EQ(rec["cell_id"], run.trials[3].cell.cell_id);
+    EXPECT_EQ(rec["grasp"]["cell_id"], run.trials[3].cell.cell_id);
     EXPECT_EQ(rec["quaternion_order"], "wxyz");
     EXPECT_EQ(rec["samples"].size(), 3u);
   }
@@ -622,11 +622,13 @@ TEST(ValidationRunner, OutputsIdenticalForAnyThreadCount) {
   // the quaternion written is the cell's, w first
   const auto tj = nlohmann::json::parse(trials_json[0]);
   EXPECT_EQ(tj["quaternion_order"], "wxyz");
-  const MapCell* c = find_cell(map, tj["trials"][0]["cell_id"].get<std::int64_t>());
+  const auto& grasp = tj["trials"][0]["grasp"];  // the shape of docs/schemas/grasp.schema.json
+  const MapCell* c = find_cell(map, grasp["cell_id"].get<std::int64_t>());
   ASSERT_NE(c, nullptr);
-  EXPECT_EQ(tj["trials"][0]["quaternion_wxyz"][0].get<double>(), c->rotation.w());
-  EXPECT_EQ(tj["trials"][0]["quaternion_wxyz"][3].get<double>(), c->rotation.z());
-  EXPECT_TRUE(tj["trials"][0]["measures"]["epsilon_l1"].is_null());
+  EXPECT_EQ(grasp["object_frame"]["quaternion_wxyz"][0].get<double>(), c->rotation.w());
+  EXPECT_EQ(grasp["object_frame"]["quaternion_wxyz"][3].get<double>(), c->rotation.z());
+  EXPECT_EQ(grasp["object_frame"]["position"][1].get<double>(), c->position.y());
+  EXPECT_TRUE(grasp["measures"]["epsilon_l1"].is_null());
 
   // bad inputs
   EXPECT_GRASPMAP_ERROR(run_validation(GraspMap{}, fake_factory(), params), "no graspable cells");

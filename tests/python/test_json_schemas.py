@@ -66,7 +66,7 @@ def test_the_schemas_are_valid_json_schemas():
     found = schemas()
     assert {"grasp.schema.json", "map-summary.schema.json", "best.schema.json", "comparison.schema.json",
             "quality.schema.json", "scan.schema.json", "validation-summary.schema.json",
-            "error.schema.json"} <= set(found)
+            "trials.schema.json", "error.schema.json"} <= set(found)
     for name, schema in found.items():
         jsonschema.Draft202012Validator.check_schema(schema)
         assert schema["$id"].endswith("/" + name), name
@@ -130,8 +130,14 @@ def test_validate_prints_its_summary(work):
                           "-o", folder / "validation", "-q", timeout=600)
     check("validation-summary.schema.json", summary)
     assert summary["trials"] == 6
-    # summary.json is the same document.
-    assert json.loads((folder / "validation" / "summary.json").read_text())["trials"] == 6
+    # summary.json is the same document; trials.json holds each trial with its grasp, the shape
+    # of a grasp everywhere.
+    assert json.loads((folder / "validation" / "summary.json").read_text()) == summary
+    trials = json.loads((folder / "validation" / "trials.json").read_text())
+    check("trials.schema.json", trials)
+    assert len(trials["trials"]) == 6
+    best = json_stdout("best", folder / "map.h5", "-k", 2)["best"]
+    assert [t["grasp"] for t in trials["trials"] if t["source"] == "top_k"] == best
 
 
 ERRORS = [  # (arguments, exit status): each subcommand once with a usage error, once with a bad input
