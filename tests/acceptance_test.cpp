@@ -64,7 +64,7 @@ GraspMap* AcceptanceBox::all_ = nullptr;
 
 TEST_F(AcceptanceBox, KeptCellsAreExactlyTheTouchingCellsThatPassEveryTest) {
   const GraspMap kept = build_map(*object_, *gripper_, box_params(AcceptanceParams{}));
-  ASSERT_GT(kept.cells.size(), 50u);
+  ASSERT_GT(kept.cells.size(), 30u);  // enough cells for the comparison to mean something
   ASSERT_LT(kept.cells.size(), all_->cells.size());
   const auto kept_ids = by_id(kept);
   std::size_t passing = 0;

@@ -264,6 +264,28 @@ TEST(MeasuresFrictionLoad, AccelerationsAddTheirForceAndTorque) {
             friction_load(box_grasp(), weighing(m), grip(F)));
 }
 
+TEST(MeasuresFrictionLoad, TurningAGraspFarFromTheCentroidSwingsTheMass) {
+  // The pinch 4 cm above the centroid, turned about the closing axis x through the point between
+  // the pads: the centroid is accelerated by alpha d along y (tangential friction, m alpha d / 2
+  // of mu F per pad) and the torsion carries I_xx alpha + m alpha d^2 (the parallel axes), half
+  // each, on top of each pad's share of the weight.
+  const double m = 0.2, g = 9.81, F = 20, mu = 0.5, alpha = 50, gamma = 0.0005, d = 0.04, Ixx = 2e-4;
+  std::vector<FingerPatch> above = box_grasp();
+  for (FingerPatch& p : above)
+    for (auto& q : p.points) q.z() += d;
+  MeasureParams turning = grip(F);
+  turning.angular_acceleration = alpha;
+  turning.torsional_friction = gamma;
+  ObjectContext spinning = weighing(m);
+  spinning.inertia = Eigen::Vector3d(Ixx, 3e-4, 4e-4).asDiagonal();
+  const double weight = m * g / 2 / (mu * F), swing = m * alpha * d / 2 / (mu * F),
+               torsion = (Ixx + m * d * d) * alpha / (2 * gamma * F);
+  const double expected = std::sqrt(weight * weight + swing * swing + torsion * torsion);
+  EXPECT_NEAR(friction_load(above, spinning, turning), expected, 1e-9);
+  EXPECT_GT(expected, 1.0);  // turned about its centroid instead it would be held (0.5)
+  EXPECT_LT(std::hypot(weight, Ixx * alpha / (2 * gamma * F)), 0.6);
+}
+
 TEST(MeasuresFrictionLoad, GrowsAsTheGraspMovesOffTheCentroid) {
   // Beside the centroid (the grasp line 0, 2, 4 cm from it, across the closing axis): the weight
   // turns the object about the closing axis, which only the pads' torsional friction resists.

@@ -26,6 +26,7 @@ double friction_load(const std::vector<FingerPatch>& patches, const ObjectContex
   // params.torsional_friction.
   const int n = int(pads.size());
   Eigen::MatrixXd A(6, 4 * n);
+  Eigen::Vector3d pivot = Eigen::Vector3d::Zero();  // the contacts' centroid: the point between the pads
   for (int i = 0; i < n; ++i) {
     const FingerPatch& pad = *pads[std::size_t(i)];
     const Eigen::Vector3d normal = pad.force_direction.normalized();
@@ -34,6 +35,7 @@ double friction_load(const std::vector<FingerPatch>& patches, const ObjectContex
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
     for (const auto& p : pad.points) centroid += p;
     centroid /= double(pad.points.size());
+    pivot += centroid / double(n);
     double arm = 0;
     for (const auto& p : pad.points) {
       const Eigen::Vector3d d = p - centroid;
@@ -55,8 +57,11 @@ double friction_load(const std::vector<FingerPatch>& patches, const ObjectContex
   }
   // The pads must supply the opposite of the weight's wrench about the object's centre, where it
   // acts (a pure force), and on top of it, one case at a time, the force that accelerates the
-  // mass along each axis and the torque that turns its inertia about each axis, both signs. For
-  // each case the smallest scaled loads that do (least norm); the worst pad's, over the cases.
+  // mass along each axis and the wrench that turns the object about each axis through the point
+  // between the pads, both signs: the hand turns the object about the grasp (as validate's shake
+  // turns the wrist about the TCP), so its centre is accelerated by alpha x (centre - pivot) as
+  // well as its inertia turned. For each case the smallest scaled loads that do (least norm); the
+  // worst pad's, over the cases.
   const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> pads_wrench(A);
   double worst = 0;
   const auto hold = [&](const Eigen::Matrix<double, 6, 1>& wrench) {
@@ -76,7 +81,9 @@ double friction_load(const std::vector<FingerPatch>& patches, const ObjectContex
       const Eigen::Vector3d e = sign * Eigen::Vector3d::Unit(axis);
       Eigen::Matrix<double, 6, 1> moved = wrench, turned = wrench;
       moved.head<3>() -= object.mass * params.acceleration * e;
-      turned.tail<3>() -= object.inertia * (params.angular_acceleration * e);
+      const Eigen::Vector3d alpha = params.angular_acceleration * e;
+      turned.head<3>() -= object.mass * alpha.cross(object.center - pivot);
+      turned.tail<3>() -= object.inertia * alpha;
       if (std::isinf(hold(moved)) || std::isinf(hold(turned))) return std::numeric_limits<double>::infinity();
     }
   return worst;
