@@ -13,6 +13,8 @@
 #include <array>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -163,7 +165,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   (void)limits;
   (void)written;
   const std::string path = folder + "/graspmap-fuzz-" + std::to_string(::getpid()) + ".h5";
-  std::filesystem::copy_file(base, path, std::filesystem::copy_options::overwrite_existing);
+  // The base map's bytes, written afresh (std::filesystem::copy_file gives up on EINTR, which
+  // libFuzzer's timer signal causes now and then; the stream retries).
+  static const std::string image = [&] {
+    std::ifstream in(base, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }();
+  {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out.write(image.data(), std::streamsize(image.size()));
+    FUZZ_CHECK(out.good());
+  }
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   FUZZ_CHECK(file >= 0);
