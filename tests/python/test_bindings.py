@@ -90,7 +90,7 @@ def test_parameter_defaults_are_the_cpp_ones():
     assert (p.measures.friction, p.measures.cone_edges, p.measures.wrench, p.measures.linf) == (0.5, 8, False, False)
     assert math.isclose(p.surface.normal_cone, math.radians(75), rel_tol=1e-15)
     assert (p.acceptance.min_support, p.acceptance.friction_cone, p.acceptance.max_centroid_distance) == (0.1, True, 1.0)
-    assert (p.acceptance.max_push, p.acceptance.max_friction_load) == (0.02, 0.5)
+    assert (p.acceptance.max_push, p.acceptance.max_friction_load) == (0.02, 0.75)
     assert (p.measures.grip_force, p.measures.object_mass, p.measures.density) == (0.0, 0.0, 500.0)
     assert p.measures.torsional_friction == 0.002 and p.simulation.approach_clearance == 0.05
     assert p.observation.enabled and p.observation.bin_factor == 1.5
