@@ -216,28 +216,15 @@ int run_compute(const ComputeOptions& options) {
   const auto warn = [](const std::string& w) {
     std::cerr << "graspmap: warning: " << with_option_names(w) << "\n";
   };
-  const ObjectModel object = [&] {
-    ProgressBar bar("graspmap normals", !options.quiet);
-    return load_object(
-        options.input, object_params,
-        [&](std::int64_t done, std::int64_t total) {
-          bar.update(done, total);
-          return true;
-        },
-        warn);
-  }();
+  // One bar for every stage: reading, segmentation, normals, candidates, evaluation, writing.
+  ProgressBar bar(!options.quiet);
+  const ObjectModel object = load_object(options.input, object_params, bar.callback(), warn);
   if (!options.weights_file.empty()) params.weights = load_grade_weights(options.weights_file);
-  GraspMap map;
-  {
-    ProgressBar bar("graspmap compute", !options.quiet);
-    map = build_map(object, gripper, params, [&](std::int64_t done, std::int64_t total) {
-      bar.update(done, total);
-      return true;
-    });
-  }
+  GraspMap map = build_map(object, gripper, params, bar.callback());
   map.input_file = options.input;
   map.input_hash = file_fnv1a64(options.input);
-  write_map(map, options.output);
+  write_map(map, options.output, bar.callback());
+  bar.finish();
   const auto best = best_cells(map, 1);
   if (options.json) {
     json j = {{"output", options.output},           {"method", to_string(map.method)},

@@ -1,47 +1,144 @@
 #include "progress_bar.hpp"
 
+#include <fmt/core.h>
 #include <unistd.h>
 
-#include <cstdio>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
 
 namespace graspmap::cli {
 
-using Clock = std::chrono::steady_clock;
+namespace {
 
-ProgressBar::ProgressBar(std::string label, bool enabled)
-    : label_(std::move(label)),
-      enabled_(enabled),
-      tty_(isatty(STDERR_FILENO) != 0),
-      start_(Clock::now()),
-      last_(start_) {}
+bool in_bytes(ProgressStage stage) { return progress_unit(stage) == "bytes"; }
+
+/// A count with three significant digits: 999, 12.3k, 450k, 1.00M, 25.0M, 3.10G.
+std::string amount(double v) {
+  if (v < 1e4) return fmt::format("{:.0f}", v);
+  const auto scaled = [](double x, const char* suffix) {
+    return fmt::format("{:.{}f}{}", x, x < 10 ? 2 : x < 100 ? 1 : 0, suffix);
+  };
+  if (v < 1e6) return scaled(v / 1e3, "k");
+  if (v < 1e9) return scaled(v / 1e6, "M");
+  return scaled(v / 1e9, "G");
+}
+
+std::string fields(ProgressStage stage, std::int64_t done, std::int64_t total, double elapsed) {
+  const double fraction = total > 0 ? std::clamp(double(done) / double(total), 0.0, 1.0) : 1.0;
+  const double rate = elapsed > 0 ? double(done) / elapsed : 0;
+  std::string out = fmt::format("{:.1f}% (", 100 * fraction);
+  if (in_bytes(stage))
+    out += fmt::format("{:.1f} of {:.1f} MB) in {:.1f} s, {:.1f} MB/s", double(done) / 1e6,
+                       double(total) / 1e6, elapsed, rate / 1e6);
+  else
+    out += fmt::format("{} of {} {}) in {:.1f} s, {} {}/s", amount(double(done)), amount(double(total)),
+                       progress_unit(stage), elapsed, amount(rate), progress_unit(stage));
+  if (done >= total) return out + ", done";
+  return out + ", " + eta_text(rate > 0 ? double(total - done) / rate : -1);
+}
+
+}  // namespace
+
+std::string eta_text(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "ETA ?";
+  if (seconds < 59.95) return fmt::format("ETA {:.1f} s", seconds);
+  const long long s = std::llround(seconds);
+  if (s < 3600) return fmt::format("ETA {} min {:02d} s", s / 60, s % 60);
+  return fmt::format("ETA {} h {:02d} min", s / 3600, (s % 3600) / 60);
+}
+
+std::string progress_text(ProgressStage stage, std::int64_t done, std::int64_t total, double elapsed) {
+  return fmt::format("{}: {}", progress_stage_name(stage), fields(stage, done, total, elapsed));
+}
+
+std::string progress_bar_text(ProgressStage stage, std::int64_t done, std::int64_t total, double elapsed,
+                              int width) {
+  const double fraction = total > 0 ? std::clamp(double(done) / double(total), 0.0, 1.0) : 1.0;
+  const int filled = int(fraction * width);
+  return fmt::format("{} [{}{}] {}", progress_stage_name(stage), std::string(std::size_t(filled), '#'),
+                     std::string(std::size_t(width - filled), ' '), fields(stage, done, total, elapsed));
+}
+
+ProgressBar::ProgressBar(ProgressBarOptions options)
+    : options_(std::move(options)), out_(options_.out ? options_.out : &std::cerr) {
+  if (!options_.clock)
+    options_.clock = [] {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+    };
+}
+
+namespace {
+ProgressBarOptions terminal_options(bool enabled) {
+  ProgressBarOptions o;
+  o.enabled = enabled;
+  o.tty = isatty(STDERR_FILENO) != 0;
+  // GRASPMAP_PROGRESS_INTERVAL=S: first show after S seconds and a line every S seconds (tests
+  // use 0: every report is printed).
+  if (const char* v = std::getenv("GRASPMAP_PROGRESS_INTERVAL")) {
+    char* end = nullptr;
+    const double s = std::strtod(v, &end);
+    if (end != v && *end == '\0' && std::isfinite(s) && s >= 0) o.first_show = o.line_interval = s;
+  }
+  return o;
+}
+}  // namespace
+
+ProgressBar::ProgressBar(bool enabled) : ProgressBar(terminal_options(enabled)) {}
 
 ProgressBar::~ProgressBar() { finish(); }
 
-void ProgressBar::update(std::int64_t done, std::int64_t total) {
-  if (!enabled_) return;
-  const auto now = Clock::now();
-  const double elapsed = std::chrono::duration<double>(now - start_).count();
-  if (elapsed < 1.0) return;
-  const double since_last = std::chrono::duration<double>(now - last_).count();
-  if (shown_ && since_last < (tty_ ? 0.1 : 5.0) && done < total) return;
-  last_ = now;
-  shown_ = true;
-  const double fraction = total > 0 ? double(done) / double(total) : 1.0;
-  if (tty_) {
-    const int width = 30, filled = int(fraction * width);
-    std::fprintf(stderr, "\r%s [%.*s%*s] %5.1f%%  %.1f s", label_.c_str(), filled,
-                 "##############################", width - filled, "", 100 * fraction, elapsed);
-  } else {
-    std::fprintf(stderr, "%s: %.0f%% (%lld/%lld) after %.1f s\n", label_.c_str(), 100 * fraction,
-                 static_cast<long long>(done), static_cast<long long>(total), elapsed);
+ProgressFn ProgressBar::callback() {
+  return [this](ProgressStage stage, std::int64_t done, std::int64_t total) {
+    return update(stage, done, total);
+  };
+}
+
+bool ProgressBar::update(ProgressStage stage, std::int64_t done, std::int64_t total) {
+  if (!options_.enabled) return true;
+  now_ = options_.clock();
+  if (!active_ || stage != stage_) {
+    finish();
+    active_ = true;
+    stage_ = stage;
+    start_ = last_print_ = now_;
   }
-  std::fflush(stderr);
+  done_ = done;
+  total_ = total;
+  const double elapsed = now_ - start_;
+  if (done >= total) {  // the stage is complete: its last line, if it was shown
+    if (shown_) print(true);
+    finish();
+  } else if (!shown_) {
+    if (elapsed >= options_.first_show) print(false);
+  } else if (now_ - last_print_ >= (options_.tty ? options_.redraw_interval : options_.line_interval)) {
+    print(false);
+  }
+  return true;
+}
+
+void ProgressBar::print(bool final) {
+  shown_ = true;
+  last_print_ = now_;
+  const double elapsed = now_ - start_;
+  if (!options_.tty) {
+    *out_ << progress_text(stage_, done_, total_, elapsed) << '\n' << std::flush;
+    return;
+  }
+  std::string text = progress_bar_text(stage_, done_, total_, elapsed);
+  const std::size_t length = text.size();
+  if (length < drawn_) text.append(drawn_ - length, ' ');
+  drawn_ = length;
+  *out_ << '\r' << text << (final ? "\n" : "") << std::flush;
+  if (final) drawn_ = 0;
 }
 
 void ProgressBar::finish() {
-  if (enabled_ && shown_ && tty_) std::fputc('\n', stderr);
-  shown_ = false;
-  enabled_ = false;
+  if (active_ && shown_ && options_.tty && drawn_ > 0) *out_ << '\n' << std::flush;
+  active_ = shown_ = false;
+  drawn_ = 0;
 }
 
 }  // namespace graspmap::cli

@@ -261,11 +261,11 @@ int run_validate(ValidateOptions options) {
   }
   ValidationRun run;
   {
-    ProgressBar bar("graspmap validate", !options.quiet);
+    ProgressBar bar(!options.quiet);
     const bool recording = options.params.record_all || options.params.record_trial;
     run = run_validation(map, physics_trial_factory(trial), options.params,
                          recording ? trial_record_writer((out / "records").string()) : TrialRecordFn{},
-                         [&](std::int64_t done, std::int64_t total) { bar.update(done, total); });
+                         bar.callback());
   }
   write_validation_outputs(map, run, options.params, info, options.output);
 

@@ -33,7 +33,7 @@ class ProgressBridge {
   explicit ProgressBridge(py::object callback)
       : callback_(std::move(callback)), caller_(std::this_thread::get_id()), last_check_(Clock::now()) {}
 
-  bool operator()(std::int64_t done, std::int64_t total) {
+  bool operator()(ProgressStage stage, std::int64_t done, std::int64_t total) {
     const bool on_caller = std::this_thread::get_id() == caller_;
     bool check_signals = false;
     if (on_caller && Clock::now() - last_check_ >= kSignalCheckInterval) {
@@ -46,7 +46,7 @@ class ProgressBridge {
     try {
       if (check_signals && PyErr_CheckSignals() != 0) throw py::error_already_set();
       if (callback_.is_none()) return true;
-      const py::object result = callback_(done, total);
+      const py::object result = callback_(std::string(progress_stage_name(stage)), done, total);
       if (result.is_none()) return true;
       const int keep_going = PyObject_IsTrue(result.ptr());
       if (keep_going < 0) throw py::error_already_set();
@@ -70,7 +70,7 @@ class ProgressBridge {
 GraspMap py_build_map(const std::shared_ptr<ObjectModel>& object, const GripperModel& gripper,
                       const MapParams& params, const py::object& progress) {
   if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
-    throw py::type_error("build_map: progress must be a callable (done, total) -> bool, or None");
+    throw py::type_error("build_map: progress must be a callable (stage, done, total) -> bool, or None");
   // Copies taken under the GIL: Python may change the originals while the map is built.
   const GripperModel g = gripper;  // NOLINT(performance-unnecessary-copy-initialization)
   const MapParams p = params;      // NOLINT(performance-unnecessary-copy-initialization)
@@ -209,12 +209,15 @@ void bind_building(py::module_& m) {
         "Deterministic: the same cells, bit for bit, for any params.threads, and the same as\n"
         "`graspmap compute` with the same settings. The map's input_file/input_hash are left empty.\n\n"
         "The GIL is released while the map is built, so other Python threads keep running.\n"
-        "progress: None, or a callable progress(done, total) called now and then (from a worker\n"
-        "thread, never concurrently, with the GIL held only for the call) during the evaluation\n"
-        "phase; return False to cancel (None or a true value continues). Cancelling raises\n"
-        "graspmap.Cancelled; an exception raised in the callback (KeyboardInterrupt included)\n"
+        "progress: None, or a callable progress(stage, done, total) called now and then (from a\n"
+        "worker thread, never concurrently, with the GIL held only for the call) with the stage's\n"
+        "name, 'candidates' (surface scan only: orientations scanned) then 'evaluation' (cells\n"
+        "evaluated), and its work done of total: each stage starts at done = 0 and ends at\n"
+        "done = total. Return False to cancel (None or a true value continues). Cancelling raises\n"
+        "graspmap.Cancelled ('evaluation cancelled'); an exception raised in the callback\n"
+        "(KeyboardInterrupt included)\n"
         "cancels the build and is re-raised as is. Ctrl-C also cancels a build without a callback\n"
-        "(the calling thread checks for signals every 0.1 s of evaluation) and raises KeyboardInterrupt.\n"
+        "(the calling thread checks for signals every 0.1 s while it reports) and raises KeyboardInterrupt.\n"
         "Raises graspmap.Error for bad parameters.");
 
   py::class_<Evaluator>(

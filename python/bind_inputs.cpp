@@ -211,17 +211,23 @@ void bind_inputs(py::module_& m) {
       });
 
   // ---- files
-  m.def("read_cloud", &read_cloud, py::arg("path"), Release(),
-        "Reads a point cloud file (.pcd, .ply, .xyz, .txt, .pts) into a Cloud; non-finite points are\n"
-        "dropped. Raises graspmap.Error naming the file and the problem.");
-  m.def("read_mesh", &read_mesh, py::arg("path"), Release(),
-        "Reads a mesh (.obj, .stl, .off, .ply with faces). Raises graspmap.Error.");
+  m.def(
+      "read_cloud", [](const std::string& path) { return read_cloud(path); }, py::arg("path"), Release(),
+      "Reads a point cloud file (.pcd, .ply, .xyz, .txt, .pts) into a Cloud; non-finite points are\n"
+      "dropped. Raises graspmap.Error naming the file and the problem.");
+  m.def(
+      "read_mesh", [](const std::string& path) { return read_mesh(path); }, py::arg("path"), Release(),
+      "Reads a mesh (.obj, .stl, .off, .ply with faces). Raises graspmap.Error.");
   m.def("is_mesh_file", &is_mesh_file, py::arg("path"),
         "True for a mesh format (.obj, .stl, .off, or a .ply with faces).");
-  m.def("read_object_file", &read_object_file, py::arg("path"),
-        py::arg_v("sampling", SamplingParams{}, "SamplingParams()"), Release(),
-        "Reads either kind of file: meshes are sampled with `sampling` (SamplingParams), clouds are\n"
-        "read as they are. Raises graspmap.Error.");
+  m.def(
+      "read_object_file",
+      [](const std::string& path, const SamplingParams& sampling) {
+        return read_object_file(path, sampling);
+      },
+      py::arg("path"), py::arg_v("sampling", SamplingParams{}, "SamplingParams()"), Release(),
+      "Reads either kind of file: meshes are sampled with `sampling` (SamplingParams), clouds are\n"
+      "read as they are. Raises graspmap.Error.");
   m.def("sample_mesh", &sample_mesh, py::arg("mesh"),
         py::arg_v("params", SamplingParams{}, "SamplingParams()"), py::arg("source") = "", Release(),
         "Samples points evenly over the mesh surface, with outward normals from the faces; `source`\n"

@@ -243,8 +243,10 @@ void bind_maps(py::module_& m) {
   // HDF5 keeps the GIL: Debian's libhdf5 is not thread-safe and h5py may use it in the same process.
   m.def("read_map", &read_map, py::arg("path"),
         "Reads a map file (docs/map-format.md). Raises graspmap.Error naming the file and the problem.");
-  m.def("write_map", &write_map, py::arg("map"), py::arg("path"),
-        "Writes the map atomically (an existing file is left intact on failure). Raises graspmap.Error.");
+  m.def(
+      "write_map", [](const GraspMap& map, const std::string& path) { write_map(map, path); }, py::arg("map"),
+      py::arg("path"),
+      "Writes the map atomically (an existing file is left intact on failure). Raises graspmap.Error.");
 
   // ---- queries
   m.def(

@@ -16,6 +16,7 @@ endfunction()
 # core: clouds in memory, object model, gripper, contact simulation, measures, maps, queries.
 graspmap_component(core
   common/messages.cpp
+  common/progress.cpp
   geometry/point_index.cpp geometry/point_grid.cpp geometry/downsample.cpp geometry/normals.cpp
   geometry/make_cloud.cpp geometry/segmentation.cpp geometry/mesh_sampling.cpp geometry/object_model.cpp
   geometry/prepare_object.cpp geometry/support.cpp geometry/convex_solid.cpp geometry/cloud_checks.cpp

@@ -327,7 +327,8 @@ TEST(HardeningNormals, ReportsProgressIsCancellableAndStaysBitIdentical) {
   bool monotonic = true;
   Cloud reported = base;
   tbb::task_arena(2).execute([&] {
-    estimate_normals(reported, {}, [&](std::int64_t done, std::int64_t all) {
+    estimate_normals(reported, {}, [&](ProgressStage stage, std::int64_t done, std::int64_t all) {
+      EXPECT_EQ(stage, ProgressStage::Normals);
       monotonic = monotonic && done >= last;
       last = done;
       total = all;
@@ -342,9 +343,12 @@ TEST(HardeningNormals, ReportsProgressIsCancellableAndStaysBitIdentical) {
   EXPECT_EQ(reported.normals, quiet.normals);
 
   Cloud cancelled = base;
-  EXPECT_THROW(estimate_normals(cancelled, {}, [](std::int64_t, std::int64_t) { return false; }), Cancelled);
+  EXPECT_THROW(
+      estimate_normals(cancelled, {}, [](ProgressStage, std::int64_t, std::int64_t) { return false; }),
+      Cancelled);
   EXPECT_TRUE(cancelled.normals.empty());  // left as it was
-  EXPECT_THROW(prepare_object(base, {}, [](std::int64_t, std::int64_t) { return false; }), Cancelled);
+  EXPECT_THROW(prepare_object(base, {}, [](ProgressStage, std::int64_t, std::int64_t) { return false; }),
+               Cancelled);
 }
 
 TEST(HardeningNormals, AFarTooDenseCloudGetsADownsamplingHint) {
@@ -357,7 +361,7 @@ TEST(HardeningNormals, AFarTooDenseCloudGetsADownsamplingHint) {
   }
   std::vector<std::string> said;
   EXPECT_THROW(prepare_object(
-                   dense, {}, [](std::int64_t, std::int64_t) { return false; },
+                   dense, {}, [](ProgressStage, std::int64_t, std::int64_t) { return false; },
                    [&](const std::string& w) { said.push_back(w); }),
                Cancelled);
   ASSERT_EQ(said.size(), 1u);
@@ -367,7 +371,7 @@ TEST(HardeningNormals, AFarTooDenseCloudGetsADownsamplingHint) {
   for (auto& q : dense.points) q *= 100;
   said.clear();
   EXPECT_THROW(prepare_object(
-                   dense, {}, [](std::int64_t, std::int64_t) { return false; },
+                   dense, {}, [](ProgressStage, std::int64_t, std::int64_t) { return false; },
                    [&](const std::string& w) { said.push_back(w); }),
                Cancelled);
   EXPECT_TRUE(said.empty());

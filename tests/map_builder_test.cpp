@@ -97,27 +97,17 @@ TEST_F(MapBuilderBox, CellsAreSortedAndAtTheirCanonicalPoses) {
   EXPECT_EQ(map.counts.cells_in_grid, map.grid.cell_count());
 }
 
-TEST_F(MapBuilderBox, ProgressReachesTheTotal) {
-  std::int64_t last_done = -1, last_total = -2;
-  build_map(*object_, *gripper_, params(ScanMethod::Surface, 2), [&](std::int64_t d, std::int64_t t) {
-    EXPECT_GE(d, last_done);
-    last_done = d;
-    last_total = t;
-    return true;
-  });
-  EXPECT_EQ(last_done, last_total);
-}
-
-TEST_F(MapBuilderBox, ProgressCanCancel) {
-  std::int64_t calls = 0, total = 0;
-  const auto stop_at_first = [&](std::int64_t, std::int64_t t) {
-    ++calls;
-    total = t;
-    return false;
-  };
+TEST_F(MapBuilderBox, ProgressCanCancelEitherMethod) {
+  // More in tests/progress_test.cpp.
   for (ScanMethod method : {ScanMethod::Surface, ScanMethod::Volume}) {
-    calls = 0;
-    EXPECT_THROW(build_map(*object_, *gripper_, params(method, 1), stop_at_first), Cancelled);
+    std::int64_t calls = 0, total = 0;
+    const auto stop_in_evaluation = [&](ProgressStage stage, std::int64_t done, std::int64_t t) {
+      if (stage != ProgressStage::Evaluation || done == 0) return true;
+      ++calls;
+      total = t;
+      return false;
+    };
+    EXPECT_THROW(build_map(*object_, *gripper_, params(method, 1), stop_in_evaluation), Cancelled);
     // One thread: the block that reported is the last one run.
     EXPECT_EQ(calls, 1);
     EXPECT_GT(total, 1);

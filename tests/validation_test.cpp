@@ -495,19 +495,46 @@ TEST(ValidationRunner, ResultsByIndexForAnyThreadCount) {
     TrialRunParams rp;
     rp.threads = threads;
     std::int64_t last = 0, calls = 0;
-    rp.progress = [&](std::int64_t done, std::int64_t total) {
+    rp.progress = [&](ProgressStage stage, std::int64_t done, std::int64_t total) {
+      EXPECT_EQ(stage, ProgressStage::PhysicsTrials);
       EXPECT_EQ(total, 150);
-      EXPECT_EQ(done, last + 1);  // serialised, counted once each
+      EXPECT_EQ(done, calls == 0 ? 0 : last + 1);  // from 0, serialised, counted once each
       last = done;
       ++calls;
+      return true;
     };
     const std::vector<TrialResult> r = run_trials(poses, fake_factory(&workers), rp);
     ASSERT_EQ(r.size(), reference.size());
     for (std::size_t i = 0; i < r.size(); ++i)
       EXPECT_TRUE(same(r[i], reference[i])) << "trial " << i << ", " << threads << " threads";
-    EXPECT_EQ(calls, 150);
+    EXPECT_EQ(calls, 151);  // (0 of 150), then one per trial
     EXPECT_GE(workers.load(), 1);
     EXPECT_LE(workers.load(), threads);
+  }
+}
+
+TEST(ValidationRunner, ReturningFalseFromProgressCancelsTheTrials) {
+  std::vector<double> grades;
+  for (int i = 0; i < 150; ++i) grades.push_back(std::fmod(i * 0.137, 1.0));
+  const std::vector<Eigen::Isometry3d> poses = poses_of(make_map(grades));
+  for (std::int64_t stop_at : {0, 10}) {
+    TrialRunParams rp;
+    rp.threads = 2;
+    std::int64_t calls = 0, last = -1;
+    rp.progress = [&](ProgressStage stage, std::int64_t done, std::int64_t) {
+      EXPECT_EQ(stage, ProgressStage::PhysicsTrials);
+      ++calls;
+      last = done;
+      return done < stop_at;
+    };
+    try {
+      run_trials(poses, fake_factory(), rp);
+      ADD_FAILURE() << "not cancelled";
+    } catch (const Cancelled& e) {
+      EXPECT_STREQ(e.what(), "physics trials cancelled");
+    }
+    EXPECT_EQ(last, stop_at);  // not called again once it refused
+    EXPECT_EQ(calls, stop_at + 1);
   }
 }
 

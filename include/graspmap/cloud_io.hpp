@@ -6,6 +6,7 @@
 #include <string>
 
 #include "graspmap/cloud.hpp"
+#include "graspmap/progress.hpp"
 
 namespace graspmap {
 
@@ -14,14 +15,17 @@ bool is_mesh_file(const std::string& path);
 
 /// Reads a point cloud file (.pcd, .ply, .xyz, .txt, .pts). Non-finite points are dropped
 /// (with their normals). Throws graspmap::Error naming the file and the problem
-/// (unreadable, truncated, malformed header, unknown format, no points).
-Cloud read_cloud(const std::string& path);
+/// (unreadable, truncated, malformed header, unknown format, no points). Reports
+/// ProgressStage::Reading (bytes parsed) to `progress`; graspmap::Cancelled when it returns false.
+Cloud read_cloud(const std::string& path, const ProgressFn& progress = {});
 
 /// Reads a mesh (.obj, .stl, .off, .ply with faces). Throws graspmap::Error (no faces, bad index…).
-Mesh read_mesh(const std::string& path);
+/// Reports ProgressStage::Reading as read_cloud does.
+Mesh read_mesh(const std::string& path, const ProgressFn& progress = {});
 
 /// Reads either kind of file: meshes are sampled with `params`, clouds are read as they are.
-Cloud read_object_file(const std::string& path, const SamplingParams& params);
+Cloud read_object_file(const std::string& path, const SamplingParams& params,
+                       const ProgressFn& progress = {});
 
 /// How write_pcd writes.
 struct PcdWriteOptions {

@@ -175,13 +175,16 @@ class CellEvaluator {
 /// object's bounds grown by the gripper's reach.
 GridSpec map_grid(const ObjectModel& object, const GripperModel& gripper, const MapParams& params);
 
-/// Cell ids the surface scan evaluates, ascending. Throws graspmap::Error naming the field for
-/// params outside surface_scan_param_fields().
+/// Cell ids the surface scan evaluates, ascending. Reports ProgressStage::Candidates (orientations
+/// scanned) to `progress`; throws graspmap::Cancelled when it returns false, graspmap::Error naming
+/// the field for params outside surface_scan_param_fields().
 std::vector<std::int64_t> surface_scan_cells(const CellEvaluator& evaluator, const SurfaceScanParams& params,
-                                             int threads);
+                                             int threads, const ProgressFn& progress = {});
 
 /// Builds the whole map with params.method. Deterministic: the same bits for any thread count.
-/// Throws graspmap::Cancelled when `progress` returns false.
+/// Reports ProgressStage::Candidates (surface scan only), then ProgressStage::Evaluation (cells
+/// evaluated; for the volume scan every cell of the grid); throws graspmap::Cancelled when
+/// `progress` returns false.
 GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const MapParams& params,
                    const ProgressFn& progress = {});
 

@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "graspmap/map.hpp"
+#include "graspmap/progress.hpp"
 
 namespace graspmap {
 
@@ -17,8 +18,11 @@ std::optional<ScanMethod> parse_scan_method(std::string_view text);
 std::optional<Observation> parse_observation(std::string_view text);
 
 /// Writes the map atomically (temporary file in the same folder, then rename). Throws
-/// graspmap::Error naming the file on failure; an existing file is left intact.
-void write_map(const GraspMap& map, const std::string& path);
+/// graspmap::Error naming the file on failure; an existing file is left intact. Reports
+/// ProgressStage::Writing (bytes of cell data written, in slabs of about 1 MiB) to `progress`;
+/// graspmap::Cancelled when it returns false (nothing is written then). The file does not depend
+/// on it.
+void write_map(const GraspMap& map, const std::string& path, const ProgressFn& progress = {});
 
 /// Reads a map written by write_map. Throws graspmap::Error naming the file and the missing or
 /// malformed dataset/attribute.

@@ -25,8 +25,9 @@ struct NormalParams {
 /// else outward (away from the interior) for a full model, by propagating orientation over the
 /// k-NN graph from points whose outward side is certain (extreme points along the principal axes).
 /// A viewpoint inside the points' convex hull cannot be a sensor's and is ignored (outward
-/// normals; ObjectModel then drops it with a warning). Replaces cloud.normals. Reports progress
-/// (points fitted, then points oriented) and is cancelled (graspmap::Cancelled) through `progress`;
+/// normals; ObjectModel then drops it with a warning). Replaces cloud.normals. Reports
+/// ProgressStage::Normals (points fitted, then points oriented) and is cancelled
+/// (graspmap::Cancelled) through `progress`;
 /// the normals do not depend on it nor on the thread count. Throws graspmap::Error when there are
 /// fewer than 3 points.
 void estimate_normals(Cloud& cloud, const NormalParams& params, const ProgressFn& progress = {});
@@ -43,8 +44,11 @@ struct SegmentParams {
 /// Scene segmentation: removes the dominant plane (RANSAC) and clusters the rest (Euclidean
 /// clustering), returning the chosen cluster (viewpoint and normals kept). When `table` is given,
 /// it receives the removed plane with its normal toward the chosen cluster (the support).
-/// Throws graspmap::Error when nothing is left.
-Cloud segment_object(const Cloud& scene, const SegmentParams& params, SupportPlane* table = nullptr);
+/// Reports ProgressStage::Segmentation (RANSAC iterations), then ProgressStage::Clustering (points
+/// off the plane labelled) to `progress`, and throws graspmap::Cancelled when it returns false; the
+/// result does not depend on it. Throws graspmap::Error when nothing is left.
+Cloud segment_object(const Cloud& scene, const SegmentParams& params, SupportPlane* table = nullptr,
+                     const ProgressFn& progress = {});
 
 struct ObjectInputParams {
   SamplingParams sampling;  ///< for meshes
@@ -68,11 +72,12 @@ void check(const ObjectInputParams& params);
 
 /// The cloud -> object-model part of the pipeline, in this order: parameter check (check()),
 /// viewpoint override, segmentation, downsampling, shape checks (ObjectParams), normals (estimated
-/// when missing or when recompute_normals; `progress` reports and cancels them), support
+/// when missing or when recompute_normals), support
 /// (choose_support), ObjectModel. `warning` receives each of the model's warnings and, before the
 /// normals are estimated, a hint to downsample a cloud of a million points or more whose points
-/// are on average closer than 0.5 mm (far finer than a gripper's pads resolve). Throws
-/// graspmap::Error, prefixed with cloud.source when it is set.
+/// are on average closer than 0.5 mm (far finer than a gripper's pads resolve). `progress`
+/// receives the segmentation's and the normals' stages and cancels them. Throws graspmap::Error,
+/// prefixed with cloud.source when it is set.
 ObjectModel prepare_object(Cloud cloud, const ObjectInputParams& params, const ProgressFn& progress = {},
                            const WarningFn& warning = {});
 

@@ -15,6 +15,7 @@
 
 #include "graspmap/map.hpp"
 #include "graspmap/physics.hpp"
+#include "graspmap/progress.hpp"
 
 namespace graspmap {
 
@@ -81,8 +82,9 @@ struct TrialRunParams {
   /// Receives each recorded trajectory with its result, from the worker thread that ran it
   /// (so possibly concurrently).
   std::function<void(std::size_t index, const TrialRecord& record, const TrialResult& result)> on_record;
-  /// Called with (trials done, total), serialised by a mutex.
-  std::function<void(std::int64_t done, std::int64_t total)> progress;
+  /// Receives ProgressStage::PhysicsTrials (trials done, one report per trial) and cancels the
+  /// run (graspmap::Cancelled) when it returns false.
+  ProgressFn progress;
 };
 
 /// Runs trial i at poses[i] for every i, in parallel (one trial per task, one TrialFunction per
@@ -203,10 +205,11 @@ struct ValidationRun {
 using TrialRecordFn = std::function<void(const ValidationTrial& trial, const TrialRecord& record)>;
 
 /// Selects the cells, runs the trials with `factory` and summarises them; recorded trajectories
-/// go to `on_record` (none are recorded without it). Throws graspmap::Error on an empty map, a
-/// record_trial past the last trial, or a failing trial.
+/// go to `on_record` (none are recorded without it). `progress` receives ProgressStage::PhysicsTrials
+/// and cancels the run (graspmap::Cancelled) when it returns false. Throws graspmap::Error on an
+/// empty map, a record_trial past the last trial, or a failing trial.
 ValidationRun run_validation(const GraspMap& map, const TrialFunctionFactory& factory,
                              const ValidationParams& params, const TrialRecordFn& on_record = {},
-                             const std::function<void(std::int64_t, std::int64_t)>& progress = {});
+                             const ProgressFn& progress = {});
 
 }  // namespace graspmap

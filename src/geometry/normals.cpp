@@ -148,7 +148,7 @@ void estimate_normals(Cloud& cloud, const NormalParams& params, const ProgressFn
   const std::size_t k = std::min<std::size_t>(std::size_t(params.k), n);
 
   // Progress: one unit per point fitted, and (without a viewpoint) one per point oriented.
-  detail::Progress progress(progress_fn, std::int64_t(viewpoint ? n : 2 * n), "normal estimation");
+  detail::Progress progress(progress_fn, ProgressStage::Normals, std::int64_t(viewpoint ? n : 2 * n));
   const PointIndex index(pts);
   std::vector<int> knn(n * k, -1);
   std::vector<Eigen::Vector3d> nrm(n);
@@ -172,6 +172,7 @@ void estimate_normals(Cloud& cloud, const NormalParams& params, const ProgressFn
     const Graph g = symmetric_graph(knn, n, k);
     for (const auto& comp : components(g, n)) orient_component(pts, nrm, g, comp, progress);
   }
+  progress.finish();
   cloud.normals = std::move(nrm);
 }
 

@@ -61,7 +61,7 @@ ObjectModel prepare_object(Cloud cloud, const ObjectInputParams& params, const P
   check(params);
   if (params.viewpoint) cloud.viewpoint = params.viewpoint;
   std::optional<SupportPlane> table;
-  if (params.segment) cloud = segment_object(cloud, params.segmentation, &table.emplace());
+  if (params.segment) cloud = segment_object(cloud, params.segmentation, &table.emplace(), progress);
   if (params.downsample > 0) cloud = downsample(cloud, params.downsample);
   ObjectParams object = params.object;
   if (cloud.normals.size() != cloud.points.size() || params.recompute_normals) {

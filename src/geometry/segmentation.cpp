@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 
 #include "common/messages.hpp"
+#include "common/progress.hpp"
 #include "geometry/point_index.hpp"
 #include "geometry/point_stats.hpp"
 #include "graspmap/preprocess.hpp"
@@ -26,13 +27,22 @@ std::size_t count_inliers(const std::vector<Eigen::Vector3d>& pts, const Plane& 
 }
 
 /// The plane with most inliers among `iterations` random 3-point planes, refitted once to its
-/// inliers by least squares. Deterministic for the seed.
-Plane ransac_plane(const std::vector<Eigen::Vector3d>& pts, const SegmentParams& params) {
+/// inliers by least squares. Deterministic for the seed. Reports iterations, every few million
+/// point tests.
+Plane ransac_plane(const std::vector<Eigen::Vector3d>& pts, const SegmentParams& params,
+                   const ProgressFn& progress_fn) {
+  detail::Progress progress(progress_fn, ProgressStage::Segmentation, params.plane_iterations);
+  const int report_every =
+      int(std::max<std::size_t>(1, (std::size_t(1) << 22) / std::max<std::size_t>(pts.size(), 1)));
   std::mt19937_64 rng(params.seed);
   const std::size_t n = pts.size();
   Plane best;
   std::size_t best_count = 0;
   for (int it = 0; it < params.plane_iterations; ++it) {
+    if (it % report_every == 0) {
+      progress.set(it);
+      progress.check();
+    }
     const std::size_t a = rng() % n, b = rng() % n, c = rng() % n;
     const Eigen::Vector3d normal = (pts[b] - pts[a]).cross(pts[c] - pts[a]);
     const double len = normal.norm();
@@ -42,6 +52,7 @@ Plane ransac_plane(const std::vector<Eigen::Vector3d>& pts, const SegmentParams&
     const std::size_t count = count_inliers(pts, plane, params.plane_distance);
     if (count > best_count) best_count = count, best = plane;
   }
+  progress.finish();
   if (best_count < 3) return best;
   std::vector<int> inliers;
   for (std::size_t i = 0; i < n; ++i)
@@ -54,7 +65,8 @@ Plane ransac_plane(const std::vector<Eigen::Vector3d>& pts, const SegmentParams&
 
 }  // namespace
 
-Cloud segment_object(const Cloud& scene, const SegmentParams& params, SupportPlane* table) {
+Cloud segment_object(const Cloud& scene, const SegmentParams& params, SupportPlane* table,
+                     const ProgressFn& progress_fn) {
   const auto& pts = scene.points;
   if (pts.size() < 3) detail::fail(scene.source, "segmentation needs at least 3 points");
   if (!(params.plane_distance >= 0) || !(params.cluster_distance > 0))
@@ -62,7 +74,7 @@ Cloud segment_object(const Cloud& scene, const SegmentParams& params, SupportPla
   for (std::size_t i = 0; i < pts.size(); ++i)
     if (!pts[i].allFinite()) detail::fail(scene.source, "point " + std::to_string(i) + " is not finite");
 
-  const Plane plane = ransac_plane(pts, params);
+  const Plane plane = ransac_plane(pts, params, progress_fn);
   std::vector<int> rest;  // ids of the points off the plane
   for (std::size_t i = 0; i < pts.size(); ++i)
     if (plane.distance(pts[i]) > params.plane_distance) rest.push_back(int(i));
@@ -70,7 +82,11 @@ Cloud segment_object(const Cloud& scene, const SegmentParams& params, SupportPla
   rest_pts.reserve(rest.size());
   for (int i : rest) rest_pts.push_back(pts[std::size_t(i)]);
 
-  // Euclidean clusters of the remaining points (flood fill over radius neighbourhoods).
+  // Euclidean clusters of the remaining points (flood fill over radius neighbourhoods), reported
+  // by points labelled.
+  detail::Progress progress(progress_fn, ProgressStage::Clustering, std::int64_t(rest_pts.size()));
+  constexpr std::int64_t kReport = 1 << 14;
+  std::int64_t labelled = 0;
   const PointIndex index(rest_pts);
   std::vector<int> label(rest_pts.size(), -1), stack, near;
   PointIndex::Matches matches;
@@ -84,12 +100,17 @@ Cloud segment_object(const Cloud& scene, const SegmentParams& params, SupportPla
       const int i = stack.back();
       stack.pop_back();
       cluster.push_back(i);
+      if (++labelled % kReport == 0) {
+        progress.set(labelled);
+        progress.check();
+      }
       index.radius_search(rest_pts[std::size_t(i)], params.cluster_distance, near, matches);
       for (int j : near)
         if (label[std::size_t(j)] < 0) label[std::size_t(j)] = label[s], stack.push_back(j);
     }
     clusters.push_back(std::move(cluster));
   }
+  progress.finish();
 
   int chosen = -1;
   double chosen_score = 0;

@@ -181,7 +181,8 @@ Wanted find_fields(const Header& h, const std::string& path) {
 }
 
 void read_ascii(std::string_view text, const Header& h, const Wanted& w, const std::string& path,
-                std::vector<Eigen::Vector3d>& pts, std::vector<Eigen::Vector3d>& nrm) {
+                ReadProgress& progress, std::vector<Eigen::Vector3d>& pts,
+                std::vector<Eigen::Vector3d>& nrm) {
   std::vector<long long> column(h.fields.size());  // first token of each field
   long long total = 0;
   for (std::size_t f = 0; f < h.fields.size(); ++f) {
@@ -192,7 +193,7 @@ void read_ascii(std::string_view text, const Header& h, const Wanted& w, const s
   const std::size_t room = (text.size() - h.data_start) / std::size_t(2 * total) + 1;
   pts.reserve(std::min<std::size_t>(std::size_t(h.points), room));
   if (normals) nrm.reserve(pts.capacity());
-  LineReader lines(text, h.data_start);
+  LineReader lines(text, h.data_start, &progress);
   std::string_view line;
   std::vector<std::string_view> tok;
   const auto value = [&](int field, long long i) {
@@ -228,8 +229,10 @@ void read_ascii(std::string_view text, const Header& h, const Wanted& w, const s
 }
 
 /// Binary layouts: the value of field f for point i is at base[f] + i * stride[f] in `data`.
-void read_binary(const char* data, const Header& h, const Wanted& w, bool column_wise,
-                 std::vector<Eigen::Vector3d>& pts, std::vector<Eigen::Vector3d>& nrm) {
+/// Progress: the file's bytes from `start` (the data's `bytes`), in proportion to points decoded.
+void read_binary(const char* data, const Header& h, const Wanted& w, bool column_wise, ReadProgress& progress,
+                 std::size_t start, std::size_t bytes, std::vector<Eigen::Vector3d>& pts,
+                 std::vector<Eigen::Vector3d>& nrm) {
   const std::size_t nf = h.fields.size();
   std::vector<std::size_t> base(nf), stride(nf);
   std::size_t offset = 0, point_step = 0;
@@ -244,23 +247,30 @@ void read_binary(const char* data, const Header& h, const Wanted& w, bool column
     return decode_scalar(data + base[f] + i * stride[f], h.fields[f].scalar, false);
   };
   const std::size_t n = std::size_t(h.points);
+  const int passes = w.normal[0] >= 0 ? 2 : 1;
   pts.resize(n);
-  for (std::size_t i = 0; i < n; ++i) pts[i] = {get(w.xyz[0], i), get(w.xyz[1], i), get(w.xyz[2], i)};
+  for (std::size_t i = 0; i < n; ++i) {
+    pts[i] = {get(w.xyz[0], i), get(w.xyz[1], i), get(w.xyz[2], i)};
+    progress.step(i, n, 0, passes, start, bytes);
+  }
   if (w.normal[0] >= 0) {
     nrm.resize(n);
-    for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t i = 0; i < n; ++i) {
       nrm[i] = {get(w.normal[0], i), get(w.normal[1], i), get(w.normal[2], i)};
+      progress.step(i, n, 1, passes, start, bytes);
+    }
   }
 }
 
 }  // namespace
 
-Cloud parse_pcd(std::string_view text, const std::string& path) {
+Cloud parse_pcd(std::string_view text, const std::string& path, const ProgressFn& progress_fn) {
+  ReadProgress progress(progress_fn, text.size());
   const Header h = parse_header(text, path);
   const Wanted w = find_fields(h, path);
   std::vector<Eigen::Vector3d> pts, nrm;
   if (h.data == "ascii") {
-    read_ascii(text, h, w, path, pts, nrm);
+    read_ascii(text, h, w, path, progress, pts, nrm);
   } else {
     std::size_t point_step = 0;
     for (const Field& f : h.fields) point_step += std::size_t(f.size) * std::size_t(f.count);
@@ -276,7 +286,7 @@ Cloud parse_pcd(std::string_view text, const std::string& path) {
         fail(path, "binary data of " + std::to_string(left) + " bytes holds at least " +
                        std::to_string(left / point_step) + " points, more than the header's POINTS " +
                        std::to_string(h.points) + " (WIDTH x HEIGHT) declares");
-      read_binary(text.data() + h.data_start, h, w, false, pts, nrm);
+      read_binary(text.data() + h.data_start, h, w, false, progress, h.data_start, left, pts, nrm);
     } else {
       if (left < 8) fail(path, "truncated: binary_compressed data has no size header");
       const std::uint32_t packed =
@@ -296,14 +306,17 @@ Cloud parse_pcd(std::string_view text, const std::string& path) {
       std::string raw;
       if (!lzf_decompress(text.data() + h.data_start + 8, packed, raw, unpacked))
         fail(path, "binary_compressed: corrupt LZF data");
-      read_binary(raw.data(), h, w, true, pts, nrm);
+      read_binary(raw.data(), h, w, true, progress, h.data_start, left, pts, nrm);
     }
   }
+  progress.finish();
   Cloud cloud = make_cloud(std::move(pts), std::move(nrm), path);
   cloud.viewpoint = h.viewpoint;
   return cloud;
 }
 
-Cloud read_pcd(const std::string& path) { return parse_pcd(read_file(path), path); }
+Cloud read_pcd(const std::string& path, const ProgressFn& progress) {
+  return parse_pcd(read_file(path), path, progress);
+}
 
 }  // namespace graspmap::io

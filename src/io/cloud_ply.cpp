@@ -218,7 +218,9 @@ bool read_row(Body& body, const Element& e, std::vector<double>& scalars, int li
   return true;
 }
 
-PlyData parse_ply(std::string_view text, const std::string& path, bool want_faces) {
+PlyData parse_ply(std::string_view text, const std::string& path, bool want_faces,
+                  const ProgressFn& progress_fn) {
+  ReadProgress progress(progress_fn, text.size());
   const Header h = parse_header(text, path);
   Body body(text, h, path);
   PlyData out;
@@ -254,6 +256,7 @@ PlyData parse_ply(std::string_view text, const std::string& path, bool want_face
     if (e.props.empty()) continue;  // rows without properties take no bytes
     scalars.assign(e.props.size(), 0.0);
     for (long long r = 0; r < e.count; ++r) {
+      if (progress.due()) progress.report(text.size() - body.bytes_left());
       body.element = &e.name;
       body.row = r;
       if (!read_row(body, e, scalars, list_prop, list))
@@ -278,18 +281,19 @@ PlyData parse_ply(std::string_view text, const std::string& path, bool want_face
     have_faces = have_faces || is_face;
   }
   if (!have_vertices) fail(path, "no 'vertex' element");
+  progress.finish();
   return out;
 }
 
 }  // namespace
 
-Cloud parse_ply_cloud(std::string_view text, const std::string& path) {
-  PlyData d = parse_ply(text, path, false);
+Cloud parse_ply_cloud(std::string_view text, const std::string& path, const ProgressFn& progress) {
+  PlyData d = parse_ply(text, path, false, progress);
   return make_cloud(std::move(d.points), std::move(d.normals), path);
 }
 
-Mesh parse_ply_mesh(std::string_view text, const std::string& path) {
-  PlyData d = parse_ply(text, path, true);
+Mesh parse_ply_mesh(std::string_view text, const std::string& path, const ProgressFn& progress) {
+  PlyData d = parse_ply(text, path, true, progress);
   Mesh m;
   m.vertices = std::move(d.points);
   m.faces = std::move(d.faces);
@@ -306,8 +310,12 @@ bool ply_text_has_faces(std::string_view head, const std::string& path) {
   return false;
 }
 
-Cloud read_ply_cloud(const std::string& path) { return parse_ply_cloud(read_file(path), path); }
-Mesh read_ply_mesh(const std::string& path) { return parse_ply_mesh(read_file(path), path); }
+Cloud read_ply_cloud(const std::string& path, const ProgressFn& progress) {
+  return parse_ply_cloud(read_file(path), path, progress);
+}
+Mesh read_ply_mesh(const std::string& path, const ProgressFn& progress) {
+  return parse_ply_mesh(read_file(path), path, progress);
+}
 
 bool ply_has_faces(const std::string& path) {
   return ply_text_has_faces(read_file_prefix(path, 1 << 20), path);

@@ -43,27 +43,27 @@ bool is_mesh_file(const std::string& path) {
   return ext == ".obj" || ext == ".stl" || ext == ".off";
 }
 
-Cloud read_cloud(const std::string& path) {
+Cloud read_cloud(const std::string& path, const ProgressFn& progress) {
   const std::string ext = io::extension_of(path);
-  if (ext == ".pcd") return io::read_pcd(path);
-  if (ext == ".ply") return io::read_ply_cloud(path);
-  if (ext == ".xyz" || ext == ".txt" || ext == ".pts") return io::read_text_cloud(path);
+  if (ext == ".pcd") return io::read_pcd(path, progress);
+  if (ext == ".ply") return io::read_ply_cloud(path, progress);
+  if (ext == ".xyz" || ext == ".txt" || ext == ".pts") return io::read_text_cloud(path, progress);
   if (is_mesh_extension(ext))
     io::fail(path, "is a mesh (" + ext + "), not a point cloud: read it with read_mesh");
   unknown_format(path, ext);
 }
 
-Mesh read_mesh(const std::string& path) {
+Mesh read_mesh(const std::string& path, const ProgressFn& progress) {
   const std::string ext = io::extension_of(path);
   Mesh mesh;
   if (ext == ".obj")
-    mesh = io::read_obj(path);
+    mesh = io::read_obj(path, progress);
   else if (ext == ".stl")
-    mesh = io::read_stl(path);
+    mesh = io::read_stl(path, progress);
   else if (ext == ".off")
-    mesh = io::read_off(path);
+    mesh = io::read_off(path, progress);
   else if (ext == ".ply")
-    mesh = io::read_ply_mesh(path);
+    mesh = io::read_ply_mesh(path, progress);
   else if (is_cloud_extension(ext))
     io::fail(path, "is a point cloud (" + ext + "), not a mesh (expected .obj, .stl, .off, .ply)");
   else
@@ -72,9 +72,9 @@ Mesh read_mesh(const std::string& path) {
   return mesh;
 }
 
-Cloud read_object_file(const std::string& path, const SamplingParams& params) {
-  if (is_mesh_file(path)) return sample_mesh(read_mesh(path), params, path);
-  return read_cloud(path);
+Cloud read_object_file(const std::string& path, const SamplingParams& params, const ProgressFn& progress) {
+  if (is_mesh_file(path)) return sample_mesh(read_mesh(path, progress), params, path);
+  return read_cloud(path, progress);
 }
 
 }  // namespace graspmap

@@ -6,8 +6,9 @@
 
 namespace graspmap::io {
 
-Cloud parse_text_cloud(std::string_view text, const std::string& path) {
-  LineReader lines(text);
+Cloud parse_text_cloud(std::string_view text, const std::string& path, const ProgressFn& progress_fn) {
+  ReadProgress progress(progress_fn, text.size());
+  LineReader lines(text, 0, &progress);
   std::string_view line;
   std::vector<std::string_view> tok;
   std::vector<Eigen::Vector3d> pts, nrm;
@@ -38,9 +39,12 @@ Cloud parse_text_cloud(std::string_view text, const std::string& path) {
     pts.emplace_back(v[0], v[1], v[2]);
     if (columns == 6) nrm.emplace_back(v[3], v[4], v[5]);
   }
+  progress.finish();
   return make_cloud(std::move(pts), std::move(nrm), path);
 }
 
-Cloud read_text_cloud(const std::string& path) { return parse_text_cloud(read_file(path), path); }
+Cloud read_text_cloud(const std::string& path, const ProgressFn& progress) {
+  return parse_text_cloud(read_file(path), path, progress);
+}
 
 }  // namespace graspmap::io

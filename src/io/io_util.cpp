@@ -52,6 +52,7 @@ bool LineReader::next(std::string_view& line) {
   if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
   pos_ = end == std::string_view::npos ? text_.size() : end + 1;
   ++line_;
+  if (progress_) progress_->step(pos_);
   return true;
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "common/messages.hpp"
+#include "common/progress.hpp"
 #include "graspmap/cloud.hpp"
 
 namespace graspmap::io {
@@ -28,10 +29,40 @@ std::string extension_of(const std::string& path);
 bool parse_double(std::string_view token, double& value);
 bool parse_int(std::string_view token, long long& value);
 
-/// Iterates over the lines of a text ('\n' or "\r\n" endings), with 1-based line numbers.
+/// A reader's progress: ProgressStage::Reading, bytes parsed of the whole file's `bytes`. step() is
+/// cheap (a counter); the callback sees the position every 65536 steps and at finish().
+class ReadProgress {
+ public:
+  ReadProgress(const ProgressFn& fn, std::size_t bytes)
+      : progress_(fn, ProgressStage::Reading, std::int64_t(bytes)) {}
+  /// One item (a line, a point, a triangle) parsed, ending at byte `position`.
+  void step(std::size_t position) {
+    if (due()) report(position);
+  }
+  /// Counts one item; true every 65536th: then report() the position (when computing it costs).
+  bool due() { return (++items_ & 0xffff) == 0; }
+  /// Reports `position` bytes parsed; throws graspmap::Cancelled when the callback refused.
+  void report(std::size_t position) {
+    progress_.set(std::int64_t(position));
+    progress_.check();
+  }
+  /// Reports a binary reader's item i of n, in pass `pass` of `passes` over the `bytes` from `start`.
+  void step(std::size_t i, std::size_t n, int pass, int passes, std::size_t start, std::size_t bytes) {
+    if (due()) report(start + std::size_t(double(bytes) * (double(pass) + double(i) / double(n)) / passes));
+  }
+  void finish() { progress_.finish(); }
+
+ private:
+  detail::Progress progress_;
+  std::size_t items_ = 0;
+};
+
+/// Iterates over the lines of a text ('\n' or "\r\n" endings), with 1-based line numbers; steps
+/// `progress` (when given) once per line.
 class LineReader {
  public:
-  explicit LineReader(std::string_view text, std::size_t start = 0) : text_(text), pos_(start) {}
+  explicit LineReader(std::string_view text, std::size_t start = 0, ReadProgress* progress = nullptr)
+      : text_(text), pos_(start), progress_(progress) {}
   /// The next line without its ending; false at the end of the text.
   bool next(std::string_view& line);
   std::size_t line_number() const { return line_; }
@@ -41,6 +72,7 @@ class LineReader {
  private:
   std::string_view text_;
   std::size_t pos_ = 0, line_ = 0;
+  ReadProgress* progress_ = nullptr;
 };
 
 /// Splits on spaces/tabs (and on commas when `commas`), dropping empty tokens.

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "common/progress.hpp"
 #include "graspmap/atomic_file.hpp"
 #include "graspmap/error.hpp"
 #include "graspmap/map.hpp"
@@ -120,18 +121,21 @@ void put_vector(hid_t obj, const char* name, hid_t file_type, hid_t mem_type, co
 }
 
 /// A dataset of shape dims (rank 1 or 2), row-major data. Compressed (shuffle + deflate 4,
-/// chunks of whole rows, about 256 KiB each) when `compress` and it holds at least one element.
+/// chunks of whole rows, about 256 KiB each) when `progress` is given and it holds at least one
+/// element; then written 4 chunks at a time, each slab's bytes reported to `progress`.
 template <class T>
 Handle put_dataset(hid_t parent, const char* name, hid_t file_type, hid_t mem_type,
-                   const std::vector<hsize_t>& dims, const T* data, bool compress) {
+                   const std::vector<hsize_t>& dims, const T* data, detail::Progress* progress) {
+  const bool compress = progress != nullptr;
   const std::string what = std::string("writing dataset '") + name + "'";
   const Handle space = simple_space(dims);
   hsize_t elements = 1;
   for (hsize_t d : dims) elements *= d;
   const Handle plist = made(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, what);
+  const hsize_t cols = dims.size() > 1 ? dims[1] : 1;
+  hsize_t rows = 0;  // per chunk
   if (compress && elements > 0) {
-    const hsize_t cols = dims.size() > 1 ? dims[1] : 1;
-    hsize_t rows = std::max<hsize_t>(1, kChunkBytes / (cols * sizeof(T)));
+    rows = std::max<hsize_t>(1, kChunkBytes / (cols * sizeof(T)));
     rows = std::min(rows, dims[0]);
     std::vector<hsize_t> chunk = dims;
     chunk[0] = rows;
@@ -141,7 +145,24 @@ Handle put_dataset(hid_t parent, const char* name, hid_t file_type, hid_t mem_ty
   }
   Handle ds = made(H5Dcreate2(parent, name, file_type, space.get(), H5P_DEFAULT, plist.get(), H5P_DEFAULT),
                    H5Dclose, what);
-  if (elements > 0) check(H5Dwrite(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), what);
+  if (elements == 0) return ds;
+  if (!compress) {
+    check(H5Dwrite(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), what);
+    return ds;
+  }
+  // Whole chunks per slab, so that each chunk is compressed once, as by a single write.
+  const hsize_t slab = 4 * rows;
+  for (hsize_t r0 = 0; r0 < dims[0]; r0 += slab) {
+    std::vector<hsize_t> start(dims.size(), 0), count = dims;
+    start[0] = r0;
+    count[0] = std::min(slab, dims[0] - r0);
+    check(H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr),
+          what);
+    const Handle memory = simple_space(count);
+    check(H5Dwrite(ds.get(), mem_type, memory.get(), space.get(), H5P_DEFAULT, data + r0 * cols), what);
+    progress->add(std::int64_t(count[0] * cols * sizeof(T)));
+    progress->check();
+  }
   return ds;
 }
 
@@ -195,7 +216,16 @@ std::vector<const MapCell*> checked_cells(const GraspMap& map, const std::string
   return cells;
 }
 
-void write_contents(hid_t file, const GraspMap& map, const std::vector<const MapCell*>& cells) {
+/// Bytes of the cell datasets (what write_map reports): cell_id, voxel, orientation, position,
+/// quaternion, measures, finger_support, finger_travel, unobserved.
+std::int64_t cell_data_bytes(const GraspMap& map, std::size_t cells) {
+  const std::size_t row = 8 + 8 + 4 + 3 * 8 + 4 * 8 + std::size_t(kMeasureCount) * 8 +
+                          std::size_t(map.finger_count) * (4 + 4) + 1;
+  return std::int64_t(cells * row);
+}
+
+void write_contents(hid_t file, const GraspMap& map, const std::vector<const MapCell*>& cells,
+                    detail::Progress& progress) {
   const GridSpec& g = map.grid;
   const std::vector<std::string> names = measure_name_list();
   const hsize_t n = cells.size(), m = names.size(), f = hsize_t(map.finger_count);
@@ -238,7 +268,7 @@ void write_contents(hid_t file, const GraspMap& map, const std::vector<const Map
     std::vector<double> q;
     q.reserve(rots.size() * 4);
     for (const Eigen::Quaterniond& rot : rots) q.insert(q.end(), {rot.w(), rot.x(), rot.y(), rot.z()});
-    put_dataset(grid.get(), "orientations", F64, NF64, {rots.size(), 4}, q.data(), false);
+    put_dataset(grid.get(), "orientations", F64, NF64, {rots.size(), 4}, q.data(), nullptr);
   }
   {
     const Handle cg = create_group(file, "/cells");
@@ -251,9 +281,9 @@ void write_contents(hid_t file, const GraspMap& map, const std::vector<const Map
         voxel[i] = id[i] / g.orientation_count;
         orientation[i] = std::int32_t(id[i] % g.orientation_count);
       }
-      put_dataset(c, "cell_id", I64, NI64, {n}, id.data(), true);
-      put_dataset(c, "voxel", I64, NI64, {n}, voxel.data(), true);
-      put_dataset(c, "orientation", I32, NI32, {n}, orientation.data(), true);
+      put_dataset(c, "cell_id", I64, NI64, {n}, id.data(), &progress);
+      put_dataset(c, "voxel", I64, NI64, {n}, voxel.data(), &progress);
+      put_dataset(c, "orientation", I32, NI32, {n}, orientation.data(), &progress);
     }
     {
       std::vector<double> pos, quat, meas;
@@ -266,9 +296,9 @@ void write_contents(hid_t file, const GraspMap& map, const std::vector<const Map
                     {cell->rotation.w(), cell->rotation.x(), cell->rotation.y(), cell->rotation.z()});
         meas.insert(meas.end(), cell->measures.begin(), cell->measures.end());
       }
-      put_dataset(c, "position", F64, NF64, {n, 3}, pos.data(), true);
-      put_dataset(c, "quaternion", F64, NF64, {n, 4}, quat.data(), true);
-      const Handle ms = put_dataset(c, "measures", F64, NF64, {n, m}, meas.data(), true);
+      put_dataset(c, "position", F64, NF64, {n, 3}, pos.data(), &progress);
+      put_dataset(c, "quaternion", F64, NF64, {n, 4}, quat.data(), &progress);
+      const Handle ms = put_dataset(c, "measures", F64, NF64, {n, m}, meas.data(), &progress);
       put_strings(ms.get(), "names", names);
     }
     {
@@ -280,11 +310,11 @@ void write_contents(hid_t file, const GraspMap& map, const std::vector<const Map
         support.insert(support.end(), cell->finger_support.begin(), cell->finger_support.end());
         travel.insert(travel.end(), cell->finger_travel.begin(), cell->finger_travel.end());
       }
-      put_dataset(c, "finger_support", I32, NI32, {n, f}, support.data(), true);
-      put_dataset(c, "finger_travel", F32, NF32, {n, f}, travel.data(), true);
+      put_dataset(c, "finger_support", I32, NI32, {n, f}, support.data(), &progress);
+      put_dataset(c, "finger_travel", F32, NF32, {n, f}, travel.data(), &progress);
       std::vector<std::uint8_t> unobserved(n);
       for (hsize_t i = 0; i < n; ++i) unobserved[i] = cells[i]->unobserved;
-      put_dataset(c, "unobserved", H5T_STD_U8LE, H5T_NATIVE_UINT8, {n}, unobserved.data(), true);
+      put_dataset(c, "unobserved", H5T_STD_U8LE, H5T_NATIVE_UINT8, {n}, unobserved.data(), &progress);
     }
   }
   {
@@ -299,8 +329,8 @@ void write_contents(hid_t file, const GraspMap& map, const std::vector<const Map
       check(H5Dwrite(ds.get(), t.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &p), "writing dataset 'gripper_yaml'");
     }
     const std::vector<double> m4 = row_major(map.input_from_object);
-    put_dataset(md.get(), "input_from_object", F64, NF64, {4, 4}, m4.data(), false);
-    const Handle w = put_dataset(md.get(), "weights", F64, NF64, {m}, map.weights.weights.data(), false);
+    put_dataset(md.get(), "input_from_object", F64, NF64, {4, 4}, m4.data(), nullptr);
+    const Handle w = put_dataset(md.get(), "weights", F64, NF64, {m}, map.weights.weights.data(), nullptr);
     put_strings(w.get(), "names", names);
 
     const Handle counts = create_group(md.get(), "counts");
@@ -317,8 +347,9 @@ void write_contents(hid_t file, const GraspMap& map, const std::vector<const Map
 
 }  // namespace
 
-void write_map(const GraspMap& map, const std::string& path) {
+void write_map(const GraspMap& map, const std::string& path, const ProgressFn& progress_fn) {
   const std::vector<const MapCell*> cells = checked_cells(map, path);
+  detail::Progress progress(progress_fn, ProgressStage::Writing, cell_data_bytes(map, cells.size()));
   AtomicFile out(path);  // throws (naming path) when the folder is missing
   // The file is built in memory (HDF5 "core" driver, no backing store) and written out by
   // AtomicFile: disk errors (full disk, quota, size limit) then surface as plain write errors
@@ -331,7 +362,7 @@ void write_map(const GraspMap& map, const std::string& path) {
       check(H5Pset_fapl_core(fapl.get(), std::size_t(8) << 20, 0), "in-memory file driver");
       Handle file = made(H5Fcreate(out.temp_path().c_str(), H5F_ACC_EXCL, H5P_DEFAULT, fapl.get()), H5Fclose,
                          "creating the file in memory");
-      write_contents(file.get(), map, cells);
+      write_contents(file.get(), map, cells, progress);
       check(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), "flushing the file");
       const ssize_t size = H5Fget_file_image(file.get(), nullptr, 0);
       if (size < 0) write_failed("getting the file image");
@@ -345,6 +376,7 @@ void write_map(const GraspMap& map, const std::string& path) {
   }
   out.write(std::string_view(image.data(), image.size()));
   out.commit();
+  progress.finish();
 }
 
 }  // namespace graspmap

@@ -6,8 +6,9 @@
 
 namespace graspmap::io {
 
-Mesh parse_obj(std::string_view text, const std::string& path) {
-  LineReader lines(text);
+Mesh parse_obj(std::string_view text, const std::string& path, const ProgressFn& progress_fn) {
+  ReadProgress progress(progress_fn, text.size());
+  LineReader lines(text, 0, &progress);
   std::string_view line;
   std::vector<std::string_view> tok;
   std::vector<int> poly;
@@ -40,9 +41,12 @@ Mesh parse_obj(std::string_view text, const std::string& path) {
       append_fan(poly, mesh.faces);
     }
   }
+  progress.finish();
   return mesh;
 }
 
-Mesh read_obj(const std::string& path) { return parse_obj(read_file(path), path); }
+Mesh read_obj(const std::string& path, const ProgressFn& progress) {
+  return parse_obj(read_file(path), path, progress);
+}
 
 }  // namespace graspmap::io

@@ -7,8 +7,9 @@
 
 namespace graspmap::io {
 
-Mesh parse_off(std::string_view text, const std::string& path) {
-  LineReader lines(text);
+Mesh parse_off(std::string_view text, const std::string& path, const ProgressFn& progress_fn) {
+  ReadProgress progress(progress_fn, text.size());
+  LineReader lines(text, 0, &progress);
   std::string_view line;
   std::vector<std::string_view> tok;
   const auto next_tokens = [&] {
@@ -63,9 +64,12 @@ Mesh parse_off(std::string_view text, const std::string& path) {
     }
     append_fan(poly, mesh.faces);
   }
+  progress.finish();
   return mesh;
 }
 
-Mesh read_off(const std::string& path) { return parse_off(read_file(path), path); }
+Mesh read_off(const std::string& path, const ProgressFn& progress) {
+  return parse_off(read_file(path), path, progress);
+}
 
 }  // namespace graspmap::io

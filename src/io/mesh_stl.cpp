@@ -28,10 +28,11 @@ class Welder {
   std::map<std::array<double, 3>, int> ids_;
 };
 
-Mesh read_binary_stl(std::string_view data) {
+Mesh read_binary_stl(std::string_view data, ReadProgress& progress) {
   const std::size_t n = std::size_t(decode_integer(data.data() + 80, Scalar::U32, false));
   Welder w;
   for (std::size_t t = 0; t < n; ++t) {
+    progress.step(84 + 50 * t);
     const char* p = data.data() + 84 + 50 * t + 12;  // skip the facet normal
     int ids[3];
     for (int k = 0; k < 3; ++k, p += 12)
@@ -42,8 +43,8 @@ Mesh read_binary_stl(std::string_view data) {
   return std::move(w.mesh);
 }
 
-Mesh read_ascii_stl(std::string_view text, const std::string& path) {
-  LineReader lines(text);
+Mesh read_ascii_stl(std::string_view text, const std::string& path, ReadProgress& progress) {
+  LineReader lines(text, 0, &progress);
   std::string_view line;
   std::vector<std::string_view> tok;
   std::vector<int> loop;
@@ -91,10 +92,15 @@ Mesh read_ascii_stl(std::string_view text, const std::string& path) {
 
 }  // namespace
 
-Mesh parse_stl(std::string_view data, const std::string& path) {
+Mesh parse_stl(std::string_view data, const std::string& path, const ProgressFn& progress_fn) {
+  ReadProgress progress(progress_fn, data.size());
+  const auto done = [&](Mesh mesh) {
+    progress.finish();
+    return mesh;
+  };
   if (data.size() >= 84) {
     const unsigned long long n = (unsigned long long)decode_integer(data.data() + 80, Scalar::U32, false);
-    if (data.size() == 84 + 50 * n) return read_binary_stl(data);
+    if (data.size() == 84 + 50 * n) return done(read_binary_stl(data, progress));
   }
   // ASCII: starts with "solid" and its beginning is text (binary floats are not).
   const std::size_t start = data.find_first_not_of(" \t\r\n");
@@ -102,13 +108,15 @@ Mesh parse_stl(std::string_view data, const std::string& path) {
       std::all_of(data.begin(), data.begin() + std::ptrdiff_t(std::min<std::size_t>(data.size(), 1024)),
                   [](char c) { return (c >= 32 && c < 127) || c == '\n' || c == '\r' || c == '\t'; });
   if (text && start != std::string::npos && data.compare(start, 5, "solid") == 0)
-    return read_ascii_stl(data, path);
+    return done(read_ascii_stl(data, path, progress));
   if (data.size() < 84) fail(path, "not an STL file (too short for binary STL, not ascii STL)");
   const unsigned long long n = (unsigned long long)decode_integer(data.data() + 80, Scalar::U32, false);
   fail(path, "binary STL: header says " + std::to_string(n) + " triangles (" + std::to_string(84 + 50 * n) +
                  " bytes) but the file has " + std::to_string(data.size()) + " bytes");
 }
 
-Mesh read_stl(const std::string& path) { return parse_stl(read_file(path), path); }
+Mesh read_stl(const std::string& path, const ProgressFn& progress) {
+  return parse_stl(read_file(path), path, progress);
+}
 
 }  // namespace graspmap::io

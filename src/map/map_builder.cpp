@@ -41,9 +41,10 @@ struct BlockOutput {
 using detail::Progress;
 
 // Runs `body(item, state, out)` over items [0, n) in fixed blocks; returns the block outputs.
+// Each item is `cells_per_item` cells of progress.
 template <class Body>
-std::vector<BlockOutput> run_blocks(std::int64_t n, std::int64_t block, int threads, Progress& progress,
-                                    const Body& body) {
+std::vector<BlockOutput> run_blocks(std::int64_t n, std::int64_t block, std::int64_t cells_per_item,
+                                    int threads, Progress& progress, const Body& body) {
   const std::int64_t blocks = (n + block - 1) / block;
   std::vector<BlockOutput> outputs(std::size_t(std::max<std::int64_t>(blocks, 0)));
   tbb::enumerable_thread_specific<ThreadState> states;
@@ -55,10 +56,10 @@ std::vector<BlockOutput> run_blocks(std::int64_t n, std::int64_t block, int thre
       BlockOutput& out = outputs[std::size_t(b)];
       const std::int64_t end = std::min(n, (b + 1) * block);
       for (std::int64_t item = b * block; item < end; ++item) body(item, state, out);
-      progress.add(end - b * block);
+      progress.add((end - b * block) * cells_per_item);
     });
   });
-  progress.check();
+  progress.finish();
   return outputs;
 }
 
@@ -150,8 +151,8 @@ GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const
   std::vector<BlockOutput> outputs;
   if (params.method == ScanMethod::Volume) {
     // Every cell of the grid, simulated: the exhaustive baseline.
-    Progress progress(progress_fn, map.grid.voxel_count(), "map building");
-    outputs = run_blocks(map.grid.voxel_count(), 64, params.threads, progress,
+    Progress progress(progress_fn, ProgressStage::Evaluation, map.grid.cell_count());
+    outputs = run_blocks(map.grid.voxel_count(), 64, orientations, params.threads, progress,
                          [&](std::int64_t voxel, ThreadState& state, BlockOutput& out) {
                            for (int o = 0; o < orientations; ++o)
                              evaluate_into(evaluator, map.grid.cell_id(voxel, o), state, out);
@@ -159,10 +160,11 @@ GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const
     map.timings["candidates"] = 0;
   } else {
     const auto t0 = Clock::now();
-    const std::vector<std::int64_t> cells = surface_scan_cells(evaluator, params.surface, params.threads);
+    const std::vector<std::int64_t> cells =
+        surface_scan_cells(evaluator, params.surface, params.threads, progress_fn);
     map.timings["candidates"] = seconds_since(t0);
-    Progress progress(progress_fn, std::int64_t(cells.size()), "map building");
-    outputs = run_blocks(std::int64_t(cells.size()), 256, params.threads, progress,
+    Progress progress(progress_fn, ProgressStage::Evaluation, std::int64_t(cells.size()));
+    outputs = run_blocks(std::int64_t(cells.size()), 256, 1, params.threads, progress,
                          [&](std::int64_t i, ThreadState& state, BlockOutput& out) {
                            evaluate_into(evaluator, cells[std::size_t(i)], state, out);
                          });

@@ -11,6 +11,7 @@
 #include <cmath>
 
 #include "common/parameter_check.hpp"
+#include "common/progress.hpp"
 #include "graspmap/map_builder.hpp"
 #include "graspmap/preprocess.hpp"
 #include "gripper/box_raster.hpp"
@@ -53,9 +54,11 @@ void rasterise_box(const GridSpec& grid, const Eigen::Matrix3d& M, const Eigen::
 }  // namespace
 
 std::vector<std::int64_t> surface_scan_cells(const CellEvaluator& evaluator, const SurfaceScanParams& params,
-                                             int threads) {
+                                             int threads, const ProgressFn& progress_fn) {
   require_fields(params, surface_scan_param_fields(), "SurfaceScanParams");
   const GridSpec& grid = evaluator.grid();
+  // One unit per orientation scanned; reported before the surface samples are drawn.
+  detail::Progress progress(progress_fn, ProgressStage::Candidates, grid.orientation_count);
   const GraspSimulator& simulator = evaluator.simulator();
   const auto& fingers = simulator.geometry().fingers;
   const double spacing =
@@ -79,6 +82,7 @@ std::vector<std::int64_t> surface_scan_cells(const CellEvaluator& evaluator, con
   tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
   arena.execute([&] {
     tbb::parallel_for(0, n_orient, [&](int o) {
+      if (progress.cancelled()) return;
       std::vector<std::uint32_t>& mask = masks.local();
       mask.assign(std::size_t(voxels), 0u);
       const Eigen::Matrix3d rotation = evaluator.orientations()[std::size_t(o)].toRotationMatrix();
@@ -119,8 +123,10 @@ std::vector<std::int64_t> surface_scan_cells(const CellEvaluator& evaluator, con
         const std::uint32_t m = mask[std::size_t(v)];
         if (m != 0 && !(m & kCollisionBit) && std::popcount(m) >= needed) cells.push_back(grid.cell_id(v, o));
       }
+      progress.add(1);
     });
   });
+  progress.finish();
 
   std::vector<std::int64_t> cells;
   for (const auto& c : per_orientation) cells.insert(cells.end(), c.begin(), c.end());

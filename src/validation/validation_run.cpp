@@ -10,6 +10,7 @@
 #include <exception>
 #include <mutex>
 
+#include "common/progress.hpp"
 #include "graspmap/error.hpp"
 #include "graspmap/queries.hpp"
 #include "graspmap/validation.hpp"
@@ -22,8 +23,8 @@ std::vector<TrialResult> run_trials(const std::vector<Eigen::Isometry3d>& poses,
   const std::int64_t n = std::int64_t(poses.size());
   std::vector<TrialResult> results(poses.size());
   tbb::enumerable_thread_specific<TrialFunction> workers([&] { return factory(); });
-  std::mutex mutex;  // progress and the first error
-  std::int64_t done = 0;
+  std::mutex mutex;  // the first error
+  detail::Progress progress(params.progress, ProgressStage::PhysicsTrials, n);
   std::exception_ptr error;
   std::atomic<bool> failed{false};
   tbb::task_arena arena(params.threads > 0 ? params.threads : tbb::task_arena::automatic);
@@ -33,7 +34,7 @@ std::vector<TrialResult> run_trials(const std::vector<Eigen::Isometry3d>& poses,
         tbb::blocked_range<std::int64_t>(0, n, 1),
         [&](const tbb::blocked_range<std::int64_t>& range) {
           for (std::int64_t i = range.begin(); i != range.end(); ++i) {
-            if (failed.load()) return;
+            if (failed.load() || progress.cancelled()) return;
             try {
               TrialFunction& trial = workers.local();
               const std::size_t index = std::size_t(i);
@@ -46,10 +47,7 @@ std::vector<TrialResult> run_trials(const std::vector<Eigen::Isometry3d>& poses,
               } else {
                 results[index] = trial(poses[index], nullptr);
               }
-              if (params.progress) {
-                std::lock_guard<std::mutex> lock(mutex);
-                params.progress(++done, n);
-              }
+              progress.add(1);
             } catch (...) {
               std::lock_guard<std::mutex> lock(mutex);
               if (!error) error = std::current_exception();
@@ -61,12 +59,13 @@ std::vector<TrialResult> run_trials(const std::vector<Eigen::Isometry3d>& poses,
         tbb::simple_partitioner());
   });
   if (error) std::rethrow_exception(error);
+  progress.finish();
   return results;
 }
 
 ValidationRun run_validation(const GraspMap& map, const TrialFunctionFactory& factory,
                              const ValidationParams& params, const TrialRecordFn& on_record,
-                             const std::function<void(std::int64_t, std::int64_t)>& progress) {
+                             const ProgressFn& progress) {
   if (map.cells.empty()) throw Error("map has no graspable cells: nothing to validate");
   const std::vector<SelectedCell> selected = select_trial_cells(map, params.selection);
   if (selected.empty())

@@ -337,10 +337,17 @@ def test_build_map_releases_the_gil(obj, gripper):
 
 def test_progress_callback_and_thread_count_determinism(obj, gripper, grasp_map):
     calls = []
-    m = gm.build_map(obj, gripper, small_params(threads=2), progress=lambda done, total: calls.append((done, total)))
-    assert calls and all(0 < d <= t for d, t in calls)
-    assert [d for d, _ in calls] == sorted(d for d, _ in calls)
-    assert calls[-1][0] == calls[-1][1]
+    m = gm.build_map(obj, gripper, small_params(threads=2),
+                     progress=lambda stage, done, total: calls.append((stage, done, total)))
+    stages = [s for s, _, _ in calls]
+    assert stages[0] == "candidates" and stages[-1] == "evaluation"
+    assert stages == sorted(stages, key=["candidates", "evaluation"].index)   # one after the other
+    for stage in ("candidates", "evaluation"):
+        mine = [(d, t) for s, d, t in calls if s == stage]
+        assert mine[0][0] == 0 and mine[-1][0] == mine[-1][1]                  # from 0 to the total
+        assert all(0 <= d <= t for d, t in mine) and len({t for _, t in mine}) == 1
+        assert [d for d, _ in mine] == sorted(d for d, _ in mine)
+    assert calls[-1][2] == m.counts.cells_evaluated
     assert np.array_equal(m.cell_id, grasp_map.cell_id)                  # any thread count, same bits
     assert np.array_equal(bits(m.measures), bits(grasp_map.measures))
 
@@ -348,21 +355,23 @@ def test_progress_callback_and_thread_count_determinism(obj, gripper, grasp_map)
 def test_cancel_from_the_progress_callback(obj, gripper):
     calls = []
 
-    def stop(done, total):
+    def stop(stage, done, total):
         calls.append(done)
         return False
 
-    with pytest.raises(gm.Cancelled, match="cancelled"):
+    with pytest.raises(gm.Cancelled, match="^candidates cancelled$"):
         gm.build_map(obj, gripper, small_params(), progress=stop)
-    assert len(calls) >= 1
+    assert calls == [0]                         # not called again once it refused
+    with pytest.raises(gm.Cancelled, match="^evaluation cancelled$"):
+        gm.build_map(obj, gripper, small_params(), progress=lambda s, d, t: s != "evaluation" or d == 0)
     with pytest.raises(gm.Error):               # Cancelled is a graspmap.Error
-        gm.build_map(obj, gripper, small_params(), progress=lambda d, t: 0)
+        gm.build_map(obj, gripper, small_params(), progress=lambda s, d, t: 0)
 
 
 def test_exception_in_the_callback_cancels_and_propagates(obj, gripper, grasp_map):
     calls = []
 
-    def boom(done, total):
+    def boom(stage, done, total):
         calls.append(done)
         raise ValueError("from the callback")
 
@@ -370,7 +379,7 @@ def test_exception_in_the_callback_cancels_and_propagates(obj, gripper, grasp_ma
         gm.build_map(obj, gripper, small_params(threads=2), progress=boom)
     assert len(calls) == 1                      # not called again once it raised
 
-    def interrupt(done, total):
+    def interrupt(stage, done, total):
         raise KeyboardInterrupt
 
     with pytest.raises(KeyboardInterrupt):
@@ -387,7 +396,7 @@ def test_ctrl_c_cancels_the_build(obj, gripper):
     cancels it with KeyboardInterrupt before it completes."""
     calls = []
 
-    def send_sigint(done, total):
+    def send_sigint(stage, done, total):
         calls.append((done, total))
         if len(calls) == 1:
             signal.pthread_kill(threading.main_thread().ident, signal.SIGINT)

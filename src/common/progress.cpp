@@ -1,0 +1,47 @@
+#include "graspmap/progress.hpp"
+
+namespace graspmap {
+
+std::string_view progress_stage_name(ProgressStage stage) {
+  switch (stage) {
+    case ProgressStage::Reading:
+      return "reading";
+    case ProgressStage::Segmentation:
+      return "segmentation";
+    case ProgressStage::Clustering:
+      return "clustering";
+    case ProgressStage::Normals:
+      return "normals";
+    case ProgressStage::Candidates:
+      return "candidates";
+    case ProgressStage::Evaluation:
+      return "evaluation";
+    case ProgressStage::Writing:
+      return "writing";
+    case ProgressStage::PhysicsTrials:
+      return "physics trials";
+  }
+  return "unknown";
+}
+
+std::string_view progress_unit(ProgressStage stage) {
+  switch (stage) {
+    case ProgressStage::Reading:
+    case ProgressStage::Writing:
+      return "bytes";
+    case ProgressStage::Segmentation:
+      return "iterations";
+    case ProgressStage::Clustering:
+    case ProgressStage::Normals:
+      return "points";
+    case ProgressStage::Candidates:
+      return "orientations";
+    case ProgressStage::Evaluation:
+      return "cells";
+    case ProgressStage::PhysicsTrials:
+      return "trials";
+  }
+  return "";
+}
+
+}  // namespace graspmap
