@@ -68,6 +68,17 @@ ProgressBar::ProgressBar(ProgressBarOptions options)
     options_.clock = [] {
       return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
     };
+  if (options_.enabled && options_.ticker) ticker_ = std::thread([this] { tick(); });
+}
+
+void ProgressBar::tick() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  const auto period = std::chrono::duration<double>(std::min(options_.redraw_interval, 0.1));
+  while (!wake_.wait_for(lock, period, [this] { return stop_; }))
+    if (active_) {
+      now_ = options_.clock();
+      show_if_due();
+    }
 }
 
 namespace {
@@ -75,6 +86,7 @@ ProgressBarOptions terminal_options(bool enabled) {
   ProgressBarOptions o;
   o.enabled = enabled;
   o.tty = isatty(STDERR_FILENO) != 0;
+  o.ticker = true;
   // GRASPMAP_PROGRESS_INTERVAL=S: first show after S seconds and a line every S seconds (tests
   // use 0: every report is printed).
   if (const char* v = std::getenv("GRASPMAP_PROGRESS_INTERVAL")) {
@@ -88,7 +100,15 @@ ProgressBarOptions terminal_options(bool enabled) {
 
 ProgressBar::ProgressBar(bool enabled) : ProgressBar(terminal_options(enabled)) {}
 
-ProgressBar::~ProgressBar() { finish(); }
+ProgressBar::~ProgressBar() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_all();
+  if (ticker_.joinable()) ticker_.join();
+  finish();
+}
 
 ProgressFn ProgressBar::callback() {
   return [this](ProgressStage stage, std::int64_t done, std::int64_t total) {
@@ -98,25 +118,31 @@ ProgressFn ProgressBar::callback() {
 
 bool ProgressBar::update(ProgressStage stage, std::int64_t done, std::int64_t total) {
   if (!options_.enabled) return true;
+  std::lock_guard<std::mutex> lock(mutex_);
   now_ = options_.clock();
   if (!active_ || stage != stage_) {
-    finish();
+    finish_locked();
     active_ = true;
     stage_ = stage;
     start_ = last_print_ = now_;
   }
   done_ = done;
   total_ = total;
-  const double elapsed = now_ - start_;
   if (done >= total) {  // the stage is complete: its last line, if it was shown
     if (shown_) print(true);
-    finish();
-  } else if (!shown_) {
-    if (elapsed >= options_.first_show) print(false);
+    finish_locked();
+  } else {
+    show_if_due();
+  }
+  return true;
+}
+
+void ProgressBar::show_if_due() {
+  if (!shown_) {
+    if (now_ - start_ >= options_.first_show) print(false);
   } else if (now_ - last_print_ >= (options_.tty ? options_.redraw_interval : options_.line_interval)) {
     print(false);
   }
-  return true;
 }
 
 void ProgressBar::print(bool final) {
@@ -136,6 +162,11 @@ void ProgressBar::print(bool final) {
 }
 
 void ProgressBar::finish() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  finish_locked();
+}
+
+void ProgressBar::finish_locked() {
   if (active_ && shown_ && options_.tty && drawn_ > 0) *out_ << '\n' << std::flush;
   active_ = shown_ = false;
   drawn_ = 0;

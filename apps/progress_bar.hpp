@@ -2,10 +2,13 @@
 // Progress on stderr, one stage after another (graspmap::ProgressFn): on a terminal a bar redrawn
 // in place, otherwise plain lines every few seconds; each with the stage, the percentage, the rate
 // and the ETA. A stage shows only once it has run for a moment, so quick runs print nothing.
+#include <condition_variable>
 #include <cstdint>
 #include <functional>
 #include <iosfwd>
+#include <mutex>
 #include <string>
+#include <thread>
 
 #include "graspmap/progress.hpp"
 
@@ -31,6 +34,9 @@ struct ProgressBarOptions {
   double redraw_interval = 0.1;   ///< seconds between redraws of the bar
   std::function<double()> clock;  ///< seconds, any origin; empty: std::chrono::steady_clock
   std::ostream* out = nullptr;    ///< nullptr: std::cerr
+  /// A thread that redraws every redraw_interval between reports, so that a stage whose first
+  /// block is slow still shows after first_show (the CLI's; tests drive the clock instead).
+  bool ticker = false;
 };
 
 class ProgressBar {
@@ -52,7 +58,14 @@ class ProgressBar {
 
  private:
   void print(bool final);
+  void show_if_due();  // with mutex_ held
+  void finish_locked();
+  void tick();
 
+  std::mutex mutex_;  // reports and the ticker
+  std::condition_variable wake_;
+  bool stop_ = false;
+  std::thread ticker_;
   ProgressBarOptions options_;
   std::ostream* out_;
   bool active_ = false, shown_ = false;

@@ -43,15 +43,15 @@ print(f"gripper: {gripper.name} ({gripper.kind}, {len(gripper.fingers)} fingers)
 
 # %% 3. The map. MapParams holds the CLI's defaults (5 mm voxels, 88 orientations, surface scan);
 # every field can be set by keyword or attribute. build_map releases the GIL while it works; the
-# optional progress callback gets (done, total) and may return False to cancel (graspmap.Cancelled).
+# optional progress callback gets (stage, done, total) and may return False to cancel (graspmap.Cancelled).
 params = graspmap.MapParams()
 if args.quick:
     params.resolution = 0.01
     params.orientations = 72
 
 
-def progress(done, total):
-    if done == total:
+def progress(stage, done, total):
+    if stage == "evaluation" and done == total:
         print(f"  evaluated {total} candidate cells")
 
 
