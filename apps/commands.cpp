@@ -179,28 +179,15 @@ int run_compute(const ComputeOptions& options) {
   const auto warn = [](const std::string& w) {
     std::cerr << "graspmap: warning: " << with_option_names(w) << "\n";
   };
-  const ObjectModel object = [&] {
-    ProgressBar bar("graspmap normals", !options.quiet);
-    return load_object(
-        options.input, object_params,
-        [&](std::int64_t done, std::int64_t total) {
-          bar.update(done, total);
-          return true;
-        },
-        warn);
-  }();
+  // One bar for every stage: reading, segmentation, normals, candidates, evaluation, writing.
+  ProgressBar bar(!options.quiet);
+  const ObjectModel object = load_object(options.input, object_params, bar.callback(), warn);
   if (!options.weights_file.empty()) params.weights = load_grade_weights(options.weights_file);
-  GraspMap map;
-  {
-    ProgressBar bar("graspmap compute", !options.quiet);
-    map = build_map(object, gripper, params, [&](std::int64_t done, std::int64_t total) {
-      bar.update(done, total);
-      return true;
-    });
-  }
+  GraspMap map = build_map(object, gripper, params, bar.callback());
   map.input_file = options.input;
   map.input_hash = file_fnv1a64(options.input);
-  write_map(map, options.output);
+  write_map(map, options.output, bar.callback());
+  bar.finish();
   const auto best = best_cells(map, 1);
   if (options.json) {
     json j = map_summary_json(map, options.output, summarize(map, 1));
@@ -249,7 +236,9 @@ int run_scan(const ScanCommandOptions& options) {
   protect_input(options.mesh);
   const std::size_t count = options.views > 0 ? std::size_t(options.views) : 1;
   for (std::size_t i = 0; i < count; ++i) check_output_path(scan_output_path(options.output, i, count));
-  const Mesh mesh = read_mesh(options.mesh);
+  ProgressBar bar(!options.quiet);
+  const Mesh mesh = read_mesh(options.mesh, bar.callback());
+  bar.finish();
   Eigen::AlignedBox3d bounds;
   for (const auto& v : mesh.vertices) bounds.extend(v);
   const Eigen::Vector3d target =
