@@ -22,7 +22,8 @@ graspmap_component(core
   gripper/gripper.cpp gripper/gripper_geometry.cpp
   grasp/grasp_simulation.cpp grasp/wrench.cpp grasp/geometric_measures.cpp grasp/grade.cpp grasp/stability.cpp
   map/grid.cpp map/so3_grid.cpp map/observation.cpp map/cell_evaluator.cpp map/surface_scan.cpp
-  map/map_builder.cpp map/map_params.cpp map/queries.cpp)
+  map/map_builder.cpp map/map_params.cpp map/queries.cpp
+  plan/planner.cpp plan/grasp_selection.cpp)
 target_include_directories(graspmap_core PRIVATE ${NANOFLANN_INCLUDE_DIR})
 target_link_libraries(graspmap_core PUBLIC Eigen3::Eigen PRIVATE TBB::tbb Qhull::qhull_r)
 

@@ -41,8 +41,17 @@ struct FingerContact {
 
 enum class GraspStatus { Collision, TooFewContacts, Grasp };
 
+/// What a pose of status Collision collides with, in the order the tests run.
+enum class CollisionCause {
+  None,      ///< no collision
+  Support,   ///< the open gripper, its approach corridor or a closing pad meets the support plane
+  Object,    ///< the open gripper or its approach corridor holds object points
+  Obstacle,  ///< ... holds obstacle points (ObjectModel::obstacles), or a closing pad meets them
+};
+
 struct GraspResult {
   GraspStatus status = GraspStatus::Collision;
+  CollisionCause collision = CollisionCause::None;  ///< set when status is Collision
   std::vector<FingerContact> fingers;
   /// Symmetric jaws: how far the object is pushed while both pads centre on it (m).
   double centring_shift = 0;
@@ -65,15 +74,19 @@ class GraspSimulator {
   ~GraspSimulator();
 
   /// Simulates the grasp with the wrist at `object_from_wrist` (object frame). Status Collision:
-  /// the open gripper or its approach corridor holds cloud points or comes within the collision
-  /// margin of the object's support, or a closing pad would. Deterministic; safe to call
+  /// the open gripper or its approach corridor holds cloud or obstacle points or comes within the
+  /// collision margin of the object's support, or a closing pad would (result.collision says
+  /// which). Obstacle points block but never give contacts. Deterministic; safe to call
   /// concurrently with distinct workspaces.
   void simulate(const Eigen::Isometry3d& object_from_wrist, SimulationWorkspace& workspace,
                 GraspResult& result) const;
 
-  /// True when the open gripper and its approach corridor are free of cloud points and clear
-  /// the support (the first test of simulate).
+  /// True when the open gripper and its approach corridor are free of cloud and obstacle points
+  /// and clear the support (the first test of simulate).
   bool open_gripper_fits(const Eigen::Isometry3d& object_from_wrist) const;
+  /// What the open gripper or its approach corridor collides with first (support, object points,
+  /// obstacle points), or None.
+  CollisionCause open_gripper_collision(const Eigen::Isometry3d& object_from_wrist) const;
   /// Depth of the contact patch behind the first contact: compliance + noise_band x noise (m).
   double contact_band() const { return contact_band_; }
   /// No cloud point farther than this from the wrist origin can influence a grasp (m).
@@ -91,6 +104,7 @@ class GraspSimulator {
   double reach_ = 0;
   double contact_band_ = 0;
   std::unique_ptr<PointGrid> points_;
+  std::unique_ptr<PointGrid> obstacles_;  ///< null when the object has no obstacle points
 };
 
 }  // namespace graspmap

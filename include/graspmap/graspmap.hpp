@@ -12,6 +12,7 @@
 #include "graspmap/object_model.hpp"
 #include "graspmap/observation.hpp"
 #include "graspmap/physics.hpp"
+#include "graspmap/planner.hpp"
 #include "graspmap/preprocess.hpp"
 #include "graspmap/progress.hpp"
 #include "graspmap/queries.hpp"

@@ -50,10 +50,29 @@ struct MapCounts {
   std::int64_t cells_graspable = 0;
 };
 
+/// What became of the cells build_map evaluated, by reason: the first collision found (support,
+/// object, obstacle points), too few touching fingers, or the first acceptance test failed
+/// (AcceptanceParams, in its order). Kept in memory only (not stored in map files: a map read
+/// from a file has zeros). The counts add up to MapCounts::cells_evaluated.
+struct OutcomeCounts {
+  std::int64_t collision_support = 0;
+  std::int64_t collision_object = 0;
+  std::int64_t collision_obstacle = 0;
+  std::int64_t too_few_contacts = 0;
+  std::int64_t rejected_support = 0;
+  std::int64_t rejected_friction_cone = 0;
+  std::int64_t rejected_centroid_distance = 0;
+  std::int64_t rejected_push = 0;
+  std::int64_t rejected_friction_load = 0;
+  std::int64_t graspable = 0;
+  OutcomeCounts& operator+=(const OutcomeCounts& o);
+};
+
 struct GraspMap {
   GridSpec grid;
   std::vector<MapCell> cells;  ///< sorted by cell_id
   MapCounts counts;
+  OutcomeCounts outcomes;  ///< why evaluated cells were not kept (in memory only)
   ScanMethod method = ScanMethod::Surface;
   std::string version;  ///< graspmap version that wrote it
   std::string gripper_name;

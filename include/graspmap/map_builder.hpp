@@ -57,6 +57,12 @@ struct AcceptanceParams {
   bool single_view = false;
 };
 
+/// The acceptance tests, in the order they are applied.
+enum class AcceptanceTest { None, Support, FrictionCone, CentroidDistance, Push, FrictionLoad };
+
+/// The first test of `acceptance` that a grasp with these measures fails, or None.
+AcceptanceTest failed_acceptance_test(const MeasureValues& measures, const AcceptanceParams& acceptance);
+
 /// True when a grasp with these measures passes the tests of `acceptance`.
 bool accepted(const MeasureValues& measures, const AcceptanceParams& acceptance);
 
@@ -128,6 +134,9 @@ class CellEvaluator {
   /// `collision_free` reports whether the open gripper fits.
   bool evaluate(std::int64_t cell_id, EvaluationWorkspace& workspace, MapCell& cell,
                 bool& collision_free) const;
+  /// The same, returning the outcome: on Collision, workspace.grasp.collision says with what; on
+  /// Rejected, `cell.measures` holds the measures the acceptance tests turned down.
+  PoseOutcome evaluate_cell(std::int64_t cell_id, EvaluationWorkspace& workspace, MapCell& cell) const;
 
   /// Evaluates the wrist at any pose (object frame), e.g. a planner's candidate between grid
   /// cells: wrist origin `position`, orientation `rotation` (normalised here unless unit to 1e-12). On

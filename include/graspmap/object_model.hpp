@@ -41,6 +41,11 @@ struct ObjectParams {
   /// |x| x 2^-23: a cloud whose float32 step exceeds this (m; from about 16 km from the origin) is
   /// refused, its shape is lost.
   double max_float32_step = 1e-3;
+  /// Obstacle points (input frame): other things in the scene — clutter, the rest of a capture —
+  /// that the open gripper, its approach corridor and its closing pads must clear like the
+  /// object's own points, but that never give contacts and take no part in the object's frame,
+  /// shape checks or measures. Non-finite points are refused.
+  std::vector<Eigen::Vector3d> obstacles;
 };
 
 class PointIndex;  // k-d tree over the model's points (src/geometry/point_index.hpp)
@@ -75,6 +80,8 @@ class ObjectModel {
   const std::optional<Eigen::Vector3d>& viewpoint() const { return viewpoint_; }
   /// The plane the object rests on, object frame; none = no support.
   const std::optional<SupportPlane>& support() const { return support_; }
+  /// The obstacle points (ObjectParams::obstacles), object frame; empty = none.
+  const std::vector<Eigen::Vector3d>& obstacles() const { return obstacles_; }
   /// What the checks noticed about the cloud without refusing it, one line each naming the source:
   /// a flat cloud (ObjectParams::flat_ratio), a viewpoint that cannot be a sensor's.
   const std::vector<std::string>& warnings() const { return warnings_; }
@@ -89,7 +96,7 @@ class ObjectModel {
   const std::string& source() const { return source_; }
 
  private:
-  std::vector<Eigen::Vector3d> points_, normals_;
+  std::vector<Eigen::Vector3d> points_, normals_, obstacles_;
   Eigen::Isometry3d input_from_object_ = Eigen::Isometry3d::Identity();
   double radius_ = 0, spacing_ = 0, noise_ = 0;
   Eigen::AlignedBox3d bounds_;

@@ -3,6 +3,7 @@
 // and prepare_object, which runs them in order and builds the object model.
 #include <Eigen/Core>
 #include <optional>
+#include <vector>
 
 #include "graspmap/cloud.hpp"
 #include "graspmap/object_model.hpp"
@@ -39,6 +40,25 @@ struct SegmentParams {
   std::optional<Eigen::Vector3d> pick;  ///< keep the cluster nearest this point; else the largest
   unsigned seed = 1;
 };
+
+/// A scene split into its dominant plane and the clusters of the points off it.
+struct SceneSegments {
+  /// The RANSAC plane (unit normal; its sign is as fitted, not toward any cluster).
+  SupportPlane plane;
+  std::vector<int> plane_points;  ///< the scene's points within plane_distance of it, ascending
+  /// Every Euclidean cluster of at least min_cluster_points points off the plane: scene point
+  /// indices, ascending; clusters in the order of their lowest-index point.
+  std::vector<std::vector<int>> clusters;
+  std::size_t clusters_found = 0;  ///< clusters of any size (the small ones are not listed)
+};
+
+/// The dominant plane (RANSAC, seeded) and every cluster off it (Euclidean clustering). Throws
+/// graspmap::Error for fewer than 3 points, a non-finite point or non-positive distances.
+SceneSegments segment_scene(const Cloud& scene, const SegmentParams& params);
+
+/// The points (and normals, when every point has one) of `cloud` at `ids`, in that order; the
+/// viewpoint, source and mesh flag are kept.
+Cloud subset(const Cloud& cloud, const std::vector<int>& ids);
 
 /// Scene segmentation: removes the dominant plane (RANSAC) and clusters the rest (Euclidean
 /// clustering), returning the chosen cluster (viewpoint and normals kept). When `table` is given,

@@ -171,6 +171,12 @@ ObjectModel::ObjectModel(const Cloud& cloud, const ObjectParams& params) {
     bounds_.extend(points_.back());
   }
   if (viewpoint) viewpoint_ = R.transpose() * (*viewpoint - origin);
+  obstacles_.reserve(params.obstacles.size());
+  for (std::size_t i = 0; i < params.obstacles.size(); ++i) {
+    if (!params.obstacles[i].allFinite())
+      detail::fail(cloud.source, "obstacle point " + std::to_string(i) + " is not finite");
+    obstacles_.push_back(R.transpose() * (params.obstacles[i] - origin));
+  }
   if (params.support) support_ = params.support->transformed(input_from_object_.inverse(Eigen::Isometry));
   source_ = cloud.source;
   index_ = std::make_unique<PointIndex>(points_);

@@ -1,4 +1,5 @@
-// segment_object: RANSAC removal of the dominant plane, then Euclidean clustering.
+// segment_scene: RANSAC fit of the dominant plane, then Euclidean clustering of the points off it;
+// segment_object keeps one cluster.
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -54,7 +55,7 @@ Plane ransac_plane(const std::vector<Eigen::Vector3d>& pts, const SegmentParams&
 
 }  // namespace
 
-Cloud segment_object(const Cloud& scene, const SegmentParams& params, SupportPlane* table) {
+SceneSegments segment_scene(const Cloud& scene, const SegmentParams& params) {
   const auto& pts = scene.points;
   if (pts.size() < 3) detail::fail(scene.source, "segmentation needs at least 3 points");
   if (!(params.plane_distance >= 0) || !(params.cluster_distance > 0))
@@ -63,9 +64,11 @@ Cloud segment_object(const Cloud& scene, const SegmentParams& params, SupportPla
     if (!pts[i].allFinite()) detail::fail(scene.source, "point " + std::to_string(i) + " is not finite");
 
   const Plane plane = ransac_plane(pts, params);
+  SceneSegments out;
+  out.plane = SupportPlane{plane.normal, plane.offset};
   std::vector<int> rest;  // ids of the points off the plane
   for (std::size_t i = 0; i < pts.size(); ++i)
-    if (plane.distance(pts[i]) > params.plane_distance) rest.push_back(int(i));
+    (plane.distance(pts[i]) > params.plane_distance ? rest : out.plane_points).push_back(int(i));
   std::vector<Eigen::Vector3d> rest_pts;
   rest_pts.reserve(rest.size());
   for (int i : rest) rest_pts.push_back(pts[std::size_t(i)]);
@@ -74,59 +77,69 @@ Cloud segment_object(const Cloud& scene, const SegmentParams& params, SupportPla
   const PointIndex index(rest_pts);
   std::vector<int> label(rest_pts.size(), -1), stack, near;
   PointIndex::Matches matches;
-  std::vector<std::vector<int>> clusters;  // ids into rest_pts
   for (std::size_t s = 0; s < rest_pts.size(); ++s) {
     if (label[s] >= 0) continue;
     std::vector<int> cluster;
-    label[s] = int(clusters.size());
+    label[s] = int(out.clusters_found);
     stack.assign(1, int(s));
     while (!stack.empty()) {
       const int i = stack.back();
       stack.pop_back();
-      cluster.push_back(i);
+      cluster.push_back(rest[std::size_t(i)]);
       index.radius_search(rest_pts[std::size_t(i)], params.cluster_distance, near, matches);
       for (int j : near)
         if (label[std::size_t(j)] < 0) label[std::size_t(j)] = label[s], stack.push_back(j);
     }
-    clusters.push_back(std::move(cluster));
+    ++out.clusters_found;
+    if (int(cluster.size()) < params.min_cluster_points) continue;
+    std::sort(cluster.begin(), cluster.end());
+    out.clusters.push_back(std::move(cluster));
   }
+  return out;
+}
 
+Cloud subset(const Cloud& cloud, const std::vector<int>& ids) {
+  Cloud out;
+  out.viewpoint = cloud.viewpoint;
+  out.from_mesh = cloud.from_mesh;
+  out.source = cloud.source;
+  const bool normals = cloud.normals.size() == cloud.points.size();
+  out.points.reserve(ids.size());
+  for (int i : ids) {
+    out.points.push_back(cloud.points[std::size_t(i)]);
+    if (normals) out.normals.push_back(cloud.normals[std::size_t(i)]);
+  }
+  return out;
+}
+
+Cloud segment_object(const Cloud& scene, const SegmentParams& params, SupportPlane* table) {
+  const SceneSegments segments = segment_scene(scene, params);
+  const auto& pts = scene.points;
   int chosen = -1;
   double chosen_score = 0;
-  for (int c = 0; c < int(clusters.size()); ++c) {
-    const auto& cl = clusters[std::size_t(c)];
-    if (int(cl.size()) < params.min_cluster_points) continue;
+  for (int c = 0; c < int(segments.clusters.size()); ++c) {
+    const auto& cl = segments.clusters[std::size_t(c)];
     double score = -double(cl.size());  // smaller is better
     if (params.pick) {
       score = INFINITY;
-      for (int i : cl) score = std::min(score, (rest_pts[std::size_t(i)] - *params.pick).norm());
+      for (int i : cl) score = std::min(score, (pts[std::size_t(i)] - *params.pick).norm());
     }
     if (chosen < 0 || score < chosen_score) chosen = c, chosen_score = score;
   }
   if (chosen < 0)
     detail::fail(scene.source, "segmentation found no cluster of at least " +
                                    std::to_string(params.min_cluster_points) + " points (" +
-                                   std::to_string(pts.size() - rest.size()) + " of " +
+                                   std::to_string(segments.plane_points.size()) + " of " +
                                    std::to_string(pts.size()) + " points on the dominant plane; " +
-                                   std::to_string(clusters.size()) + " clusters, all smaller)");
+                                   std::to_string(segments.clusters_found) + " clusters, all smaller)");
 
-  std::vector<int> ids;
-  for (int i : clusters[std::size_t(chosen)]) ids.push_back(rest[std::size_t(i)]);
-  std::sort(ids.begin(), ids.end());
-  Cloud out;
-  out.viewpoint = scene.viewpoint;
-  out.from_mesh = scene.from_mesh;
-  out.source = scene.source;
-  const bool normals = scene.normals.size() == pts.size();
-  double mean_height = 0;
-  for (int i : ids) {
-    out.points.push_back(pts[std::size_t(i)]);
-    if (normals) out.normals.push_back(scene.normals[std::size_t(i)]);
-    mean_height += plane.normal.dot(pts[std::size_t(i)]) + plane.offset;
-  }
+  const std::vector<int>& ids = segments.clusters[std::size_t(chosen)];
+  Cloud out = subset(scene, ids);
   if (table) {
+    double mean_height = 0;
+    for (const auto& p : out.points) mean_height += segments.plane.height(p);
     const double sign = mean_height < 0 ? -1.0 : 1.0;  // the object is above its support
-    *table = SupportPlane{sign * plane.normal, sign * plane.offset};
+    *table = SupportPlane{sign * segments.plane.normal, sign * segments.plane.offset};
   }
   return out;
 }

@@ -22,7 +22,10 @@ GraspSimulator::GraspSimulator(const ObjectModel& object, const GripperModel& gr
       geometry_(std::make_unique<GripperGeometry>(gripper)),
       reach_(geometry_->reach()),
       contact_band_(params.compliance + params.noise_band * object.noise()),
-      points_(std::make_unique<PointGrid>(object.points(), object.spacing())) {}
+      points_(std::make_unique<PointGrid>(object.points(), object.spacing())),
+      obstacles_(object.obstacles().empty()
+                     ? nullptr
+                     : std::make_unique<PointGrid>(object.obstacles(), object.spacing())) {}
 
 GraspSimulator::~GraspSimulator() = default;
 
@@ -120,35 +123,53 @@ void centre_symmetric_jaws(double travel_limit, GraspResult& result) {
 
 }  // namespace
 
-bool GraspSimulator::open_gripper_fits(const Eigen::Isometry3d& object_from_wrist) const {
-  const GripperGeometry& geometry = *geometry_;
-  const PointGrid& points = *points_;
-  const double margin = params_.collision_margin, back = params_.approach_clearance;
-  const Eigen::Vector3d corridor(0, 0, -back);  // wrist z = each finger's local z
+namespace {
+
+// True when a point of `points` lies in the open gripper (grown by the margin) or, for back > 0,
+// in its approach corridor `back` behind the pose.
+bool open_gripper_holds_points(const PointGrid& points, const GripperGeometry& geometry,
+                               const Eigen::Isometry3d& object_from_wrist, double margin, double back) {
   const Frame wrist = frame_of(object_from_wrist, Eigen::Isometry3d::Identity());
-  const auto& support = object_.support();
-  // The support first: a few dot products per box, against point queries below.
-  if (support) {
-    if (lowest_height(*support, wrist, geometry.palm, corridor) <= margin) return false;
-    for (const FingerGeometry& finger : geometry.fingers)
-      if (lowest_height(*support, frame_of(object_from_wrist, finger.wrist_from_local), finger.body_box(),
-                        corridor) <= margin)
-        return false;
-  }
   for (const FingerGeometry& finger : geometry.fingers) {
     const Frame frame = frame_of(object_from_wrist, finger.wrist_from_local);
-    if (any_point_inside(points, frame, finger.pad, margin)) return false;
+    if (any_point_inside(points, frame, finger.pad, margin)) return true;
     if (finger.link.hi.z() > finger.link.lo.z() && any_point_inside(points, frame, finger.link, margin))
-      return false;
+      return true;
   }
-  if (any_point_inside(points, wrist, geometry.palm, margin)) return false;
-  if (back <= 0) return true;
+  if (any_point_inside(points, wrist, geometry.palm, margin)) return true;
+  if (back <= 0) return false;
   // The approach corridor: the open gripper on its way in from `back` behind the pose.
   for (const FingerGeometry& finger : geometry.fingers)
     if (any_point_inside(points, frame_of(object_from_wrist, finger.wrist_from_local),
                          extended_back(finger.body_box(), back), margin))
-      return false;
-  return !any_point_inside(points, wrist, extended_back(geometry.palm, back), margin);
+      return true;
+  return any_point_inside(points, wrist, extended_back(geometry.palm, back), margin);
+}
+
+}  // namespace
+
+CollisionCause GraspSimulator::open_gripper_collision(const Eigen::Isometry3d& object_from_wrist) const {
+  const GripperGeometry& geometry = *geometry_;
+  const double margin = params_.collision_margin, back = params_.approach_clearance;
+  const Eigen::Vector3d corridor(0, 0, -back);  // wrist z = each finger's local z
+  // The support first: a few dot products per box, against point queries below.
+  if (const auto& support = object_.support()) {
+    const Frame wrist = frame_of(object_from_wrist, Eigen::Isometry3d::Identity());
+    if (lowest_height(*support, wrist, geometry.palm, corridor) <= margin) return CollisionCause::Support;
+    for (const FingerGeometry& finger : geometry.fingers)
+      if (lowest_height(*support, frame_of(object_from_wrist, finger.wrist_from_local), finger.body_box(),
+                        corridor) <= margin)
+        return CollisionCause::Support;
+  }
+  if (open_gripper_holds_points(*points_, geometry, object_from_wrist, margin, back))
+    return CollisionCause::Object;
+  if (obstacles_ && open_gripper_holds_points(*obstacles_, geometry, object_from_wrist, margin, back))
+    return CollisionCause::Obstacle;
+  return CollisionCause::None;
+}
+
+bool GraspSimulator::open_gripper_fits(const Eigen::Isometry3d& object_from_wrist) const {
+  return open_gripper_collision(object_from_wrist) == CollisionCause::None;
 }
 
 void GraspSimulator::simulate(const Eigen::Isometry3d& object_from_wrist, SimulationWorkspace& workspace,
@@ -157,21 +178,30 @@ void GraspSimulator::simulate(const Eigen::Isometry3d& object_from_wrist, Simula
   result.fingers.resize(geometry.fingers.size());
   result.centring_shift = 0;
   result.status = GraspStatus::Collision;
-  if (!open_gripper_fits(object_from_wrist)) return;
+  result.collision = open_gripper_collision(object_from_wrist);
+  if (result.collision != CollisionCause::None) return;
   for (std::size_t f = 0; f < geometry.fingers.size(); ++f) {
     const FingerGeometry& finger = geometry.fingers[f];
     sweep_finger(*points_, frame_of(object_from_wrist, finger.wrist_from_local), finger, params_,
                  contact_band_, workspace, result.fingers[f]);
   }
   if (geometry.symmetric) centre_symmetric_jaws(geometry.fingers[0].travel, result);
-  // Closing pads that would meet the support before their travel ends.
-  if (const auto& support = object_.support()) {
-    for (std::size_t f = 0; f < geometry.fingers.size(); ++f) {
-      const FingerGeometry& finger = geometry.fingers[f];
-      const Eigen::Vector3d closing(result.fingers[f].travel, 0, 0);
-      if (lowest_height(*support, frame_of(object_from_wrist, finger.wrist_from_local), finger.pad,
-                        closing) <= params_.collision_margin)
-        return;
+  // Closing pads that would meet the support, or obstacle points, before their travel ends.
+  const auto& support = object_.support();
+  for (std::size_t f = 0; f < geometry.fingers.size(); ++f) {
+    const FingerGeometry& finger = geometry.fingers[f];
+    const Frame frame = frame_of(object_from_wrist, finger.wrist_from_local);
+    const double travel = result.fingers[f].travel;
+    if (support && lowest_height(*support, frame, finger.pad, Eigen::Vector3d(travel, 0, 0)) <=
+                       params_.collision_margin) {
+      result.collision = CollisionCause::Support;
+      return;
+    }
+    LocalBox swept = finger.pad;  // the pad from its open position to where it stops
+    swept.hi.x() += travel;
+    if (obstacles_ && any_point_inside(*obstacles_, frame, swept, params_.collision_margin)) {
+      result.collision = CollisionCause::Obstacle;
+      return;
     }
   }
   result.status = result.touching_fingers() >= 2 ? GraspStatus::Grasp : GraspStatus::TooFewContacts;

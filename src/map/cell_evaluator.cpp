@@ -88,25 +88,40 @@ void path_lengths(const ObjectModel& object, const GripperModel& gripper,
 
 CellEvaluator::~CellEvaluator() = default;
 
+AcceptanceTest failed_acceptance_test(const MeasureValues& m, const AcceptanceParams& a) {
+  if (!(m[kSupport] >= a.min_support)) return AcceptanceTest::Support;
+  if (a.friction_cone && m[kFrictionCone] != 1.0) return AcceptanceTest::FrictionCone;
+  if (a.max_centroid_distance < 1 && !(m[kCentroidDistance] <= a.max_centroid_distance))
+    return AcceptanceTest::CentroidDistance;
+  if (a.max_push < 1 && !(m[kPush] <= a.max_push)) return AcceptanceTest::Push;
+  if (!(m[kFrictionLoad] <= a.max_friction_load)) return AcceptanceTest::FrictionLoad;
+  return AcceptanceTest::None;
+}
+
 bool accepted(const MeasureValues& m, const AcceptanceParams& a) {
-  return m[kSupport] >= a.min_support && (!a.friction_cone || m[kFrictionCone] == 1.0) &&
-         (a.max_centroid_distance >= 1 || m[kCentroidDistance] <= a.max_centroid_distance) &&
-         (a.max_push >= 1 || m[kPush] <= a.max_push) && m[kFrictionLoad] <= a.max_friction_load;
+  return failed_acceptance_test(m, a) == AcceptanceTest::None;
 }
 
 bool CellEvaluator::evaluate(std::int64_t cell_id, EvaluationWorkspace& workspace, MapCell& cell,
                              bool& collision_free) const {
+  const PoseOutcome outcome = evaluate_cell(cell_id, workspace, cell);
+  collision_free = outcome != PoseOutcome::Collision;
+  return outcome == PoseOutcome::Graspable;
+}
+
+PoseOutcome CellEvaluator::evaluate_cell(std::int64_t cell_id, EvaluationWorkspace& workspace,
+                                         MapCell& cell) const {
   const int orientation = int(cell_id % grid_.orientation_count);
   const std::int64_t voxel = cell_id / grid_.orientation_count;
   Eigen::Isometry3d object_from_wrist = Eigen::Isometry3d::Identity();
   object_from_wrist.linear() = rotations_[orientation];
   object_from_wrist.translation() = grid_.voxel_center(voxel);
   const PoseOutcome outcome = evaluate_at(object_from_wrist, workspace, cell);
-  collision_free = outcome != PoseOutcome::Collision;
-  if (outcome != PoseOutcome::Graspable) return false;
-  cell.cell_id = cell_id;
-  cell.rotation = orientations_[orientation];
-  return true;
+  if (outcome == PoseOutcome::Graspable) {
+    cell.cell_id = cell_id;
+    cell.rotation = orientations_[orientation];
+  }
+  return outcome;
 }
 
 PoseOutcome CellEvaluator::evaluate_pose(const Eigen::Vector3d& position, const Eigen::Quaterniond& rotation,

@@ -36,6 +36,7 @@ struct ThreadState {
 struct BlockOutput {
   std::vector<MapCell> cells;
   std::int64_t evaluated = 0, collision_free = 0;
+  OutcomeCounts outcomes;
 };
 
 using detail::Progress;
@@ -62,13 +63,57 @@ std::vector<BlockOutput> run_blocks(std::int64_t n, std::int64_t block, int thre
   return outputs;
 }
 
-void evaluate_into(const CellEvaluator& evaluator, std::int64_t cell_id, ThreadState& state,
-                   BlockOutput& out) {
-  bool collision_free = false;
+void count_outcome(PoseOutcome outcome, const EvaluationWorkspace& workspace, const MapCell& cell,
+                   const AcceptanceParams& acceptance, OutcomeCounts& counts) {
+  switch (outcome) {
+    case PoseOutcome::Collision:
+      switch (workspace.grasp.collision) {
+        case CollisionCause::Support:
+          ++counts.collision_support;
+          break;
+        case CollisionCause::Obstacle:
+          ++counts.collision_obstacle;
+          break;
+        default:
+          ++counts.collision_object;
+          break;
+      }
+      break;
+    case PoseOutcome::TooFewContacts:
+      ++counts.too_few_contacts;
+      break;
+    case PoseOutcome::Graspable:
+      ++counts.graspable;
+      break;
+    case PoseOutcome::Rejected:
+      switch (failed_acceptance_test(cell.measures, acceptance)) {
+        case AcceptanceTest::Support:
+          ++counts.rejected_support;
+          break;
+        case AcceptanceTest::FrictionCone:
+          ++counts.rejected_friction_cone;
+          break;
+        case AcceptanceTest::CentroidDistance:
+          ++counts.rejected_centroid_distance;
+          break;
+        case AcceptanceTest::Push:
+          ++counts.rejected_push;
+          break;
+        default:
+          ++counts.rejected_friction_load;
+          break;
+      }
+      break;
+  }
+}
+
+void evaluate_into(const CellEvaluator& evaluator, const AcceptanceParams& acceptance, std::int64_t cell_id,
+                   ThreadState& state, BlockOutput& out) {
   ++out.evaluated;
-  if (evaluator.evaluate(cell_id, state.workspace, state.cell, collision_free))
-    out.cells.push_back(state.cell);
-  out.collision_free += collision_free;
+  const PoseOutcome outcome = evaluator.evaluate_cell(cell_id, state.workspace, state.cell);
+  if (outcome == PoseOutcome::Graspable) out.cells.push_back(state.cell);
+  out.collision_free += outcome != PoseOutcome::Collision;
+  count_outcome(outcome, state.workspace, state.cell, acceptance, out.outcomes);
 }
 
 void collect(std::vector<BlockOutput>& outputs, GraspMap& map) {
@@ -78,6 +123,7 @@ void collect(std::vector<BlockOutput>& outputs, GraspMap& map) {
   for (auto& o : outputs) {
     map.counts.cells_evaluated += o.evaluated;
     map.counts.cells_collision_free += o.collision_free;
+    map.outcomes += o.outcomes;
     for (auto& c : o.cells) map.cells.push_back(std::move(c));
     o.cells.clear();
   }
@@ -85,6 +131,20 @@ void collect(std::vector<BlockOutput>& outputs, GraspMap& map) {
 }
 
 }  // namespace
+
+OutcomeCounts& OutcomeCounts::operator+=(const OutcomeCounts& o) {
+  collision_support += o.collision_support;
+  collision_object += o.collision_object;
+  collision_obstacle += o.collision_obstacle;
+  too_few_contacts += o.too_few_contacts;
+  rejected_support += o.rejected_support;
+  rejected_friction_cone += o.rejected_friction_cone;
+  rejected_centroid_distance += o.rejected_centroid_distance;
+  rejected_push += o.rejected_push;
+  rejected_friction_load += o.rejected_friction_load;
+  graspable += o.graspable;
+  return *this;
+}
 
 GridSpec map_grid(const ObjectModel& object, const GripperModel& gripper, const MapParams& params) {
   if (params.grid) {
@@ -151,11 +211,12 @@ GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const
   if (params.method == ScanMethod::Volume) {
     // Every cell of the grid, simulated: the exhaustive baseline.
     Progress progress(progress_fn, map.grid.voxel_count(), "map building");
-    outputs = run_blocks(map.grid.voxel_count(), 64, params.threads, progress,
-                         [&](std::int64_t voxel, ThreadState& state, BlockOutput& out) {
-                           for (int o = 0; o < orientations; ++o)
-                             evaluate_into(evaluator, map.grid.cell_id(voxel, o), state, out);
-                         });
+    outputs =
+        run_blocks(map.grid.voxel_count(), 64, params.threads, progress,
+                   [&](std::int64_t voxel, ThreadState& state, BlockOutput& out) {
+                     for (int o = 0; o < orientations; ++o)
+                       evaluate_into(evaluator, params.acceptance, map.grid.cell_id(voxel, o), state, out);
+                   });
     map.timings["candidates"] = 0;
   } else {
     const auto t0 = Clock::now();
@@ -164,7 +225,7 @@ GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const
     Progress progress(progress_fn, std::int64_t(cells.size()), "map building");
     outputs = run_blocks(std::int64_t(cells.size()), 256, params.threads, progress,
                          [&](std::int64_t i, ThreadState& state, BlockOutput& out) {
-                           evaluate_into(evaluator, cells[std::size_t(i)], state, out);
+                           evaluate_into(evaluator, params.acceptance, cells[std::size_t(i)], state, out);
                          });
   }
   collect(outputs, map);

@@ -1,0 +1,165 @@
+#pragma once
+// Online grasp planning (docs/planning.md): a depth capture of a table scene, placed in the world
+// by world_from_camera -> the table plane and the clusters on it -> one object's map (the table its
+// support, every other cluster an obstacle) -> ranked, constrained, diverse grasps in the world
+// frame, with the poses a motion planner needs (pre-grasp, grasp, retreat).
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "graspmap/cloud.hpp"
+#include "graspmap/gripper.hpp"
+#include "graspmap/map.hpp"
+#include "graspmap/map_builder.hpp"
+#include "graspmap/parameters.hpp"
+#include "graspmap/preprocess.hpp"
+#include "graspmap/progress.hpp"
+#include "graspmap/support.hpp"
+
+namespace graspmap {
+
+struct PlanParams {
+  /// The scene is voxel-downsampled to this spacing before anything else (m; 0 = every point).
+  double downsample = 0.003;
+  /// Table plane (RANSAC) and clusters (Euclidean); its `pick` is not used (PlanParams::pick is).
+  SegmentParams segmentation;
+  /// Fewer points on the dominant plane than this: there is no table.
+  int min_table_points = 200;
+  /// A cluster stands on the table when its lowest point lies at most this far above the plane and
+  /// a table point lies within this distance of one of its points (m).
+  double table_gap = 0.02;
+  /// The object: the cluster with the point nearest this point (world frame)...
+  std::optional<Eigen::Vector3d> pick;
+  /// ... or the cluster with this id (PlanResult::clusters); neither: the cluster on the table
+  /// whose nearest point is nearest the camera.
+  std::optional<int> cluster;
+  /// Sensor position, camera frame, for the normals and the unobserved flags: default the cloud's
+  /// viewpoint, else the camera origin.
+  std::optional<Eigen::Vector3d> viewpoint;
+  bool recompute_normals = false;  ///< estimate normals even where the cloud has them
+  NormalParams normals;            ///< its viewpoint is not used (the one above is)
+  /// The map of the object: grid, simulation (approach_clearance is the pre-grasp distance),
+  /// measures, acceptance.
+  MapParams map;
+  /// Grasps approach along this direction (world frame, the way the gripper moves: 0,0,-1 is
+  /// top-down) within approach_cone; none = any direction.
+  std::optional<Eigen::Vector3d> approach_direction;
+  double approach_cone = 3.14159265358979323846;  ///< rad; pi = off
+  /// Grasps whose opening width (the distance between the pads at contact) exceeds this are
+  /// dropped (m; inf = off).
+  double max_width = std::numeric_limits<double>::infinity();
+  int k = 10;  ///< grasps returned at most
+  /// Non-maximum suppression: a grasp whose TCP lies within min_distance of a better kept one and
+  /// whose orientation lies within min_angle of it is dropped (for a symmetric two-finger gripper
+  /// the finger-swapped orientation counts as the same).
+  double min_distance = 0.01;
+  double min_angle = 20 * 3.14159265358979323846 / 180;
+  double retreat_distance =
+      0.1;  ///< the retreat pose lies this far above the grasp, along the table normal (m)
+  std::string frame_id = "world";  ///< the world frame's name, copied to the result
+};
+
+/// The field table of PlanParams's numeric fields (parameters.hpp), in declaration order.
+const std::vector<ParamField<PlanParams>>& plan_param_fields();
+
+/// Throws graspmap::Error "PlanParams::<field>: ..." (or the nested struct's) for a field out of
+/// range, a non-finite pick or viewpoint, a zero or non-finite approach direction, a negative
+/// cluster id.
+void check(const PlanParams& params);
+
+/// One cluster of the scene (world frame).
+struct SceneCluster {
+  int id = 0;  ///< index in PlanResult::clusters
+  std::size_t points = 0;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  Eigen::Vector3d extent = Eigen::Vector3d::Zero();  ///< side lengths of its world-axis bounding box (m)
+  double height = 0;                                 ///< its lowest point's height above the table plane (m)
+  double camera_distance = 0;                        ///< its nearest point's distance from the camera (m)
+  bool on_table = false;                             ///< stands on the table (PlanParams::table_gap)
+};
+
+/// One planned grasp. Poses are frame_from_wrist (docs/conventions.md): wrist origin at the palm
+/// centre, z = approach, x = finger 1's closing direction.
+struct PlannedGrasp {
+  MapCell cell;      ///< the map cell: object-frame pose, measures, supports, travels
+  double score = 0;  ///< the cell's grade
+  Eigen::Isometry3d world_from_wrist = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d object_from_wrist = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d camera_from_wrist = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d tcp = Eigen::Vector3d::Zero();  ///< world: the mean of the pad face centres at contact
+  double opening_width = 0;  ///< largest distance between two pad face centres at contact (m)
+  Eigen::Vector3d approach = Eigen::Vector3d::UnitZ();  ///< world, unit: wrist z
+  Eigen::Vector3d closing = Eigen::Vector3d::UnitX();   ///< world, unit: wrist x (finger 1 closes along it)
+  /// The wrist approach_clearance behind the grasp along -approach (the approach corridor's start).
+  Eigen::Isometry3d world_from_pregrasp = Eigen::Isometry3d::Identity();
+  /// The wrist retreat_distance above the grasp along the table normal.
+  Eigen::Isometry3d world_from_retreat = Eigen::Isometry3d::Identity();
+};
+
+/// What the planner dropped after the map (the map's own reasons: GraspMap::outcomes).
+struct PlanCounts {
+  std::int64_t map_grasps = 0;    ///< the map's graspable cells
+  std::int64_t outside_cone = 0;  ///< approach outside the approach cone
+  std::int64_t too_wide = 0;      ///< opening width over max_width
+  std::int64_t twins = 0;         ///< finger-swapped twins of a kept grasp
+  std::int64_t suppressed = 0;    ///< near a better kept grasp (min_distance and min_angle)
+  std::int64_t beyond_k = 0;      ///< distinct grasps after the k kept
+};
+
+struct PlanResult {
+  std::string frame_id;
+  Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();
+  std::size_t scene_points = 0;  ///< after downsampling
+  SupportPlane table;            ///< world frame, normal toward the camera
+  std::size_t table_points = 0;
+  std::vector<SceneCluster> clusters;
+  int chosen = -1;                   ///< the object's cluster id
+  std::string chosen_by;             ///< "nearest the camera", "pick" or "cluster id"
+  std::size_t obstacle_points = 0;   ///< points of the other clusters near enough to matter
+  GraspMap map;                      ///< the object's map; its input frame is the world frame
+  std::vector<PlannedGrasp> grasps;  ///< best first
+  PlanCounts counts;
+  /// When there is no grasp: one line on why, naming the parameters that may help ("" otherwise).
+  std::string hint;
+  std::map<std::string, double> timings;  ///< seconds: segmentation, object, map, selection, total
+};
+
+/// The planner: constant, so plan() may run concurrently on different scenes.
+class Planner {
+ public:
+  /// Checks the parameters (check(PlanParams)) and copies them and the gripper.
+  Planner(GripperModel gripper, PlanParams params = {});
+
+  /// The table and the clusters of `scene` (camera frame), in the world frame; PlanResult holds
+  /// only the scene fields (up to chosen and chosen_by). Throws graspmap::Error when there is no
+  /// table plane, no cluster, no cluster on the table (for the default choice), an unknown cluster
+  /// id, or when world_from_camera is not a rigid transform.
+  PlanResult segment(const Cloud& scene, const Eigen::Isometry3d& world_from_camera) const;
+
+  /// segment(), then the object's model and map (the table its support, every other cluster an
+  /// obstacle) and the grasps. `progress` reports the normal estimation and the map, and cancels
+  /// them (graspmap::Cancelled). Bit-identical for any MapParams::threads.
+  PlanResult plan(const Cloud& scene, const Eigen::Isometry3d& world_from_camera,
+                  const ProgressFn& progress = {}, const WarningFn& warning = {}) const;
+
+  /// The grasps of `result.map` (already built) under the constraints, ranked and thinned; fills
+  /// result.grasps, counts and hint.
+  void select_grasps(PlanResult& result) const;
+
+  const PlanParams& params() const { return params_; }
+  const GripperModel& gripper() const { return gripper_; }
+
+ private:
+  GripperModel gripper_;
+  PlanParams params_;
+};
+
+/// Throws graspmap::Error "<what>: ..." unless `pose` is finite and rigid (orthonormal rotation
+/// with determinant +1 to 1e-6, last row 0 0 0 1).
+void check_rigid(const Eigen::Isometry3d& pose, const std::string& what);
+
+}  // namespace graspmap

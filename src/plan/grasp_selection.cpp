@@ -1,0 +1,203 @@
+// The planner's parameters (field table, check) and the choice of grasps from the object's map:
+// world-frame poses, the approach and width constraints, non-maximum suppression with
+// finger-swapped twins counted once, and the hint when nothing is left.
+#include <algorithm>
+#include <cmath>
+
+#include "common/parameter_check.hpp"
+#include "graspmap/error.hpp"
+#include "graspmap/planner.hpp"
+#include "graspmap/queries.hpp"
+
+namespace graspmap {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}  // namespace
+
+const std::vector<ParamField<PlanParams>>& plan_param_fields() {
+  using P = PlanParams;
+  using R = ParamRange;
+  static const std::vector<ParamField<P>> fields = {
+      {"downsample", &P::downsample, R::NonNegative, "m",
+       "Voxel-downsample the scene to this spacing first (0 = every point)", 1.0},
+      {"min_table_points", &P::min_table_points, R::Positive, "",
+       "Fewer points on the dominant plane: no table"},
+      {"table_gap", &P::table_gap, R::NonNegative, "m",
+       "A cluster stands on the table when its lowest point and a table point are this close to the plane "
+       "and to it",
+       1.0},
+      {"approach_cone", &P::approach_cone, R::NonNegative, "rad",
+       "Largest angle between a grasp's approach and the approach direction", kPi},
+      {"max_width", &P::max_width, R::Positive, "m",
+       "Largest opening width: the distance between the pads at contact (inf = off)",
+       std::numeric_limits<double>::max(), true},
+      {"k", &P::k, R::Positive, "", "Grasps returned at most"},
+      {"min_distance", &P::min_distance, R::NonNegative, "m",
+       "Non-maximum suppression: TCP distance under which two grasps may be one", 10.0},
+      {"min_angle", &P::min_angle, R::NonNegative, "rad",
+       "Non-maximum suppression: orientation difference under which two grasps may be one", kPi},
+      {"retreat_distance", &P::retreat_distance, R::NonNegative, "m",
+       "The retreat pose lies this far above the grasp, along the table normal", 10.0},
+  };
+  return fields;
+}
+
+void check(const PlanParams& p) {
+  require_fields(p, plan_param_fields(), "PlanParams");
+  check(p.map);
+  ObjectInputParams scene;  // the segmentation and normal fields, checked where prepare_object checks them
+  scene.segmentation = p.segmentation;
+  scene.normals.k = p.normals.k;
+  check(scene);
+  if (p.pick && !p.pick->allFinite()) throw Error("PlanParams::pick: must be finite");
+  if (p.viewpoint && !p.viewpoint->allFinite()) throw Error("PlanParams::viewpoint: must be finite");
+  if (p.cluster && *p.cluster < 0)
+    throw Error("PlanParams::cluster: must be >= 0, got " + std::to_string(*p.cluster));
+  if (p.approach_direction && !(p.approach_direction->allFinite() && p.approach_direction->norm() > 0))
+    throw Error("PlanParams::approach_direction: must be a finite non-zero vector");
+}
+
+namespace {
+
+/// Each pad face centre at contact (wrist frame): open centre + travel along its closing direction.
+std::vector<Eigen::Vector3d> pads_at_contact(const GripperModel& gripper, const MapCell& cell) {
+  std::vector<Eigen::Vector3d> pads;
+  for (std::size_t f = 0; f < gripper.fingers.size(); ++f) {
+    const Finger& finger = gripper.fingers[f];
+    const double travel = f < cell.finger_travel.size() ? double(cell.finger_travel[f]) : 0.0;
+    pads.push_back(finger.pad_center + finger.closing.normalized() * travel);
+  }
+  return pads;
+}
+
+PlannedGrasp make_grasp(const GripperModel& gripper, const PlanParams& params, const PlanResult& result,
+                        const MapCell& cell) {
+  PlannedGrasp g;
+  g.cell = cell;
+  g.score = cell.measures[kGrade];
+  const Eigen::Isometry3d world_from_object(result.map.input_from_object);
+  g.object_from_wrist = object_from_wrist(cell);
+  g.world_from_wrist = world_from_object * g.object_from_wrist;
+  g.camera_from_wrist = result.world_from_camera.inverse(Eigen::Isometry) * g.world_from_wrist;
+  const std::vector<Eigen::Vector3d> pads = pads_at_contact(gripper, cell);
+  Eigen::Vector3d tcp = Eigen::Vector3d::Zero();
+  for (std::size_t a = 0; a < pads.size(); ++a) {
+    tcp += pads[a];
+    for (std::size_t b = a + 1; b < pads.size(); ++b)
+      g.opening_width = std::max(g.opening_width, (pads[a] - pads[b]).norm());
+  }
+  g.tcp = g.world_from_wrist * (tcp / double(std::max<std::size_t>(pads.size(), 1)));
+  g.approach = g.world_from_wrist.linear().col(2);
+  g.closing = g.world_from_wrist.linear().col(0);
+  g.world_from_pregrasp =
+      g.world_from_wrist * Eigen::Translation3d(0, 0, -params.map.simulation.approach_clearance);
+  g.world_from_retreat =
+      Eigen::Translation3d(result.table.normal * params.retreat_distance) * g.world_from_wrist;
+  return g;
+}
+
+/// Two opposed fingers that swap places when the wrist turns half a turn about its z: then a pose
+/// and the pose turned so describe one grasp.
+bool swappable_fingers(const GripperModel& gripper) {
+  if (gripper.fingers.size() != 2) return false;
+  const Finger& a = gripper.fingers[0];
+  const Finger& b = gripper.fingers[1];
+  const Eigen::Vector3d half_turn(-1, -1, 1);  // Rz(pi) on a vector
+  const auto near = [](const Eigen::Vector3d& x, const Eigen::Vector3d& y) { return (x - y).norm() <= 1e-9; };
+  return gripper.closing == Closing::Symmetric && near(a.pad_center.cwiseProduct(half_turn), b.pad_center) &&
+         near(a.closing.normalized().cwiseProduct(half_turn), b.closing.normalized()) &&
+         a.travel == b.travel && a.pad_width == b.pad_width && a.pad_height == b.pad_height &&
+         a.pad_thickness == b.pad_thickness && a.length == b.length && a.link_width == b.link_width;
+}
+
+double rotation_angle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+  const double c = 0.5 * ((a.transpose() * b).trace() - 1);
+  return std::acos(std::clamp(c, -1.0, 1.0));
+}
+
+// The dominant reason the map has no grasp, as one line.
+std::string map_hint(const GraspMap& map) {
+  const OutcomeCounts& o = map.outcomes;
+  if (map.counts.cells_evaluated == 0)
+    return "no wrist pose puts two pads on the object's surface: it may be too small or too thin for "
+           "this gripper, or the cluster is a fragment (try PlanParams::cluster or PlanParams::pick)";
+  const std::int64_t rejected = o.rejected_support + o.rejected_friction_cone + o.rejected_centroid_distance +
+                                o.rejected_push + o.rejected_friction_load;
+  const std::pair<std::int64_t, const char*> reasons[] = {
+      {o.collision_support,
+       "most candidates hit the table: the object may be too low for the fingers; a shorter "
+       "SimulationParams::approach_clearance or a smaller collision margin may help"},
+      {o.collision_object,
+       "most candidates collide with the object itself: it may be wider than the gripper opens"},
+      {o.collision_obstacle,
+       "most candidates collide with other clusters next to the object: it is cluttered; choose "
+       "another one (PlanParams::cluster) or clear the scene"},
+      {o.too_few_contacts,
+       "the pads rarely both touch the object: it may be wider than the aperture or too thin"},
+      {rejected,
+       "the acceptance tests turn the touching grasps down (AcceptanceParams, docs/map-builder.md)"},
+  };
+  const auto* top = std::max_element(std::begin(reasons), std::end(reasons),
+                                     [](const auto& a, const auto& b) { return a.first < b.first; });
+  return top->second;
+}
+
+std::string plan_hint(const PlanResult& result) {
+  const PlanCounts& c = result.counts;
+  if (c.map_grasps == 0) return map_hint(result.map);
+  if (c.outside_cone >= c.too_wide)
+    return "every grasp of the map approaches outside the approach cone: widen PlanParams::approach_cone "
+           "or change PlanParams::approach_direction";
+  return "every grasp of the map is wider than PlanParams::max_width";
+}
+
+}  // namespace
+
+void Planner::select_grasps(PlanResult& result) const {
+  const PlanParams& p = params_;
+  result.grasps.clear();
+  result.counts = PlanCounts{};
+  result.counts.map_grasps = std::int64_t(result.map.cells.size());
+  const bool swappable = swappable_fingers(gripper_);
+  const Eigen::Matrix3d half_turn = Eigen::Vector3d(-1, -1, 1).asDiagonal();
+  const bool constrained = p.approach_direction.has_value();
+  const Eigen::Vector3d direction =
+      constrained ? p.approach_direction->normalized() : Eigen::Vector3d::UnitZ();
+  const double twin_distance = std::max(p.min_distance, 1e-9), twin_angle = std::max(p.min_angle, 1e-6);
+  // Best first: grade, then the smaller push (the more centred grasp), then the cell id.
+  for (const MapCell* cell : best_cells(result.map, int(result.map.cells.size()))) {
+    PlannedGrasp g = make_grasp(gripper_, p, result, *cell);
+    if (constrained && std::acos(std::clamp(g.approach.dot(direction), -1.0, 1.0)) > p.approach_cone) {
+      ++result.counts.outside_cone;
+      continue;
+    }
+    if (g.opening_width > p.max_width) {
+      ++result.counts.too_wide;
+      continue;
+    }
+    bool duplicate = false, twin = false;
+    const Eigen::Matrix3d r = g.world_from_wrist.linear();
+    for (const PlannedGrasp& kept : result.grasps) {
+      const double distance = (g.tcp - kept.tcp).norm();
+      const Eigen::Matrix3d rk = kept.world_from_wrist.linear();
+      if (distance < p.min_distance && rotation_angle(r, rk) < p.min_angle)
+        duplicate = true;
+      else if (swappable && distance <= twin_distance && rotation_angle(r, rk * half_turn) <= twin_angle)
+        twin = true;
+      if (duplicate || twin) break;
+    }
+    if (duplicate || twin) {
+      ++(twin ? result.counts.twins : result.counts.suppressed);
+      continue;
+    }
+    if (int(result.grasps.size()) >= p.k) {
+      ++result.counts.beyond_k;
+      continue;
+    }
+    result.grasps.push_back(std::move(g));
+  }
+  result.hint = result.grasps.empty() ? plan_hint(result) : "";
+}
+
+}  // namespace graspmap

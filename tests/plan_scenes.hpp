@@ -1,0 +1,68 @@
+#pragma once
+// Synthetic table scenes for the planner tests: a square table at z = 0 (world frame), a box
+// standing on it and, optionally, a second box beside it as clutter, seen by a camera above.
+#include <Eigen/Geometry>
+
+#include "analytic_shapes.hpp"
+#include "graspmap/cloud.hpp"
+
+namespace graspmap::test {
+
+inline const Eigen::Vector3d kObjectSize(0.05, 0.05, 0.10), kObjectCenter(0, 0, 0.05);
+inline const Eigen::Vector3d kClutterSize(0.04, 0.04, 0.08), kClutterCenter(0.075, 0, 0.04);
+
+/// `cloud` with `more` appended (points and normals).
+inline void append(Cloud& cloud, const Cloud& more) {
+  cloud.points.insert(cloud.points.end(), more.points.begin(), more.points.end());
+  cloud.normals.insert(cloud.normals.end(), more.normals.begin(), more.normals.end());
+}
+
+/// A box standing on z = 0: its surface without the bottom face.
+inline Cloud standing_box(const Eigen::Vector3d& size, const Eigen::Vector3d& center, double step) {
+  const Cloud box = box_cloud(size, step, center);
+  Cloud out;
+  for (std::size_t i = 0; i < box.points.size(); ++i)
+    if (box.points[i].z() > 1e-9) out.points.push_back(box.points[i]), out.normals.push_back(box.normals[i]);
+  return out;
+}
+
+/// The scene in the world frame: table (half side `half`, 5 mm grid), the object box, and the
+/// clutter box when `clutter`.
+inline Cloud table_scene_world(bool clutter, double half = 0.25) {
+  Cloud scene;
+  scene.source = "scene";
+  for (double x = -half; x <= half + 1e-9; x += 0.005)
+    for (double y = -half; y <= half + 1e-9; y += 0.005) {
+      const Eigen::Vector3d p(x, y, 0);
+      const auto under = [&](const Eigen::Vector3d& c, const Eigen::Vector3d& s) {
+        return std::abs(x - c.x()) < 0.5 * s.x() && std::abs(y - c.y()) < 0.5 * s.y();
+      };
+      if (under(kObjectCenter, kObjectSize) || (clutter && under(kClutterCenter, kClutterSize))) continue;
+      scene.points.push_back(p);
+      scene.normals.emplace_back(0, 0, 1);
+    }
+  append(scene, standing_box(kObjectSize, kObjectCenter, 0.004));
+  if (clutter) append(scene, standing_box(kClutterSize, kClutterCenter, 0.004));
+  return scene;
+}
+
+/// A camera at `eye` looking at the origin, its y axis pointing down the image (world z down).
+inline Eigen::Isometry3d camera_looking_at_origin(const Eigen::Vector3d& eye) {
+  const Eigen::Vector3d z = (-eye).normalized();
+  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
+  Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();
+  world_from_camera.linear() << x, z.cross(x), z;
+  world_from_camera.translation() = eye;
+  return world_from_camera;
+}
+
+/// The scene expressed in the camera frame of `world_from_camera`.
+inline Cloud in_camera_frame(const Cloud& world, const Eigen::Isometry3d& world_from_camera) {
+  Cloud out = world;
+  const Eigen::Isometry3d camera_from_world = world_from_camera.inverse();
+  for (auto& p : out.points) p = camera_from_world * p;
+  for (auto& n : out.normals) n = camera_from_world.linear() * n;
+  return out;
+}
+
+}  // namespace graspmap::test
