@@ -30,25 +30,31 @@ namespace graspmap::cli {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-Eigen::Vector3d parse_vector3(const std::string& text, const std::string& option) {
-  Eigen::Vector3d v;
+std::vector<double> parse_numbers(const std::string& text, std::size_t count, const std::string& option,
+                                  const std::string& form) {
+  const auto refuse = [&] {
+    throw Error(fmt::format("{}: expected {} ({} numbers), got '{}'", option, form, count, text));
+  };
+  std::vector<double> v;
   std::stringstream in(text);
   std::string part;
-  int n = 0;
   while (std::getline(in, part, ',')) {
-    if (n == 3) throw Error(fmt::format("{}: expected x,y,z (three numbers), got '{}'", option, text));
+    if (v.size() == count) refuse();
     try {
       std::size_t used = 0;
-      v[n] = std::stod(part, &used);
-      if (used != part.size() || !std::isfinite(v[n])) throw std::invalid_argument(part);
+      v.push_back(std::stod(part, &used));
+      if (used != part.size() || !std::isfinite(v.back())) refuse();
     } catch (const std::exception&) {
-      throw Error(fmt::format("{}: expected x,y,z (three numbers), got '{}'", option, text));
+      refuse();
     }
-    ++n;
   }
-  if (n != 3 || text.back() == ',')
-    throw Error(fmt::format("{}: expected x,y,z (three numbers), got '{}'", option, text));
+  if (v.size() != count || text.back() == ',') refuse();
   return v;
+}
+
+Eigen::Vector3d parse_vector3(const std::string& text, const std::string& option) {
+  const std::vector<double> v = parse_numbers(text, 3, option, "x,y,z");
+  return {v[0], v[1], v[2]};
 }
 
 void parse_support(const std::string& text, SupportParams& support) {

@@ -3,6 +3,7 @@
 // errors are thrown as graspmap::Error and reported by main.
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "graspmap/map_builder.hpp"
 #include "graspmap/object_input.hpp"
@@ -50,6 +51,11 @@ int run_info(const ViewOptions& options);
 int run_best(const ViewOptions& options);
 int run_compare(const ViewOptions& options);
 int run_quality(const std::string& contacts_file);
+
+/// Parses `count` comma-separated finite numbers; throws graspmap::Error "<option>: expected
+/// <form> (<count> numbers), got '<text>'" otherwise.
+std::vector<double> parse_numbers(const std::string& text, std::size_t count, const std::string& option,
+                                  const std::string& form);
 
 /// Parses "x,y,z" (the --pick/--viewpoint syntax); throws graspmap::Error naming the option.
 Eigen::Vector3d parse_vector3(const std::string& text, const std::string& option);

@@ -7,13 +7,19 @@ namespace graspmap::cli {
 
 using nlohmann::json;
 
-namespace {
-
 json vector_json(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 json frame_json(const Eigen::Vector3d& position, const Eigen::Quaterniond& q) {
   return {{"position", vector_json(position)}, {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
 }
+
+json measures_json(const MeasureValues& values) {
+  json measures = json::object();  // NaN (not computed) is written as null
+  for (int m = 0; m < kMeasureCount; ++m) measures[std::string(measure_names()[m])] = values[m];
+  return measures;
+}
+
+namespace {
 
 json counts_json(const MapCounts& c) {
   return {{"cells_in_grid", c.cells_in_grid},
@@ -35,13 +41,11 @@ json support_json(const GraspMap& map) {
 
 json grasp_json(const GraspMap& map, const MapCell& cell) {
   const Eigen::Isometry3d input_pose = cell_pose_in_input(map, cell);
-  json measures = json::object();  // NaN (not computed) is written as null
-  for (int m = 0; m < kMeasureCount; ++m) measures[std::string(measure_names()[m])] = cell.measures[m];
   return {{"cell_id", cell.cell_id},
           {"grade", cell.measures[kGrade]},
           {"object_frame", frame_json(cell.position, cell.rotation)},
           {"input_frame", frame_json(input_pose.translation(), Eigen::Quaterniond(input_pose.linear()))},
-          {"measures", measures},
+          {"measures", measures_json(cell.measures)},
           {"finger_support", cell.finger_support},
           {"finger_travel", cell.finger_travel},
           {"unobserved", cell.unobserved}};  // bit i: finger i closes through unobserved space

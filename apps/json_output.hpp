@@ -12,6 +12,15 @@
 
 namespace graspmap::cli {
 
+/// [x, y, z].
+nlohmann::json vector_json(const Eigen::Vector3d& v);
+
+/// {"position": [x, y, z], "quaternion_wxyz": [w, x, y, z]}.
+nlohmann::json frame_json(const Eigen::Vector3d& position, const Eigen::Quaterniond& q);
+
+/// {measure name: value}, null where not computed (NaN).
+nlohmann::json measures_json(const MeasureValues& values);
+
 /// One graspable cell: id, grade, wrist pose in the object and input frames, every measure (null:
 /// not computed), per-finger support and travel, and the unobserved bits.
 nlohmann::json grasp_json(const GraspMap& map, const MapCell& cell);

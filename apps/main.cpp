@@ -18,6 +18,7 @@
 #include "number_checks.hpp"
 #include "output_flags.hpp"
 #include "parameter_flags.hpp"
+#include "plan_command.hpp"
 #include "validate_command.hpp"
 
 namespace {
@@ -170,6 +171,8 @@ int main(int argc, char** argv) {
            "comparison.schema.json");
   graspmap::cli::ValidateOptions validate;
   graspmap::cli::add_validate_command(app, validate);
+  graspmap::cli::PlanOptions plan;
+  graspmap::cli::add_plan_command(app, plan);
   graspmap::cli::ScanCommandOptions scan;
   bool no_noise = false;
   auto* sc = app.add_subcommand("scan",
@@ -253,6 +256,7 @@ int main(int argc, char** argv) {
     if (sub == "compare") return graspmap::cli::run_compare(compare);
     if (sub == "quality") return graspmap::cli::run_quality(contacts);
     if (sub == "validate") return graspmap::cli::run_validate(validate);
+    if (sub == "plan") return graspmap::cli::run_plan(plan);
   } catch (const graspmap::Error& e) {
     return report(json_errors, "error", graspmap::cli::with_option_names(e.what()), 1);
   } catch (const std::exception& e) {

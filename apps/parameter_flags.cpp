@@ -26,6 +26,13 @@ constexpr ParamFlag kAcceptance[] = {{"min_support", "--min-support"},
                                      {"max_centroid_distance", "--max-centroid-distance"},
                                      {"max_push", "--max-push"},
                                      {"max_friction_load", "--max-friction-load"}};
+constexpr ParamFlag kPlan[] = {{"downsample", "--downsample"},
+                               {"min_table_points", "--min-table-points"},
+                               {"table_gap", "--table-gap"},
+                               {"max_width", "--max-width"},
+                               {"k", "-k"},
+                               {"min_distance", "--min-distance"},
+                               {"retreat_distance", "--retreat-distance"}};
 constexpr ParamFlag kPhysics[] = {{"finger_force", "--force"},
                                   {"close_speed", "--close-speed"},
                                   {"table_friction", "--table-friction"},
@@ -69,6 +76,13 @@ constexpr std::pair<std::string_view, std::string_view> kOther[] = {
     {"convex_pieces_from_points::depth", "--piece-depth"},
     {"PhysicsParams::object_mass", "--mass"},
     {"PhysicsParams::friction", "--friction"},
+    {"PlanParams::approach_cone", "--approach-cone (radians; the option takes degrees)"},
+    {"PlanParams::min_angle", "--min-angle (radians; the option takes degrees)"},
+    {"PlanParams::approach_direction", "--approach-dir"},
+    {"PlanParams::cluster", "--cluster"},
+    {"PlanParams::pick", "--pick"},
+    {"PlanParams::viewpoint", "--viewpoint"},
+    {"SegmentParams::min_cluster_points", "--min-cluster-points"},
 };
 
 // (Struct::field, flag), longest names first so that none is replaced inside a longer one
@@ -81,7 +95,8 @@ std::vector<std::pair<std::string, std::string>> all_names() {
                                                                        {"MeasureParams", kMeasure},
                                                                        {"SurfaceScanParams", kSurface},
                                                                        {"AcceptanceParams", kAcceptance},
-                                                                       {"PhysicsParams", kPhysics}};
+                                                                       {"PhysicsParams", kPhysics},
+                                                                       {"PlanParams", kPlan}};
   for (const auto& [group, flags] : groups)
     for (const ParamFlag& f : flags) names.emplace_back(std::string(group) + "::" + f.field, f.flag);
   for (const auto& [name, option] : kOther) names.emplace_back(name, option);
@@ -97,6 +112,7 @@ std::span<const ParamFlag> measure_flags() { return kMeasure; }
 std::span<const ParamFlag> surface_flags() { return kSurface; }
 std::span<const ParamFlag> acceptance_flags() { return kAcceptance; }
 std::span<const ParamFlag> physics_flags() { return kPhysics; }
+std::span<const ParamFlag> plan_flags() { return kPlan; }
 
 std::string with_option_names(std::string message) {
   static const std::vector<std::pair<std::string, std::string>> names = all_names();

@@ -22,6 +22,8 @@ std::span<const ParamFlag> surface_flags();     // SurfaceScanParams
 std::span<const ParamFlag> acceptance_flags();  // AcceptanceParams
 // validate's options that set PhysicsParams fields directly.
 std::span<const ParamFlag> physics_flags();
+// plan's options that set PlanParams fields directly (the angles are set in degrees, apps/plan_command.cpp).
+std::span<const ParamFlag> plan_flags();
 
 /// `message` with every parameter name that has a command-line option replaced by the option.
 std::string with_option_names(std::string message);

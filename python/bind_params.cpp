@@ -11,6 +11,7 @@
 #include "graspmap/measures.hpp"
 #include "graspmap/object_model.hpp"
 #include "graspmap/observation.hpp"
+#include "graspmap/planner.hpp"
 #include "graspmap/preprocess.hpp"
 #include "graspmap/so3_grid.hpp"
 
@@ -384,6 +385,34 @@ void bind_params(py::module_& m) {
              "that the maps compare cell by cell); None: sized from the object. Returned as a copy:\n"
              "assign a whole GridSpec.")
       .field("max_cells", &MapParams::max_cells, "refuse grids larger than this")
+      .finish();
+  StructBinder<PlanParams>(
+      m, "PlanParams",
+      "What Planner needs besides the gripper (docs/planning.md); the defaults are the CLI's.\n"
+      "Angles in radians, lengths in metres, points and directions in the world frame\n"
+      "(viewpoint: camera frame).")
+      .field("downsample", &PlanParams::downsample, "voxel-downsample the scene first (m; 0 = every point)")
+      .field("segmentation", &PlanParams::segmentation, "SegmentParams (its pick is not used)")
+      .field("min_table_points", &PlanParams::min_table_points,
+             "fewer points on the dominant plane: no table")
+      .field("table_gap", &PlanParams::table_gap,
+             "a cluster within this of the plane stands on the table (m)")
+      .value("pick", &PlanParams::pick, "the object is the cluster nearest this point, or None")
+      .value("cluster", &PlanParams::cluster, "the object is the cluster of this id, or None")
+      .value("viewpoint", &PlanParams::viewpoint, "sensor position (camera frame), or None")
+      .field("recompute_normals", &PlanParams::recompute_normals, "estimate normals even where given")
+      .field("normals", &PlanParams::normals, "NormalParams")
+      .field("map", &PlanParams::map, "MapParams of the object's map")
+      .value("approach_direction", &PlanParams::approach_direction,
+             "grasps approach within approach_cone of this direction, or None (any)")
+      .field("approach_cone", &PlanParams::approach_cone, "rad; pi = off")
+      .field("max_width", &PlanParams::max_width,
+             "largest distance between the pads at contact (m; inf = off)")
+      .field("k", &PlanParams::k, "grasps returned at most")
+      .field("min_distance", &PlanParams::min_distance, "non-maximum suppression: TCP distance (m)")
+      .field("min_angle", &PlanParams::min_angle, "non-maximum suppression: orientation difference (rad)")
+      .field("retreat_distance", &PlanParams::retreat_distance, "retreat pose height above the grasp (m)")
+      .field("frame_id", &PlanParams::frame_id, "the world frame's name")
       .finish();
 }
 

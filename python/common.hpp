@@ -94,5 +94,6 @@ void bind_params(py::module_& m);
 void bind_inputs(py::module_& m);
 void bind_maps(py::module_& m);
 void bind_building(py::module_& m);
+void bind_planning(py::module_& m);
 
 }  // namespace graspmap::python

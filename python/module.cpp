@@ -126,4 +126,5 @@ PYBIND11_MODULE(graspmap, m) {
   bind_inputs(m);
   bind_maps(m);
   bind_building(m);
+  bind_planning(m);
 }

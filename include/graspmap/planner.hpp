@@ -23,7 +23,8 @@
 namespace graspmap {
 
 struct PlanParams {
-  /// The scene is voxel-downsampled to this spacing before anything else (m; 0 = every point).
+  /// The object's and the obstacles' points are voxel-downsampled to this spacing after
+  /// segmentation, which sees every point (m; 0 = every point).
   double downsample = 0.003;
   /// Table plane (RANSAC) and clusters (Euclidean); its `pick` is not used (PlanParams::pick is).
   SegmentParams segmentation;
@@ -113,7 +114,7 @@ struct PlanCounts {
 struct PlanResult {
   std::string frame_id;
   Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();
-  std::size_t scene_points = 0;  ///< after downsampling
+  std::size_t scene_points = 0;  ///< points of the scene (finite ones)
   SupportPlane table;            ///< world frame, normal toward the camera
   std::size_t table_points = 0;
   std::vector<SceneCluster> clusters;

@@ -20,7 +20,8 @@ const std::vector<ParamField<PlanParams>>& plan_param_fields() {
   using R = ParamRange;
   static const std::vector<ParamField<P>> fields = {
       {"downsample", &P::downsample, R::NonNegative, "m",
-       "Voxel-downsample the scene to this spacing first (0 = every point)", 1.0},
+       "Voxel-downsample the object and the obstacles to this spacing after segmentation (0 = every point)",
+       1.0},
       {"min_table_points", &P::min_table_points, R::Positive, "",
        "Fewer points on the dominant plane: no table"},
       {"table_gap", &P::table_gap, R::NonNegative, "m",

@@ -30,7 +30,7 @@ std::string vector_text(const Eigen::Vector3d& v) {
 
 // The scene in the world frame and what segmentation found in it.
 struct Scene {
-  Cloud cloud;  // world frame, downsampled
+  Cloud cloud;  // world frame
   SceneSegments segments;
   PlanResult result;
 };
@@ -93,10 +93,16 @@ std::vector<SceneCluster> describe_clusters(const Cloud& cloud, const SceneSegme
 }
 
 std::string clusters_text(const std::vector<SceneCluster>& clusters) {
+  constexpr std::size_t kListed = 8;  // the rest as a count, so the message stays readable
   std::string text;
-  for (const SceneCluster& c : clusters)
+  for (const SceneCluster& c : clusters) {
+    if (std::size_t(c.id) == kListed) {
+      text += "; and " + std::to_string(clusters.size() - kListed) + " more";
+      break;
+    }
     text += (text.empty() ? "" : "; ") + std::to_string(c.id) + ": " + std::to_string(c.points) +
             " points at " + vector_text(c.centroid) + (c.on_table ? " on the table" : " off the table");
+  }
   return text;
 }
 
@@ -137,8 +143,6 @@ Scene analyse(const PlanParams& params, const Cloud& input, const Eigen::Isometr
   const auto t0 = Clock::now();
   Scene scene;
   scene.cloud = to_world(input, world_from_camera, params.viewpoint);
-  if (params.downsample > 0 && !scene.cloud.points.empty())
-    scene.cloud = downsample(scene.cloud, params.downsample);
   PlanResult& result = scene.result;
   result.frame_id = params.frame_id;
   result.world_from_camera = world_from_camera;
@@ -208,7 +212,10 @@ PlanResult Planner::plan(const Cloud& input, const Eigen::Isometry3d& world_from
   Scene scene = analyse(params_, input, world_from_camera);
   PlanResult& result = scene.result;
   const auto t0 = Clock::now();
-  const Cloud object_cloud = subset(scene.cloud, scene.segments.clusters[std::size_t(result.chosen)]);
+  // Segmentation saw every point (RANSAC counts pixels, so the table in front of the camera
+  // outweighs a farther plane); the object and the obstacles are thinned for the map.
+  Cloud object_cloud = subset(scene.cloud, scene.segments.clusters[std::size_t(result.chosen)]);
+  if (params_.downsample > 0) object_cloud = downsample(object_cloud, params_.downsample);
   ObjectInputParams object_params;
   object_params.recompute_normals = params_.recompute_normals;
   object_params.normals = params_.normals;
@@ -218,6 +225,11 @@ PlanResult Planner::plan(const Cloud& input, const Eigen::Isometry3d& world_from
   const double reach = gripper_.reach() + params_.map.simulation.approach_clearance +
                        std::max(0.0, params_.map.simulation.collision_margin);
   object_params.object.obstacles = nearby_obstacles(scene, object_cloud, reach);
+  if (params_.downsample > 0 && !object_params.object.obstacles.empty()) {
+    Cloud obstacles;
+    obstacles.points = std::move(object_params.object.obstacles);
+    object_params.object.obstacles = downsample(obstacles, params_.downsample).points;
+  }
   result.obstacle_points = object_params.object.obstacles.size();
   const ObjectModel object = prepare_object(object_cloud, object_params, progress, warning);
   result.timings["object"] = seconds_since(t0);

@@ -1,0 +1,144 @@
+#include "plan_output.hpp"
+
+#include <fmt/core.h>
+
+#include "graspmap/measures.hpp"
+#include "json_output.hpp"
+
+namespace graspmap::cli {
+
+using nlohmann::json;
+
+namespace {
+
+json pose_json(const Eigen::Isometry3d& pose, const std::string& frame_id) {
+  json j = frame_json(pose.translation(), Eigen::Quaterniond(pose.linear()));
+  j["frame_id"] = frame_id;
+  return j;
+}
+
+json planned_grasp_json(const PlanResult& r, const PlannedGrasp& g, int rank) {
+  return {{"rank", rank},
+          {"cell_id", g.cell.cell_id},
+          {"score", g.score},
+          {"frame_id", r.frame_id},
+          {"wrist_pose", pose_json(g.world_from_wrist, r.frame_id)},
+          {"wrist_pose_object", pose_json(g.object_from_wrist, "object")},
+          {"wrist_pose_camera", pose_json(g.camera_from_wrist, "camera")},
+          {"tcp", vector_json(g.tcp)},
+          {"opening_width", g.opening_width},
+          {"approach", vector_json(g.approach)},
+          {"closing", vector_json(g.closing)},
+          {"pre_grasp_pose", pose_json(g.world_from_pregrasp, r.frame_id)},
+          {"retreat_pose", pose_json(g.world_from_retreat, r.frame_id)},
+          {"measures", measures_json(g.cell.measures)},
+          {"finger_support", g.cell.finger_support},
+          {"finger_travel", g.cell.finger_travel},
+          {"unobserved", g.cell.unobserved}};
+}
+
+json rejected_json(const PlanResult& r) {
+  const OutcomeCounts& o = r.map.outcomes;
+  const PlanCounts& c = r.counts;
+  return {{"collision_table", o.collision_support},
+          {"collision_object", o.collision_object},
+          {"collision_other_clusters", o.collision_obstacle},
+          {"too_few_contacts", o.too_few_contacts},
+          {"support", o.rejected_support},
+          {"friction_cone", o.rejected_friction_cone},
+          {"centroid_distance", o.rejected_centroid_distance},
+          {"push", o.rejected_push},
+          {"friction_load", o.rejected_friction_load},
+          {"approach_cone", c.outside_cone},
+          {"max_width", c.too_wide},
+          {"finger_swapped_twins", c.twins},
+          {"suppressed", c.suppressed},
+          {"beyond_k", c.beyond_k}};
+}
+
+}  // namespace
+
+json plan_json(const PlanResult& r, const std::string& input, const std::string& gripper) {
+  json clusters = json::array();
+  for (const SceneCluster& c : r.clusters)
+    clusters.push_back({{"id", c.id},
+                        {"points", c.points},
+                        {"centroid", vector_json(c.centroid)},
+                        {"extent", vector_json(c.extent)},
+                        {"height", c.height},
+                        {"camera_distance", c.camera_distance},
+                        {"on_table", c.on_table}});
+  json grasps = json::array();
+  for (std::size_t i = 0; i < r.grasps.size(); ++i)
+    grasps.push_back(planned_grasp_json(r, r.grasps[i], int(i) + 1));
+  return {{"input", input},
+          {"gripper", gripper},
+          {"frame_id", r.frame_id},
+          {"quaternion_order", "wxyz"},
+          {"world_from_camera", pose_json(r.world_from_camera, r.frame_id)},
+          {"scene_points", r.scene_points},
+          {"table",
+           {{"normal", vector_json(r.table.normal)}, {"offset", r.table.offset}, {"points", r.table_points}}},
+          {"clusters", clusters},
+          {"chosen_cluster", r.chosen},
+          {"chosen_by", r.chosen_by},
+          {"obstacle_points", r.obstacle_points},
+          {"map",
+           {{"cells_evaluated", r.map.counts.cells_evaluated},
+            {"cells_collision_free", r.map.counts.cells_collision_free},
+            {"cells_graspable", r.map.counts.cells_graspable}}},
+          {"rejected", rejected_json(r)},
+          {"grasps", grasps},
+          {"hint", r.hint.empty() ? json(nullptr) : json(r.hint)},
+          {"timings", r.timings}};
+}
+
+void print_clusters(const PlanResult& r) {
+  fmt::print("table: n = [{:+.4f} {:+.4f} {:+.4f}], offset {:+.4f} m ({} points; {} frame)\n",
+             r.table.normal.x(), r.table.normal.y(), r.table.normal.z(), r.table.offset, r.table_points,
+             r.frame_id);
+  fmt::print("clusters ({} frame):\n", r.frame_id);
+  for (const SceneCluster& c : r.clusters)
+    fmt::print(
+        "  {} {:>2}: {:>6} points, centroid [{:+.3f} {:+.3f} {:+.3f}] m, extent [{:.3f} {:.3f} {:.3f}] m, "
+        "{:.3f} m from the camera, {}\n",
+        c.id == r.chosen ? '*' : ' ', c.id, c.points, c.centroid.x(), c.centroid.y(), c.centroid.z(),
+        c.extent.x(), c.extent.y(), c.extent.z(), c.camera_distance,
+        c.on_table ? "on the table" : "off the table");
+  if (r.chosen >= 0) fmt::print("object: cluster {} ({})\n", r.chosen, r.chosen_by);
+}
+
+void print_plan_text(const PlanResult& r) {
+  fmt::print(
+      "map: {} cells evaluated, {} collision-free, {} graspable; {} obstacle points; {:.2f} s in all\n",
+      r.map.counts.cells_evaluated, r.map.counts.cells_collision_free, r.map.counts.cells_graspable,
+      r.obstacle_points, r.timings.count("total") ? r.timings.at("total") : 0.0);
+  const OutcomeCounts& o = r.map.outcomes;
+  const PlanCounts& c = r.counts;
+  fmt::print(
+      "rejected: {} hit the table, {} the object, {} other clusters; {} too few contacts; {} by the "
+      "acceptance "
+      "tests; {} outside the approach cone, {} too wide; {} finger-swapped twins, {} near a better grasp\n",
+      o.collision_support, o.collision_object, o.collision_obstacle, o.too_few_contacts,
+      o.rejected_support + o.rejected_friction_cone + o.rejected_centroid_distance + o.rejected_push +
+          o.rejected_friction_load,
+      c.outside_cone, c.too_wide, c.twins, c.suppressed);
+  if (r.grasps.empty()) {
+    fmt::print("no grasp: {}\n", r.hint);
+    return;
+  }
+  fmt::print("{} grasps ({} frame; quaternions as w, x, y, z):\n", r.grasps.size(), r.frame_id);
+  for (std::size_t i = 0; i < r.grasps.size(); ++i) {
+    const PlannedGrasp& g = r.grasps[i];
+    const Eigen::Vector3d t = g.world_from_wrist.translation();
+    const Eigen::Quaterniond q(g.world_from_wrist.linear());
+    fmt::print(
+        "#{:<3} score {:.4f}  wrist [{:+.4f} {:+.4f} {:+.4f}] m  q_wxyz [{:+.4f} {:+.4f} {:+.4f} {:+.4f}]  "
+        "tcp [{:+.4f} {:+.4f} {:+.4f}]  width {:.4f} m  approach [{:+.3f} {:+.3f} {:+.3f}]{}\n",
+        i + 1, g.score, t.x(), t.y(), t.z(), q.w(), q.x(), q.y(), q.z(), g.tcp.x(), g.tcp.y(), g.tcp.z(),
+        g.opening_width, g.approach.x(), g.approach.y(), g.approach.z(),
+        g.cell.unobserved ? "  UNOBSERVED" : "");
+  }
+}
+
+}  // namespace graspmap::cli

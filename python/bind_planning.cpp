@@ -1,0 +1,161 @@
+// The Planner (docs/planning.md): numpy scene in, clusters and grasps out; planning runs without
+// the GIL, with a Python progress callback and Ctrl-C as build_map.
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "common.hpp"
+#include "graspmap/error.hpp"
+#include "graspmap/planner.hpp"
+#include "progress_bridge.hpp"
+
+namespace graspmap::python {
+
+namespace {
+
+Cloud scene_cloud(const DoubleArray& points, const std::optional<DoubleArray>& normals,
+                  const std::optional<DoubleArray>& viewpoint) {
+  Cloud cloud =
+      make_cloud(array_to_vectors(points, "points"),
+                 normals ? array_to_vectors(*normals, "normals") : std::vector<Eigen::Vector3d>{}, "scene");
+  if (viewpoint) cloud.viewpoint = to_vector3(*viewpoint, "viewpoint");
+  return cloud;
+}
+
+PlanResult py_plan(const Planner& planner, const DoubleArray& points,
+                   const std::optional<DoubleArray>& normals, const std::optional<DoubleArray>& viewpoint,
+                   const std::optional<DoubleArray>& world_from_camera, const py::object& progress) {
+  if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
+    throw py::type_error("Planner.plan: progress must be a callable (done, total) -> bool, or None");
+  const Cloud cloud = scene_cloud(points, normals, viewpoint);
+  const Eigen::Isometry3d pose = world_from_camera ? to_isometry(*world_from_camera, "world_from_camera")
+                                                   : Eigen::Isometry3d::Identity();
+  ProgressBridge bridge(progress);
+  try {
+    py::gil_scoped_release release;
+    return planner.plan(cloud, pose, std::ref(bridge));
+  } catch (const Cancelled&) {
+    if (bridge.error()) throw *bridge.error();
+    throw;
+  }
+}
+
+PlanResult py_segment(const Planner& planner, const DoubleArray& points,
+                      const std::optional<DoubleArray>& normals,
+                      const std::optional<DoubleArray>& world_from_camera) {
+  const Cloud cloud = scene_cloud(points, normals, std::nullopt);
+  const Eigen::Isometry3d pose = world_from_camera ? to_isometry(*world_from_camera, "world_from_camera")
+                                                   : Eigen::Isometry3d::Identity();
+  py::gil_scoped_release release;
+  return planner.segment(cloud, pose);
+}
+
+template <class T>
+py::array_t<double> stacked(const std::vector<T>& items,
+                            const std::function<Eigen::Vector3d(const T&)>& get) {
+  std::vector<Eigen::Vector3d> v;
+  v.reserve(items.size());
+  for (const T& item : items) v.push_back(get(item));
+  return vectors_to_array(v);
+}
+
+}  // namespace
+
+void bind_planning(py::module_& m) {
+  py::class_<SceneCluster>(m, "SceneCluster", "One cluster of the scene (world frame).")
+      .def_readonly("id", &SceneCluster::id)
+      .def_readonly("points", &SceneCluster::points, "point count")
+      .def_property_readonly("centroid", [](const SceneCluster& c) { return Eigen::Vector3d(c.centroid); })
+      .def_property_readonly(
+          "extent", [](const SceneCluster& c) { return Eigen::Vector3d(c.extent); },
+          "side lengths of its world-axis bounding box (m)")
+      .def_readonly("height", &SceneCluster::height, "its lowest point's height above the table (m)")
+      .def_readonly("camera_distance", &SceneCluster::camera_distance,
+                    "its nearest point's distance from the camera")
+      .def_readonly("on_table", &SceneCluster::on_table);
+
+  py::class_<PlannedGrasp>(
+      m, "PlannedGrasp",
+      "One grasp: poses as 4x4 frame_from_wrist matrices (z = approach, x = closing of finger 1).")
+      .def_readonly("cell", &PlannedGrasp::cell, "the map cell (object frame, measures)")
+      .def_readonly("score", &PlannedGrasp::score)
+      .def_property_readonly("world_from_wrist",
+                             [](const PlannedGrasp& g) { return isometry_to_array(g.world_from_wrist); })
+      .def_property_readonly("object_from_wrist",
+                             [](const PlannedGrasp& g) { return isometry_to_array(g.object_from_wrist); })
+      .def_property_readonly("camera_from_wrist",
+                             [](const PlannedGrasp& g) { return isometry_to_array(g.camera_from_wrist); })
+      .def_property_readonly("world_from_pregrasp",
+                             [](const PlannedGrasp& g) { return isometry_to_array(g.world_from_pregrasp); })
+      .def_property_readonly("world_from_retreat",
+                             [](const PlannedGrasp& g) { return isometry_to_array(g.world_from_retreat); })
+      .def_property_readonly(
+          "quaternion_wxyz",
+          [](const PlannedGrasp& g) {
+            return quaternion_to_array(Eigen::Quaterniond(g.world_from_wrist.linear()));
+          },
+          "world-frame wrist orientation, (w, x, y, z)")
+      .def_property_readonly("tcp", [](const PlannedGrasp& g) { return Eigen::Vector3d(g.tcp); })
+      .def_readonly("opening_width", &PlannedGrasp::opening_width)
+      .def_property_readonly("approach", [](const PlannedGrasp& g) { return Eigen::Vector3d(g.approach); })
+      .def_property_readonly("closing", [](const PlannedGrasp& g) { return Eigen::Vector3d(g.closing); });
+
+  py::class_<PlanResult>(m, "PlanResult", "What Planner.plan found: the scene, the object's map, the grasps.")
+      .def_readonly("frame_id", &PlanResult::frame_id)
+      .def_property_readonly("world_from_camera",
+                             [](const PlanResult& r) { return isometry_to_array(r.world_from_camera); })
+      .def_readonly("scene_points", &PlanResult::scene_points)
+      .def_readonly("table", &PlanResult::table, "SupportPlane, world frame, normal toward the camera")
+      .def_readonly("table_points", &PlanResult::table_points)
+      .def_readonly("clusters", &PlanResult::clusters)
+      .def_readonly("chosen", &PlanResult::chosen, "the object's cluster id")
+      .def_readonly("chosen_by", &PlanResult::chosen_by)
+      .def_readonly("obstacle_points", &PlanResult::obstacle_points)
+      .def_readonly("map", &PlanResult::map, "the object's GraspMap (input frame = world)")
+      .def_readonly("grasps", &PlanResult::grasps, "best first")
+      .def_property_readonly(
+          "tcps",
+          [](const PlanResult& r) {
+            return stacked<PlannedGrasp>(r.grasps, [](const PlannedGrasp& g) { return g.tcp; });
+          },
+          "(k, 3) TCPs, world frame")
+      .def_property_readonly(
+          "rejected",
+          [](const PlanResult& r) {
+            const OutcomeCounts& o = r.map.outcomes;
+            py::dict d;
+            d["collision_table"] = o.collision_support;
+            d["collision_object"] = o.collision_object;
+            d["collision_other_clusters"] = o.collision_obstacle;
+            d["too_few_contacts"] = o.too_few_contacts;
+            d["acceptance"] = o.rejected_support + o.rejected_friction_cone + o.rejected_centroid_distance +
+                              o.rejected_push + o.rejected_friction_load;
+            d["approach_cone"] = r.counts.outside_cone;
+            d["max_width"] = r.counts.too_wide;
+            d["finger_swapped_twins"] = r.counts.twins;
+            d["suppressed"] = r.counts.suppressed;
+            d["beyond_k"] = r.counts.beyond_k;
+            return d;
+          },
+          "rejected candidates by reason")
+      .def_readonly("hint", &PlanResult::hint, "why there is no grasp ('' when there are)")
+      .def_readonly("timings", &PlanResult::timings);
+
+  py::class_<Planner>(m, "Planner", "Grasps on the object of a table scene (docs/planning.md).")
+      .def(py::init<GripperModel, PlanParams>(), py::arg("gripper"), py::arg("params") = PlanParams{},
+           "Checks and copies the parameters and the gripper (later changes to them do not affect it).")
+      .def("plan", &py_plan, py::arg("points"), py::arg("normals") = py::none(),
+           py::arg("viewpoint") = py::none(), py::arg("world_from_camera") = py::none(),
+           py::arg("progress") = py::none(),
+           "Plans on a scene given as (N, 3) points in the camera frame (optional (N, 3) normals and a\n"
+           "viewpoint, camera frame) placed by the 4x4 world_from_camera (default identity). The GIL\n"
+           "is released while planning; progress(done, total) as build_map's; returns a PlanResult.")
+      .def("segment", &py_segment, py::arg("points"), py::arg("normals") = py::none(),
+           py::arg("world_from_camera") = py::none(),
+           "Only the table and the clusters (and the object chosen) of the scene: a PlanResult without\n"
+           "a map or grasps.")
+      .def_property_readonly("params", [](const Planner& p) { return p.params(); });
+}
+
+}  // namespace graspmap::python
