@@ -212,11 +212,12 @@ GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const
   if (params.method == ScanMethod::Volume) {
     // Every cell of the grid, simulated: the exhaustive baseline.
     Progress progress(progress_fn, ProgressStage::Evaluation, map.grid.cell_count());
-    outputs = run_blocks(map.grid.voxel_count(), 64, orientations, params.threads, progress,
-                         [&](std::int64_t voxel, ThreadState& state, BlockOutput& out) {
-                           for (int o = 0; o < orientations; ++o)
-                             evaluate_into(evaluator, params.acceptance, map.grid.cell_id(voxel, o), state, out);
-                         });
+    outputs =
+        run_blocks(map.grid.voxel_count(), 64, orientations, params.threads, progress,
+                   [&](std::int64_t voxel, ThreadState& state, BlockOutput& out) {
+                     for (int o = 0; o < orientations; ++o)
+                       evaluate_into(evaluator, params.acceptance, map.grid.cell_id(voxel, o), state, out);
+                   });
     map.timings["candidates"] = 0;
   } else {
     const auto t0 = Clock::now();
