@@ -82,8 +82,8 @@ print("\n| acceptance rule (support >= 0.1, friction cone, and) | kept | precisi
 base = (M[:, I["support"]] >= 0.1) & (M[:, I["friction_cone"]] == 1)
 rules = [("centroid_distance <= 0.5 (the previous default)", M[:, I["centroid_distance"]] <= 0.5)]
 rules += [(f"friction_load <= {L}", finite(M[:, I["friction_load"]]) <= L) for L in (0.25, 0.35, 0.5, 0.75, 1.0)]
-rules += [(f"friction_load <= 0.75, push <= {P * 1000:.0f} mm",
-           (finite(M[:, I["friction_load"]]) <= 0.75) & (M[:, I["push"]] <= P)) for P in (0.01, 0.015, 0.02)]
+rules += [(f"friction_load <= 0.5, push <= {P * 1000:.0f} mm",
+           (finite(M[:, I["friction_load"]]) <= 0.5) & (M[:, I["push"]] <= P)) for P in (0.01, 0.015, 0.02)]
 for label, r in rules:
     keep = base & r
     print(f"| {label} | {keep.sum()} | {ok[keep].mean():.3f} | {(keep & ok).sum() / ok.sum():.3f} |")

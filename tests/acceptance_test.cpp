@@ -85,7 +85,7 @@ TEST_F(AcceptanceBox, KeptCellsAreExactlyTheTouchingCellsThatPassEveryTest) {
   EXPECT_EQ(kept.parameters.at("require_friction_cone"), 1.0);
   EXPECT_EQ(kept.parameters.at("max_centroid_distance"), 1.0);
   EXPECT_EQ(kept.parameters.at("max_push"), 0.02);
-  EXPECT_EQ(kept.parameters.at("max_friction_load"), 0.75);
+  EXPECT_EQ(kept.parameters.at("max_friction_load"), 0.5);
   EXPECT_EQ(kept.parameters.at("acceptance_applied"), 1.0);
 }
 
@@ -142,9 +142,9 @@ TEST_F(AcceptanceBox, EachTestRejectsCellsTheOthersKeep) {
   m[kPush] = 0.5;
   loose.max_push = 1;  // >= 1: off
   EXPECT_TRUE(accepted(m, loose));
-  m[kFrictionLoad] = 0.76;  // past the 0.75 default
+  m[kFrictionLoad] = 0.51;  // past the 0.5 default
   EXPECT_FALSE(accepted(m, loose));
-  m[kFrictionLoad] = 0.75;
+  m[kFrictionLoad] = 0.5;
   EXPECT_TRUE(accepted(m, loose));
   m[kFrictionLoad] = INFINITY;
   loose.max_friction_load = INFINITY;  // off

@@ -43,8 +43,9 @@ TEST(CliProgress, ComputePrintsLinesForEveryStageWithRateAndEta) {
   const EveryReport every;
   const test::CliRun r = run_cli(compute_args(cloud, dir.file("m.h5"), ""), dir);
   ASSERT_EQ(r.code, 0) << r.err;
-  const std::regex line(R"(^(reading|normals|candidates|evaluation|writing): \d+\.\d% \(.* of .*\) in )"
-                        R"(\d+\.\d s, .* (MB|points|orientations|cells)/s, (ETA .*|done)$)");
+  const std::regex line(
+      R"(^(reading|normals|object model|map setup|candidates|evaluation|writing): \d+\.\d% \(.* of .*\) in )"
+      R"(\d+\.\d s, .* (MB|points|steps|orientations|cells)/s, (ETA .*|done)$)");
   std::set<std::string> stages, with_eta, done;
   std::istringstream err(r.err);
   for (std::string l; std::getline(err, l);) {
@@ -54,7 +55,8 @@ TEST(CliProgress, ComputePrintsLinesForEveryStageWithRateAndEta) {
     if (std::regex_search(l, std::regex(R"(ETA \d)"))) with_eta.insert(stage);
     if (l.ends_with(", done")) done.insert(stage);
   }
-  const std::set<std::string> all = {"reading", "normals", "candidates", "evaluation", "writing"};
+  const std::set<std::string> all = {"reading",    "normals",    "object model", "map setup",
+                                     "candidates", "evaluation", "writing"};
   EXPECT_EQ(stages, all) << r.err;
   EXPECT_EQ(done, all) << r.err;  // every stage ends with its 100% line
   for (const char* s : {"normals", "candidates", "evaluation"}) EXPECT_TRUE(with_eta.count(s)) << s;

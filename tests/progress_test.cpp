@@ -44,9 +44,12 @@ TEST(ProgressStages, HaveNamesAndUnits) {
   EXPECT_EQ(progress_unit(ProgressStage::Reading), "bytes");
   EXPECT_EQ(progress_unit(ProgressStage::Normals), "points");
   EXPECT_EQ(progress_unit(ProgressStage::Evaluation), "cells");
-  for (ProgressStage s : {ProgressStage::Reading, ProgressStage::Segmentation, ProgressStage::Clustering,
-                          ProgressStage::Normals, ProgressStage::Candidates, ProgressStage::Evaluation,
-                          ProgressStage::Writing, ProgressStage::PhysicsTrials}) {
+  EXPECT_EQ(progress_stage_name(ProgressStage::Model), "object model");
+  EXPECT_EQ(progress_unit(ProgressStage::Setup), "steps");
+  for (ProgressStage s :
+       {ProgressStage::Reading, ProgressStage::Segmentation, ProgressStage::Clustering,
+        ProgressStage::Normals, ProgressStage::Model, ProgressStage::Setup, ProgressStage::Candidates,
+        ProgressStage::Evaluation, ProgressStage::Writing, ProgressStage::PhysicsTrials}) {
     EXPECT_NE(progress_stage_name(s), "unknown");
     EXPECT_FALSE(progress_unit(s).empty());
   }
@@ -194,9 +197,17 @@ TEST(ReaderProgress, LoadObjectReportsReadingThenNormals) {
   p.normals.k = 8;
   const ObjectModel reported = load_object(path, p, log.fn());
   EXPECT_TRUE(log.complete());
-  EXPECT_EQ(log.stages(), (std::vector<ProgressStage>{ProgressStage::Reading, ProgressStage::Normals}));
+  EXPECT_EQ(log.stages(), (std::vector<ProgressStage>{ProgressStage::Reading, ProgressStage::Normals,
+                                                      ProgressStage::Model}));
   const ObjectModel quiet = load_object(path, p);
   EXPECT_EQ(reported.normals(), quiet.normals());
+  EXPECT_EQ(reported.points(), quiet.points());
+  EXPECT_EQ(reported.spacing(), quiet.spacing());
+  // The object model's steps, cancellable at the start and between steps.
+  for (bool at_start : {true, false}) {
+    ProgressLog stopped(stop_in(ProgressStage::Model, at_start));
+    expect_cancelled([&] { load_object(path, p, stopped.fn()); }, ProgressStage::Model);
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -271,8 +282,13 @@ TEST_F(BuildProgress, SurfaceScanReportsCandidatesThenEvaluationAndChangesNothin
   ProgressLog log;
   const GraspMap reported = build_map(object_, gripper_, params(ScanMethod::Surface, 2), log.fn());
   EXPECT_TRUE(log.complete());
-  EXPECT_EQ(log.stages(), (std::vector<ProgressStage>{ProgressStage::Candidates, ProgressStage::Evaluation}));
-  EXPECT_EQ(log.reports.front().total, 72);  // orientations
+  EXPECT_EQ(log.stages(), (std::vector<ProgressStage>{ProgressStage::Setup, ProgressStage::Candidates,
+                                                      ProgressStage::Evaluation}));
+  EXPECT_EQ(log.reports.front().total, 2);  // the set-up's steps: grid, evaluator
+  const auto candidates = std::find_if(log.reports.begin(), log.reports.end(),
+                                       [](const auto& r) { return r.stage == ProgressStage::Candidates; });
+  ASSERT_NE(candidates, log.reports.end());
+  EXPECT_EQ(candidates->total, 72);  // orientations
   EXPECT_EQ(log.reports.back().total, reported.counts.cells_evaluated);
   EXPECT_EQ(log.intermediate(ProgressStage::Candidates), 71u);  // one per orientation
   ASSERT_EQ(reported.cells.size(), quiet.cells.size());
@@ -288,13 +304,13 @@ TEST_F(BuildProgress, VolumeScanReportsEveryCellOfTheGrid) {
   ProgressLog log;
   const GraspMap map = build_map(object_, gripper_, params(ScanMethod::Volume, 2), log.fn());
   EXPECT_TRUE(log.complete());
-  EXPECT_EQ(log.stages(), std::vector<ProgressStage>{ProgressStage::Evaluation});
+  EXPECT_EQ(log.stages(), (std::vector<ProgressStage>{ProgressStage::Setup, ProgressStage::Evaluation}));
   EXPECT_EQ(log.reports.back().total, map.grid.cell_count());
   EXPECT_GE(log.intermediate(ProgressStage::Evaluation), 2u);
 }
 
 TEST_F(BuildProgress, ReturningFalseCancelsCandidatesOrEvaluation) {
-  for (ProgressStage stage : {ProgressStage::Candidates, ProgressStage::Evaluation}) {
+  for (ProgressStage stage : {ProgressStage::Setup, ProgressStage::Candidates, ProgressStage::Evaluation}) {
     for (bool at_start : {true, false}) {
       ProgressLog log(stop_in(stage, at_start));
       expect_cancelled([&] { build_map(object_, gripper_, params(ScanMethod::Surface, 2), log.fn()); },

@@ -64,12 +64,10 @@ TEST(YcbMaps, EveryScanIsGraspableByEveryShippedGripperThatFitsIt) {
       const MapCell& best = *best_cells(map, 1).front();
       // The best grasp is antipodal, holds the weight with margin, and its pads are aligned with
       // the surface within the grid's spacing (the 72-rotation grid is up to ~56 degrees from
-      // any rotation, docs/so3-grid.md) -- but for the bowl, whose grasps pinch its rounded rim,
-      // where a patch's mean normal turns away from the pad.
+      // any rotation, docs/so3-grid.md).
       EXPECT_EQ(best.measures[kFrictionCone], 1.0);
       EXPECT_LE(best.measures[kFrictionLoad], params.acceptance.max_friction_load);
-      const bool rim = mesh.filename() == "bowl_visual.obj";
-      EXPECT_GT(best.measures[kAlignmentMin], rim ? 0.3 : std::cos(56 * M_PI / 180));
+      EXPECT_GT(best.measures[kAlignmentMin], std::cos(56 * M_PI / 180));
       int touching = 0;
       for (int support : best.finger_support) touching += support > 0;
       EXPECT_GE(touching, 2);
@@ -77,8 +75,8 @@ TEST(YcbMaps, EveryScanIsGraspableByEveryShippedGripperThatFitsIt) {
   }
   // The master chef can (10.2 cm across) is wider than both parallel grippers' apertures (85 and
   // 80 mm): no grasp. The bowl's only grasps pinch its rim, at the object's radius from its
-  // centroid: its weight's torque, with the shake's accelerations, needs more of the Franka hand's
-  // 70 N than max_friction_load allows (the 2F-85's 235 N hold it at this coarse resolution). The
+  // centroid: its weight's torque, with the shake's accelerations, needs more than half the pads'
+  // friction (max_friction_load; at this coarse resolution for the 2F-85's 235 N too). The
   // cracker box's estimated 1.15 kg, turned by the shake about a grasp beside its centroid, swings
   // its mass: more torsion than either parallel gripper gives. On their table (the meshes stand
   // on z = 0) the radial hand's pads only graze the flat banana (min_support), and what it can
@@ -87,6 +85,7 @@ TEST(YcbMaps, EveryScanIsGraspableByEveryShippedGripperThatFitsIt) {
   const std::set<std::string> expected = {"franka-hand 002_master_chef_can_converted.ply",
                                           "robotiq-2f85 002_master_chef_can_converted.ply",
                                           "franka-hand bowl_visual.obj",
+                                          "robotiq-2f85 bowl_visual.obj",
                                           "franka-hand cracker_box_visual.obj",
                                           "robotiq-2f85 cracker_box_visual.obj",
                                           "radial-3f bowl_visual.obj",

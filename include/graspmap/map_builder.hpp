@@ -49,9 +49,10 @@ struct AcceptanceParams {
   double max_push = 0.02;
   /// The friction_load measure (the share of the pads' friction and grip needed to hold the
   /// object's weight, also while it is lifted and shaken) must not exceed this: below 1 leaves a
-  /// margin for the model's errors (inf = off). 0.75: the table-trial study's choice
-  /// (docs/validation.md, "Maps on a table").
-  double max_friction_load = 0.75;
+  /// margin for the model's errors (inf = off). 0.5: the table-trial studies' choice
+  /// (docs/validation.md, "Maps on a table": 0.75 keeps 4 % more of the successes at the same
+  /// precision, but the top 10 % of the maps then succeed less often).
+  double max_friction_load = 0.5;
   /// Apply these tests to single-view clouds (objects with a viewpoint) too. Off by default: the
   /// far side is missing and the silhouette points a pad rests on are sparse, so support and the
   /// friction-cone test cannot certify such grasps; their unobserved flags carry the doubt.

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "graspmap/cloud.hpp"
+#include "graspmap/progress.hpp"
 #include "graspmap/support.hpp"
 
 namespace graspmap {
@@ -57,7 +58,9 @@ class ObjectModel {
   /// Builds the model. The cloud must have normals (see estimate_normals). Throws
   /// graspmap::Error when the cloud has too few points, its normals are missing or its shape fails
   /// the checks of ObjectParams (one point, a line, an absurd extent, float32 precision lost).
-  ObjectModel(const Cloud& cloud, const ObjectParams& params = {});
+  /// Reports ProgressStage::Model by steps (checks, shape, frame, search index, spacing, noise)
+  /// and is cancelled (graspmap::Cancelled) through `progress`.
+  ObjectModel(const Cloud& cloud, const ObjectParams& params = {}, const ProgressFn& progress = {});
   ~ObjectModel();
   ObjectModel(ObjectModel&&) noexcept;
   ObjectModel& operator=(ObjectModel&&) noexcept;

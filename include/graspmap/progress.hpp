@@ -12,20 +12,23 @@ namespace graspmap {
 /// The stages that report progress, in the order a `graspmap compute` run meets them. Each has
 /// one unit of work (progress_unit).
 enum class ProgressStage {
-  Reading,        ///< parsing a cloud or mesh file (read_cloud, read_mesh): bytes
-  Segmentation,   ///< the dominant plane's RANSAC (segment_object): iterations
-  Clustering,     ///< Euclidean clustering of the points off the plane (segment_object): points
-  Normals,        ///< normal estimation: points fitted, then points oriented (estimate_normals)
-  Candidates,     ///< the surface scan's candidate cells (build_map): orientations
-  Evaluation,     ///< simulating and measuring cells (build_map): cells
-  Writing,        ///< writing a map (write_map): bytes of cell data
+  Reading,       ///< parsing a cloud or mesh file (read_cloud, read_mesh): bytes
+  Segmentation,  ///< the dominant plane's RANSAC (segment_object): iterations
+  Clustering,    ///< Euclidean clustering of the points off the plane (segment_object): points
+  Normals,       ///< normal estimation: points fitted, then points oriented (estimate_normals)
+  Model,         ///< the object model: checks, frame, search index, spacing, noise (ObjectModel): steps
+  Setup,       ///< the map's set-up: grid, simulator, mass and inertia, observation model (build_map): steps
+  Candidates,  ///< the surface scan's candidate cells (build_map): orientations
+  Evaluation,  ///< simulating and measuring cells (build_map): cells
+  Writing,     ///< writing a map (write_map): bytes of cell data
   PhysicsTrials,  ///< validation trials (run_trials, run_validation): trials
 };
 
-/// "reading", "segmentation", "clustering", "normals", "candidates", "evaluation", "writing",
-/// "physics trials".
+/// "reading", "segmentation", "clustering", "normals", "object model", "map setup", "candidates",
+/// "evaluation", "writing", "physics trials".
 std::string_view progress_stage_name(ProgressStage stage);
-/// The unit of done and total: "bytes", "iterations", "points", "orientations", "cells", "trials".
+/// The unit of done and total: "bytes", "iterations", "points", "steps", "orientations", "cells",
+/// "trials".
 std::string_view progress_unit(ProgressStage stage);
 
 /// Called now and then with the stage, the work done in it and its total work; from any thread,

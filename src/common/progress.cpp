@@ -12,6 +12,10 @@ std::string_view progress_stage_name(ProgressStage stage) {
       return "clustering";
     case ProgressStage::Normals:
       return "normals";
+    case ProgressStage::Model:
+      return "object model";
+    case ProgressStage::Setup:
+      return "map setup";
     case ProgressStage::Candidates:
       return "candidates";
     case ProgressStage::Evaluation:
@@ -34,6 +38,9 @@ std::string_view progress_unit(ProgressStage stage) {
     case ProgressStage::Clustering:
     case ProgressStage::Normals:
       return "points";
+    case ProgressStage::Model:
+    case ProgressStage::Setup:
+      return "steps";
     case ProgressStage::Candidates:
       return "orientations";
     case ProgressStage::Evaluation:

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "common/messages.hpp"
+#include "common/progress.hpp"
 #include "geometry/cloud_checks.hpp"
 #include "geometry/point_index.hpp"
 #include "geometry/point_stats.hpp"
@@ -105,7 +106,8 @@ double median_plane_residual(const std::vector<Eigen::Vector3d>& pts, const Poin
 
 }  // namespace
 
-ObjectModel::ObjectModel(const Cloud& cloud, const ObjectParams& params) {
+ObjectModel::ObjectModel(const Cloud& cloud, const ObjectParams& params, const ProgressFn& progress_fn) {
+  detail::Progress progress(progress_fn, ProgressStage::Model, 6);
   const std::size_t n = cloud.points.size();
   const std::size_t need = std::size_t(std::max(params.min_points, 1));
   if (n < need)
@@ -126,6 +128,8 @@ ObjectModel::ObjectModel(const Cloud& cloud, const ObjectParams& params) {
 
   if (params.support && !params.support->valid())
     detail::fail(cloud.source, "the support plane must have a finite unit normal and a finite offset");
+  progress.set(1);
+  progress.check();
   std::optional<Eigen::Vector3d> viewpoint = cloud.viewpoint;
   if (viewpoint && !viewpoint->allFinite()) detail::fail(cloud.source, "the viewpoint is not finite");
   if (viewpoint && inside_hull(cloud.points, *viewpoint)) {
@@ -134,6 +138,8 @@ ObjectModel::ObjectModel(const Cloud& cloud, const ObjectParams& params) {
     viewpoint_ignored_ = true;
   }
   check_shape(cloud.points, params, viewpoint.has_value(), cloud.source, warnings_);
+  progress.set(2);
+  progress.check();
   Eigen::Matrix3d R;
   Eigen::Vector3d origin;
   if (params.input_from_object) {
@@ -179,9 +185,16 @@ ObjectModel::ObjectModel(const Cloud& cloud, const ObjectParams& params) {
   }
   if (params.support) support_ = params.support->transformed(input_from_object_.inverse(Eigen::Isometry));
   source_ = cloud.source;
+  progress.set(3);
+  progress.check();
   index_ = std::make_unique<PointIndex>(points_);
+  progress.set(4);
+  progress.check();
   spacing_ = median_neighbour_distance(points_, *index_);
+  progress.set(5);
+  progress.check();
   noise_ = median_plane_residual(points_, *index_);
+  progress.finish();
 }
 
 ObjectModel::~ObjectModel() = default;

@@ -76,7 +76,7 @@ ObjectModel prepare_object(Cloud cloud, const ObjectInputParams& params, const P
     estimate_normals(cloud, normal_params, progress);
   }
   if (!object.support) object.support = choose_support(cloud, params.support, table);
-  ObjectModel model(cloud, object);  // its messages name cloud.source already
+  ObjectModel model(cloud, object, progress);  // its messages name cloud.source already
   if (warning)
     for (const std::string& w : model.warnings()) warning(w);
   return model;

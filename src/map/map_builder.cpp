@@ -186,8 +186,11 @@ GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const
         throw Error(std::string("grade weights: '") + std::string(measure_names()[m]) +
                     "' is weighted but the wrench measures are not computed (MeasureParams::wrench is off)");
   check(params);
+  Progress setup(progress_fn, ProgressStage::Setup, 2);
   GraspMap map;
   map.grid = map_grid(object, gripper, params);
+  setup.set(1);
+  setup.check();
   map.method = params.method;
   map.version = version();
   map.gripper_name = gripper.name;
@@ -199,7 +202,8 @@ GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const
   map.finger_count = int(gripper.fingers.size());
   map.support = object.support();
   map.counts.cells_in_grid = map.grid.cell_count();
-  const CellEvaluator evaluator(object, gripper, map.grid, params);
+  const CellEvaluator evaluator(object, gripper, map.grid, params);  // mass, inertia, observation model
+  setup.finish();
   if (const ObservationModel* obs = evaluator.observation()) {
     map.observation = Observation::SingleView;
     map.viewpoint = obs->viewpoint();

@@ -90,7 +90,7 @@ def test_parameter_defaults_are_the_cpp_ones():
     assert (p.measures.friction, p.measures.cone_edges, p.measures.wrench, p.measures.linf) == (0.5, 8, False, False)
     assert math.isclose(p.surface.normal_cone, math.radians(75), rel_tol=1e-15)
     assert (p.acceptance.min_support, p.acceptance.friction_cone, p.acceptance.max_centroid_distance) == (0.1, True, 1.0)
-    assert (p.acceptance.max_push, p.acceptance.max_friction_load) == (0.02, 0.75)
+    assert (p.acceptance.max_push, p.acceptance.max_friction_load) == (0.02, 0.5)
     assert (p.measures.grip_force, p.measures.object_mass, p.measures.density) == (0.0, 0.0, 500.0)
     assert p.measures.torsional_friction == 0.002 and p.simulation.approach_clearance == 0.05
     assert p.observation.enabled and p.observation.bin_factor == 1.5
@@ -340,9 +340,10 @@ def test_progress_callback_and_thread_count_determinism(obj, gripper, grasp_map)
     m = gm.build_map(obj, gripper, small_params(threads=2),
                      progress=lambda stage, done, total: calls.append((stage, done, total)))
     stages = [s for s, _, _ in calls]
-    assert stages[0] == "candidates" and stages[-1] == "evaluation"
-    assert stages == sorted(stages, key=["candidates", "evaluation"].index)   # one after the other
-    for stage in ("candidates", "evaluation"):
+    assert stages[0] == "map setup" and stages[-1] == "evaluation"
+    order = ["map setup", "candidates", "evaluation"]
+    assert stages == sorted(stages, key=order.index)                        # one after the other
+    for stage in order:
         mine = [(d, t) for s, d, t in calls if s == stage]
         assert mine[0][0] == 0 and mine[-1][0] == mine[-1][1]                  # from 0 to the total
         assert all(0 <= d <= t for d, t in mine) and len({t for _, t in mine}) == 1
@@ -359,7 +360,7 @@ def test_cancel_from_the_progress_callback(obj, gripper):
         calls.append(done)
         return False
 
-    with pytest.raises(gm.Cancelled, match="^candidates cancelled$"):
+    with pytest.raises(gm.Cancelled, match="^map setup cancelled$"):
         gm.build_map(obj, gripper, small_params(), progress=stop)
     assert calls == [0]                         # not called again once it refused
     with pytest.raises(gm.Cancelled, match="^evaluation cancelled$"):
