@@ -6,6 +6,7 @@
 
 #include "graspmap/cloud.hpp"
 #include "graspmap/gripper.hpp"
+#include "graspmap/map_builder.hpp"
 
 namespace graspmap::test {
 
@@ -102,6 +103,17 @@ inline GripperModel parallel_gripper(double aperture = 0.085, Closing closing = 
     g.fingers.push_back(f);
   }
   return g;
+}
+
+/// Coarse map settings for the analytic box (15 mm voxels, the 72-rotation Hopf grid): quick maps
+/// that still have graspable cells.
+inline MapParams coarse_box_map_params(ScanMethod method, int threads) {
+  MapParams p;
+  p.method = method;
+  p.resolution = 0.015;
+  p.orientations = 72;
+  p.threads = threads;
+  return p;
 }
 
 /// Wrist pose looking down the object's -z axis (wrist z = -object z), finger 1 closing along

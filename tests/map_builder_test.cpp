@@ -31,12 +31,7 @@ class MapBuilderBox : public ::testing::Test {
     delete gripper_;
   }
   static MapParams params(ScanMethod method, int threads) {
-    MapParams p;
-    p.method = method;
-    p.resolution = 0.015;
-    p.orientations = 72;
-    p.threads = threads;
-    return p;
+    return test::coarse_box_map_params(method, threads);
   }
   static ObjectModel* object_;
   static GripperModel* gripper_;

@@ -266,12 +266,7 @@ TEST(SegmentationProgress, ReturningFalseCancelsEitherPart) {
 class BuildProgress : public ::testing::Test {
  protected:
   static MapParams params(ScanMethod method, int threads) {
-    MapParams p;
-    p.method = method;
-    p.resolution = 0.015;
-    p.orientations = 72;
-    p.threads = threads;
-    return p;
+    return test::coarse_box_map_params(method, threads);
   }
   const ObjectModel object_{test::box_cloud({0.03, 0.04, 0.05}, 0.0025)};
   const GripperModel gripper_ = test::parallel_gripper();

@@ -8,26 +8,15 @@ Run with the system interpreter: GRASPMAP_CLI=build/graspmap /usr/bin/python3 -m
 
 import json
 import math
-import os
 import pathlib
 import re
-import subprocess
 
 import pytest
 
+from cli_run import run
+
 SOURCE_DIR = pathlib.Path(__file__).resolve().parents[2]
 CLI_MD = SOURCE_DIR / "docs" / "cli.md"
-
-
-def cli_path():
-    cli = os.environ.get("GRASPMAP_CLI")
-    if not cli or not os.access(cli, os.X_OK):
-        pytest.skip("GRASPMAP_CLI is not set to the built graspmap executable")
-    return cli
-
-
-def run(*args, timeout=300):
-    return subprocess.run([cli_path(), *map(str, args)], capture_output=True, text=True, timeout=timeout)
 
 
 @pytest.fixture(scope="module")

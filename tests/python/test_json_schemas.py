@@ -7,11 +7,11 @@ Run with the system interpreter: GRASPMAP_CLI=build/graspmap /usr/bin/python3 -m
 """
 
 import json
-import os
 import pathlib
-import subprocess
 
 import pytest
+
+from cli_run import run
 
 jsonschema = pytest.importorskip("jsonschema", reason="python3-jsonschema is not installed (scripts/setup.sh)")
 
@@ -19,17 +19,6 @@ SOURCE_DIR = pathlib.Path(__file__).resolve().parents[2]
 SCHEMA_DIR = SOURCE_DIR / "docs" / "schemas"
 OBJECT = SOURCE_DIR / "examples" / "005_tomato_soup_can.obj"
 QUICK = ["--resolution", "0.01", "--orientations", "72", "--points", "2000", "-q"]
-
-
-def cli():
-    path = os.environ.get("GRASPMAP_CLI")
-    if not path or not os.access(path, os.X_OK):
-        pytest.skip("GRASPMAP_CLI is not set to the built graspmap executable")
-    return path
-
-
-def run(*args, timeout=300):
-    return subprocess.run([cli(), *map(str, args)], capture_output=True, text=True, timeout=timeout)
 
 
 def schemas():

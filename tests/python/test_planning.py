@@ -8,10 +8,11 @@ Run by ctest's python_checks (PYTHONPATH=build/python, GRASPMAP_CLI=build/graspm
 import json
 import os
 import pathlib
-import subprocess
 import threading
 
 import pytest
+
+from cli_run import run
 
 np = pytest.importorskip("numpy")
 if os.environ.get("GRASPMAP_PYTHON_MODULE") == "1":
@@ -183,13 +184,6 @@ def test_bad_scenes_and_parameters_raise_one_line_errors(gripper, camera_scene):
         gm.Planner(gripper, gm.PlanParams(k=0))
 
 
-def cli():
-    path = os.environ.get("GRASPMAP_CLI")
-    if not path or not os.access(path, os.X_OK):
-        pytest.skip("GRASPMAP_CLI is not set to the built graspmap executable")
-    return path
-
-
 def test_cli_plan_json_matches_its_schema_and_the_file(tmp_path, camera_scene):
     from test_json_schemas import check  # the schema validator of the other suite
 
@@ -202,23 +196,21 @@ def test_cli_plan_json_matches_its_schema_and_the_file(tmp_path, camera_scene):
     q[:] = [(r[2, 1] - r[1, 2]) / (4 * w), (r[0, 2] - r[2, 0]) / (4 * w), (r[1, 0] - r[0, 1]) / (4 * w), w]
     camera = ",".join(f"{v:.17g}" for v in [*pose[:3, 3], *q])
     out = tmp_path / "grasps.json"
-    args = [cli(), "plan", str(scene), "--camera-pose", camera, "--resolution", "0.01", "--orientations", "88",
-            "-o", str(out), "-q"]
-    done = subprocess.run([*args, "--json"], capture_output=True, text=True, timeout=300)
+    args = ["plan", scene, "--camera-pose", camera, "--resolution", "0.01", "--orientations", "88", "-o", out, "-q"]
+    done = run(*args, "--json")
     assert done.returncode == 0, done.stderr
     plan = json.loads(done.stdout)
     check("plan.schema.json", plan)
     assert json.loads(out.read_text()) == plan
     assert plan["grasps"] and plan["quaternion_order"] == "wxyz" and plan["hint"] is None
-    text = subprocess.run(args, capture_output=True, text=True, timeout=300)
+    text = run(*args)
     assert text.returncode == 0 and "clusters" in text.stdout and "on the table" in text.stdout
-    bad = subprocess.run([cli(), "plan", str(scene), "--camera-pose", "0,0,0,0,0,0,2", "--json"],
-                         capture_output=True, text=True, timeout=60)
+    bad = run("plan", scene, "--camera-pose", "0,0,0,0,0,0,2", "--json", timeout=60)
     assert bad.returncode == 1
     error = json.loads(bad.stderr)
     check("error.schema.json", error)
     assert "quaternion" in error["error"]["message"] and "unit" in error["error"]["message"]
-    plain = subprocess.run([cli(), "plan", str(scene), "--camera-pose", "1,2,3"], capture_output=True, text=True)
+    plain = run("plan", scene, "--camera-pose", "1,2,3")
     assert plain.returncode == 1 and plain.stderr.count("\n") == 1 and "--camera-pose" in plain.stderr
 
 
