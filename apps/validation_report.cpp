@@ -35,9 +35,7 @@ std::string csv_text(const std::string& s) {
 }
 
 json pose_json(const Eigen::Isometry3d& pose) {
-  const Eigen::Vector3d t = pose.translation();
-  const Eigen::Quaterniond q(pose.linear());
-  return {{"position", {t.x(), t.y(), t.z()}}, {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
+  return frame_json(pose.translation(), Eigen::Quaterniond(pose.linear()));
 }
 
 json rate_json(const RateStats& s) {
