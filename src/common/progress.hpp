@@ -35,6 +35,11 @@ class Progress {
     std::lock_guard<std::mutex> lock(mutex_);
     if (done > done_) report(done);
   }
+  /// set(done), then check(): the report of serial work, which stops where it is cancelled.
+  void advance_to(std::int64_t done) {
+    set(done);
+    check();
+  }
   bool cancelled() const { return cancelled_; }
   /// Throws graspmap::Cancelled ("<stage> cancelled") when the callback asked to stop.
   void check() const {

@@ -128,8 +128,7 @@ ObjectModel::ObjectModel(const Cloud& cloud, const ObjectParams& params, const P
 
   if (params.support && !params.support->valid())
     detail::fail(cloud.source, "the support plane must have a finite unit normal and a finite offset");
-  progress.set(1);
-  progress.check();
+  progress.advance_to(1);
   std::optional<Eigen::Vector3d> viewpoint = cloud.viewpoint;
   if (viewpoint && !viewpoint->allFinite()) detail::fail(cloud.source, "the viewpoint is not finite");
   if (viewpoint && inside_hull(cloud.points, *viewpoint)) {
@@ -138,8 +137,7 @@ ObjectModel::ObjectModel(const Cloud& cloud, const ObjectParams& params, const P
     viewpoint_ignored_ = true;
   }
   check_shape(cloud.points, params, viewpoint.has_value(), cloud.source, warnings_);
-  progress.set(2);
-  progress.check();
+  progress.advance_to(2);
   Eigen::Matrix3d R;
   Eigen::Vector3d origin;
   if (params.input_from_object) {
@@ -185,14 +183,11 @@ ObjectModel::ObjectModel(const Cloud& cloud, const ObjectParams& params, const P
   }
   if (params.support) support_ = params.support->transformed(input_from_object_.inverse(Eigen::Isometry));
   source_ = cloud.source;
-  progress.set(3);
-  progress.check();
+  progress.advance_to(3);
   index_ = std::make_unique<PointIndex>(points_);
-  progress.set(4);
-  progress.check();
+  progress.advance_to(4);
   spacing_ = median_neighbour_distance(points_, *index_);
-  progress.set(5);
-  progress.check();
+  progress.advance_to(5);
   noise_ = median_plane_residual(points_, *index_);
   progress.finish();
 }

@@ -41,8 +41,7 @@ Plane ransac_plane(const std::vector<Eigen::Vector3d>& pts, const SegmentParams&
   std::size_t best_count = 0;
   for (int it = 0; it < params.plane_iterations; ++it) {
     if (it % report_every == 0) {
-      progress.set(it);
-      progress.check();
+      progress.advance_to(it);
     }
     const std::size_t a = rng() % n, b = rng() % n, c = rng() % n;
     const Eigen::Vector3d normal = (pts[b] - pts[a]).cross(pts[c] - pts[a]);
@@ -102,8 +101,7 @@ SceneSegments segment_scene(const Cloud& scene, const SegmentParams& params, con
       stack.pop_back();
       cluster.push_back(rest[std::size_t(i)]);
       if (++labelled % kReport == 0) {
-        progress.set(labelled);
-        progress.check();
+        progress.advance_to(labelled);
       }
       index.radius_search(rest_pts[std::size_t(i)], params.cluster_distance, near, matches);
       for (int j : near)

@@ -42,10 +42,7 @@ class ReadProgress {
   /// Counts one item; true every 65536th: then report() the position (when computing it costs).
   bool due() { return (++items_ & 0xffff) == 0; }
   /// Reports `position` bytes parsed; throws graspmap::Cancelled when the callback refused.
-  void report(std::size_t position) {
-    progress_.set(std::int64_t(position));
-    progress_.check();
-  }
+  void report(std::size_t position) { progress_.advance_to(std::int64_t(position)); }
   /// Reports a binary reader's item i of n, in pass `pass` of `passes` over the `bytes` from `start`.
   void step(std::size_t i, std::size_t n, int pass, int passes, std::size_t start, std::size_t bytes) {
     if (due()) report(start + std::size_t(double(bytes) * (double(pass) + double(i) / double(n)) / passes));

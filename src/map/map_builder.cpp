@@ -189,8 +189,7 @@ GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const
   Progress setup(progress_fn, ProgressStage::Setup, 2);
   GraspMap map;
   map.grid = map_grid(object, gripper, params);
-  setup.set(1);
-  setup.check();
+  setup.advance_to(1);
   map.method = params.method;
   map.version = version();
   map.gripper_name = gripper.name;
