@@ -34,14 +34,37 @@ built=$(date +%s)
 
 # Any ASan/LSan/UBSan report fails its test: ASan and LSan exit non-zero, UBSan aborts
 # (-fno-sanitize-recover=undefined). Nothing is suppressed.
+# The unit tests run as JOBS GoogleTest shards, one process each, not one process per test as
+# ctest runs them: each process pays the sanitizers' start-up, and a suite's shared fixture
+# (SetUpTestSuite: the acceptance tests' maps) is built once per shard instead of once per test.
 # Tests that repeat whole maps or plans to compare them (thread counts, every cluster) take
 # 30-120 s each here against 0.5-1 s in the Release build (Eigen code at -O1 with instrumented
 # stack frames); the Release build runs them, and the code they reach is reached here by the
-# smaller map-builder, acceptance and planner tests. SANITIZER_EXCLUDE='' runs them too.
-SANITIZER_EXCLUDE="${SANITIZER_EXCLUDE-^(MapBuilderBox\.SameBitsForOneAndTwoThreads|AcceptanceBox\.SingleViewCloudsAreExemptUnlessAsked|Acceptance\.NoisyScansKeepTheirGraspsThroughTheNoiseBand|Planner\.SameGraspsForAnyThreadCount|PlanAll\.PlansEveryClusterOnTheTableAsItsClusterIdWould)\$}"
-ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:check_initialization_order=1:strict_init_order=1:detect_stack_use_after_return=1}" \
-UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}" \
-  ctest --test-dir "$BUILD_DIR" -L unit ${SANITIZER_EXCLUDE:+-E "$SANITIZER_EXCLUDE"} --output-on-failure -j"$JOBS"
+# smaller map-builder, acceptance and planner tests. SANITIZER_EXCLUDE='' runs them too
+# (a GoogleTest filter: names separated by ':').
+SANITIZER_EXCLUDE="${SANITIZER_EXCLUDE-MapBuilderBox.SameBitsForOneAndTwoThreads:AcceptanceBox.SingleViewCloudsAreExemptUnlessAsked:Acceptance.NoisyScansKeepTheirGraspsThroughTheNoiseBand:Planner.SameGraspsForAnyThreadCount:PlanAll.PlansEveryClusterOnTheTableAsItsClusterIdWould}"
+export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:check_initialization_order=1:strict_init_order=1:detect_stack_use_after_return=1}"
+export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+unit_tests="$(cd "$BUILD_DIR/tests" && pwd)/graspmap_unit_tests"
+pids=()
+for ((shard = 0; shard < JOBS; ++shard)); do
+  (cd "$BUILD_DIR/tests" && GTEST_TOTAL_SHARDS="$JOBS" GTEST_SHARD_INDEX="$shard" \
+     timeout 1800 "$unit_tests" --gtest_brief=1 ${SANITIZER_EXCLUDE:+"--gtest_filter=-$SANITIZER_EXCLUDE"} \
+     >"unit-shard-$shard.log" 2>&1) &
+  pids+=("$!")
+done
+failed=0
+for shard in "${!pids[@]}"; do
+  log="$BUILD_DIR/tests/unit-shard-$shard.log"
+  if wait "${pids[$shard]}"; then
+    grep -h '^\[  PASSED  \]' "$log" | sed "s/^/ci_sanitizers: shard $shard: /"
+  else
+    failed=1
+    echo "ci_sanitizers: unit-test shard $shard of $JOBS failed (its log, $log):"
+    cat "$log"
+  fi
+done
+[ "$failed" -eq 0 ] || exit 1
 tested=$(date +%s)
 
 BUILD_DIR="$BUILD_DIR" JOBS="$JOBS" FUZZ_SECONDS="$FUZZ_SECONDS" ./scripts/fuzz.sh

@@ -175,6 +175,9 @@ pid_t start_blocked_write(const std::string& path, std::string& temp) {
   const pid_t child = ::fork();
   if (child == 0) {
     ::close(fds[0]);
+    // The default actions first: a shell ignores SIGINT in the jobs it starts in the background
+    // (and nohup SIGHUP), and the cleanup keeps an ignored signal ignored.
+    for (const int sig : {SIGTERM, SIGINT, SIGHUP}) ::signal(sig, SIG_DFL);
     install_temporary_file_cleanup();
     AtomicFile out(path);
     std::ofstream(out.temp_path()) << std::string(1 << 20, 'p');  // a partial map

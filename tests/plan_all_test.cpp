@@ -10,10 +10,7 @@ namespace graspmap {
 namespace {
 
 TEST(PlanAll, PlansEveryClusterOnTheTableAsItsClusterIdWould) {
-  PlanParams p;
-  p.map.resolution = 0.01;
-  p.map.orientations = 88;
-  p.k = 10;
+  const PlanParams p = test::quick_plan_params(10);
   const Eigen::Isometry3d camera = test::camera_looking_at_origin({-0.3, -0.4, 0.5});
   const Cloud scene = test::in_camera_frame(test::table_scene_world(true), camera);
   const std::vector<PlanResult> all = Planner(test::parallel_gripper(), p).plan_all(scene, camera);

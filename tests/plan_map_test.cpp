@@ -24,13 +24,7 @@ using test::kClutterSize;
 using test::kObjectCenter;
 using test::kObjectSize;
 
-PlanParams quick_params() {
-  PlanParams p;
-  p.map.resolution = 0.01;
-  p.map.orientations = 88;
-  p.k = 50;
-  return p;
-}
+PlanParams quick_params() { return test::quick_plan_params(); }
 
 const Eigen::Isometry3d& camera() {
   static const Eigen::Isometry3d pose = test::camera_looking_at_origin({-0.3, -0.4, 0.5});

@@ -7,11 +7,27 @@
 #include "analytic_shapes.hpp"
 #include "graspmap/cloud.hpp"
 #include "graspmap/gripper.hpp"
+#include "graspmap/planner.hpp"
 
 namespace graspmap::test {
 
 inline const Eigen::Vector3d kObjectSize(0.05, 0.05, 0.10), kObjectCenter(0, 0, 0.05);
 inline const Eigen::Vector3d kClutterSize(0.04, 0.04, 0.08), kClutterCenter(0.075, 0, 0.04);
+
+/// Plan parameters for these scenes: a 1 cm grid and the aligned 88-orientation grid (top-down
+/// and horizontal approaches exactly), without the wrench measures. The boxes' flat, exactly
+/// opposed faces make the nearest-facet search for epsilon meet degenerate steps, so about a
+/// third of the kept cells fall back to the whole 6-D hull (some 25 ms each, 90 % of a plan's
+/// time); these tests are about the scene, and epsilon is checked in map_builder_test and
+/// nearest_facet_test.
+inline PlanParams quick_plan_params(int k = 50) {
+  PlanParams p;
+  p.map.resolution = 0.01;
+  p.map.orientations = 88;
+  p.map.measures.wrench = false;
+  p.k = k;
+  return p;
+}
 
 /// `cloud` with `more` appended (points and normals).
 inline void append(Cloud& cloud, const Cloud& more) {

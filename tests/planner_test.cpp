@@ -20,13 +20,7 @@ using test::kClutterCenter;
 using test::kClutterSize;
 using test::kObjectCenter;
 
-PlanParams quick_params() {
-  PlanParams p;
-  p.map.resolution = 0.01;
-  p.map.orientations = 88;  // the aligned grid: top-down and horizontal approaches exactly
-  p.k = 50;
-  return p;
-}
+PlanParams quick_params() { return test::quick_plan_params(); }
 
 const Eigen::Isometry3d& camera() {
   static const Eigen::Isometry3d pose = test::camera_looking_at_origin({-0.3, -0.4, 0.5});
@@ -140,7 +134,9 @@ TEST(Planner, SuppressionSpacesTheGraspsAndCountsTwinsOnce) {
   ASSERT_GT(r.grasps.size(), 1u);
   const Eigen::Matrix3d half_turn = Eigen::Vector3d(-1, -1, 1).asDiagonal();
   for (std::size_t a = 0; a < r.grasps.size(); ++a) {
-    if (a > 0) EXPECT_GE(r.grasps[a - 1].score, r.grasps[a].score);
+    if (a > 0) {
+      EXPECT_GE(r.grasps[a - 1].score, r.grasps[a].score);
+    }
     for (std::size_t b = 0; b < a; ++b) {
       const Eigen::Matrix3d ra = r.grasps[a].world_from_wrist.linear(),
                             rb = r.grasps[b].world_from_wrist.linear();

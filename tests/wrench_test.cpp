@@ -153,11 +153,19 @@ TEST(WrenchMeasures, DegenerateSetsDoNotCrash) {
     const WrenchMeasures m = wrench_measures(plane, p);
     EXPECT_FALSE(m.force_closure);
     EXPECT_EQ(m.epsilon_l1, 0.0);
-    // Every contact twice: the same measures as once.
+    // Every contact twice: the same L1 measures as once. (The Linf hull is left out here: eight
+    // contacts, each its own finger, make a Minkowski sum of 9^8 points pruned step by step,
+    // seconds of 6-D hulls per call, and the duplicates add nothing the L1 hull does not see.)
     std::vector<Contact> box = opposed_box_patches(), twice = box;
     twice.insert(twice.end(), box.begin(), box.end());
-    EXPECT_NEAR(wrench_measures(twice, p).epsilon_l1, wrench_measures(box, p).epsilon_l1, 1e-12);
-    EXPECT_TRUE(wrench_measures(twice, p).force_closure);
+    WrenchParams l1_only = p;
+    l1_only.compute_linf = false;
+    const WrenchMeasures once_m = wrench_measures(box, l1_only), twice_m = wrench_measures(twice, l1_only);
+    EXPECT_NEAR(twice_m.epsilon_l1, once_m.epsilon_l1, 1e-12);
+    EXPECT_TRUE(twice_m.force_closure);
+    if (volume) {
+      EXPECT_NEAR(twice_m.gws_volume_l1, once_m.gws_volume_l1, 1e-12);
+    }
     // Repeated identical contacts, zero friction (all edges equal), a zero normal.
     p.friction = 0;
     EXPECT_FALSE(wrench_measures(std::vector<Contact>(8, contact({1, 0, 0}, {-1, 0, 0})), p).force_closure);
