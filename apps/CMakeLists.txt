@@ -1,11 +1,16 @@
-# The CLI. Everything that prints, parses options or writes reports lives here; graspmap_cli is
-# the same code as a library so that the tests can call the report writers directly.
+# The CLI. Everything that prints, parses options or writes reports lives here, as two libraries
+# so that the tests can call it directly: graspmap_reports, the report writers and the progress
+# bar (which the unit tests use), and graspmap_cli, the commands (which the CLI tests use).
+add_library(graspmap_reports STATIC json_output.cpp progress_bar.cpp quality_report.cpp validation_report.cpp)
+target_include_directories(graspmap_reports PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(graspmap_reports PUBLIC graspmap::core graspmap::io graspmap::sensor graspmap::physics
+                      fmt::fmt nlohmann_json::nlohmann_json)
+graspmap_warnings(graspmap_reports)
+
 add_library(graspmap_cli STATIC
-  commands.cpp json_output.cpp progress_bar.cpp quality_report.cpp validate_command.cpp validation_report.cpp
-  shipped_grippers.cpp parameter_flags.cpp number_checks.cpp plan_command.cpp plan_output.cpp plan_formats.cpp pose_option.cpp)
-target_include_directories(graspmap_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(graspmap_cli PUBLIC graspmap::core graspmap::io graspmap::sensor graspmap::physics
-                      fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11)
+  commands.cpp validate_command.cpp shipped_grippers.cpp parameter_flags.cpp number_checks.cpp
+  plan_command.cpp plan_output.cpp plan_formats.cpp pose_option.cpp)
+target_link_libraries(graspmap_cli PUBLIC graspmap_reports CLI11::CLI11)
 graspmap_warnings(graspmap_cli)
 
 add_executable(graspmap main.cpp)

@@ -17,7 +17,13 @@ function(graspmap_test_program name label)
   add_executable(${name} ${ARGN})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
   target_include_directories(${name} SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
-  target_link_libraries(${name} PRIVATE graspmap_cli ${HDF5_C_LIBRARIES} GTest::gtest GTest::gtest_main)
+  # The unit tests need only the report writers (and so the sanitizer build skips the commands).
+  if(label STREQUAL "unit")
+    target_link_libraries(${name} PRIVATE graspmap_reports)
+  else()
+    target_link_libraries(${name} PRIVATE graspmap_cli)
+  endif()
+  target_link_libraries(${name} PRIVATE ${HDF5_C_LIBRARIES} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     GRASPMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     GRASPMAP_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
