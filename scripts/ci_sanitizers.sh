@@ -49,7 +49,7 @@ unit_tests="$(cd "$BUILD_DIR/tests" && pwd)/graspmap_unit_tests"
 pids=()
 for ((shard = 0; shard < JOBS; ++shard)); do
   (cd "$BUILD_DIR/tests" && GTEST_TOTAL_SHARDS="$JOBS" GTEST_SHARD_INDEX="$shard" \
-     timeout 1800 "$unit_tests" --gtest_brief=1 ${SANITIZER_EXCLUDE:+"--gtest_filter=-$SANITIZER_EXCLUDE"} \
+     timeout 1800 "$unit_tests" ${SANITIZER_EXCLUDE:+"--gtest_filter=-$SANITIZER_EXCLUDE"} \
      >"unit-shard-$shard.log" 2>&1) &
   pids+=("$!")
 done

@@ -203,10 +203,15 @@ TEST(ReaderProgress, LoadObjectReportsReadingThenNormals) {
   EXPECT_EQ(reported.normals(), quiet.normals());
   EXPECT_EQ(reported.points(), quiet.points());
   EXPECT_EQ(reported.spacing(), quiet.spacing());
-  // The object model's steps, cancellable at the start and between steps.
+  // The object model's steps, cancellable at the start and between steps (a small cloud: the
+  // steps after reading do not depend on the report interval).
+  std::ostringstream small;
+  for (const auto& q : test::sphere_cloud(0.05, 2000).points)
+    small << q.x() << ' ' << q.y() << ' ' << q.z() << '\n';
+  const std::string small_path = dir.write("small.xyz", small.str());
   for (bool at_start : {true, false}) {
     ProgressLog stopped(stop_in(ProgressStage::Model, at_start));
-    expect_cancelled([&] { load_object(path, p, stopped.fn()); }, ProgressStage::Model);
+    expect_cancelled([&] { load_object(small_path, p, stopped.fn()); }, ProgressStage::Model);
   }
 }
 
