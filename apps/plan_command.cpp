@@ -91,6 +91,25 @@ CLI::App* add_plan_command(CLI::App& app, PlanOptions& o) {
       ->check(CLI::Range(1, 1 << 30));
   c->add_option("--frame-id", o.params.frame_id, "Name of the world frame in the output")
       ->default_val("world");
+  RegionParams& regions = o.params.regions;
+  c->add_flag(
+      "--regions", regions.enabled,
+      "Also output the pose regions: the connected sets of the map's cells that meet the constraints, "
+      "with their bounds, grades and graded samples (docs/planning.md)");
+  c->add_option("--region-connectivity", regions.connectivity,
+                "Pose regions: voxel neighbours in position, 6 (faces) or 26 (faces, edges, corners)")
+      ->default_val(regions.connectivity)
+      ->check(CLI::IsMember({6, 26}));
+  c->add_option("--region-samples", regions.samples,
+                "Pose regions: continuous wrist poses drawn from each region reported and graded by the pose "
+                "evaluator")
+      ->default_val(regions.samples)
+      ->check(CLI::Range(0, 1 << 20));
+  c->add_option("--region-seed", regions.seed, "Pose regions: the samples' seed")->default_val(regions.seed);
+  c->add_option("--max-regions", regions.max_regions,
+                "Pose regions: how many to report, largest first (0 = all)")
+      ->default_val(regions.max_regions)
+      ->check(CLI::Range(0, 1 << 30));
   add_output_flags(c, o.json, o.quiet, "Print the plan as JSON (docs/schemas/plan.schema.json)");
   return c;
 }

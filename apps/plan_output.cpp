@@ -2,6 +2,8 @@
 
 #include <fmt/core.h>
 
+#include <cmath>
+
 #include "graspmap/measures.hpp"
 #include "json_output.hpp"
 
@@ -78,22 +80,65 @@ json scene_json(const PlanResult& r, const std::string& input, const std::string
           {"clusters", clusters}};
 }
 
+json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+// The plan's pose regions: the $defs/regions of the schema. Positions and bounds of the map's
+// object frame; the central pose also in the world.
+json regions_json(const PlanResult& r) {
+  const PlanRegions& set = *r.regions;
+  const GridSpec& grid = r.map.grid;
+  const Eigen::Isometry3d world_from_object(r.map.input_from_object);
+  json items = json::array();
+  for (const PoseRegion& g : set.regions) {
+    Eigen::Isometry3d centre = Eigen::Isometry3d::Identity();
+    centre.linear() = g.central_rotation.toRotationMatrix();
+    centre.translation() = g.position_bounds.center();
+    items.push_back({{"id", g.id},
+                     {"cells", g.cell_ids.size()},
+                     {"best_grade", g.best_grade},
+                     {"mean_grade", g.mean_grade},
+                     {"best_cell_id", g.best_cell_id},
+                     {"position_min_object", vector_json(g.position_bounds.min())},
+                     {"position_max_object", vector_json(g.position_bounds.max())},
+                     {"central_pose", pose_json(world_from_object * centre, r.frame_id)},
+                     {"central_pose_object", pose_json(centre, "object")},
+                     {"max_angle", g.max_angle},
+                     {"samples", g.samples},
+                     {"samples_accepted", g.samples_accepted},
+                     {"accepted_fraction", number_or_null(g.accepted_fraction())},
+                     {"sample_mean_grade", number_or_null(g.sample_mean_grade)}});
+  }
+  return {{"connectivity", set.params.connectivity},
+          {"orientation_neighbour_angle", orientation_neighbour_angle(grid.orientation_count)},
+          {"position_extent", 0.5 * grid.resolution},
+          {"orientation_extent", 0.5 * orientation_spacing(grid.orientation_count)},
+          {"samples_per_region", set.graded ? set.params.samples : 0},
+          {"seed", set.params.seed},
+          {"graded", set.graded},
+          {"found", set.found},
+          {"cells", set.cells},
+          {"world_from_object", pose_json(world_from_object, r.frame_id)},
+          {"regions", items}};
+}
+
 // One object cluster's plan: the $defs/cluster_plan of the schema.
 json cluster_plan_json(const PlanResult& r) {
   json grasps = json::array();
   for (std::size_t i = 0; i < r.grasps.size(); ++i)
     grasps.push_back(planned_grasp_json(r, r.grasps[i], int(i) + 1));
-  return {{"chosen_cluster", r.chosen},
-          {"chosen_by", r.chosen_by},
-          {"obstacle_points", r.obstacle_points},
-          {"map",
-           {{"cells_evaluated", r.map.counts.cells_evaluated},
-            {"cells_collision_free", r.map.counts.cells_collision_free},
-            {"cells_graspable", r.map.counts.cells_graspable}}},
-          {"rejected", rejected_json(r)},
-          {"grasps", grasps},
-          {"hint", r.hint.empty() ? json(nullptr) : json(r.hint)},
-          {"timings", r.timings}};
+  json j = {{"chosen_cluster", r.chosen},
+            {"chosen_by", r.chosen_by},
+            {"obstacle_points", r.obstacle_points},
+            {"map",
+             {{"cells_evaluated", r.map.counts.cells_evaluated},
+              {"cells_collision_free", r.map.counts.cells_collision_free},
+              {"cells_graspable", r.map.counts.cells_graspable}}},
+            {"rejected", rejected_json(r)},
+            {"grasps", grasps},
+            {"hint", r.hint.empty() ? json(nullptr) : json(r.hint)},
+            {"timings", r.timings}};
+  if (r.regions) j["regions"] = regions_json(r);
+  return j;
 }
 
 }  // namespace
@@ -148,10 +193,32 @@ void print_plan_text(const PlanResult& r) {
           o.rejected_friction_load,
       c.outside_cone, c.too_wide, c.twins, c.suppressed);
   if (c.not_examined > 0) fmt::print("{} cells after the k-th grasp not examined\n", c.not_examined);
-  if (r.grasps.empty()) {
+  if (r.grasps.empty())
     fmt::print("no grasp: {}\n", r.hint);
-    return;
+  else
+    print_grasps(r);
+  if (r.regions) print_regions(r);
+}
+
+void print_regions(const PlanResult& r) {
+  const PlanRegions& set = *r.regions;
+  fmt::print("{} pose regions ({}-connected voxels, neighbouring orientations) of {} cells{}:\n", set.found,
+             set.params.connectivity, set.cells,
+             set.regions.size() < set.found ? fmt::format(", the {} largest", set.regions.size()) : "");
+  for (const PoseRegion& g : set.regions) {
+    const Eigen::Vector3d lo = g.position_bounds.min(), hi = g.position_bounds.max();
+    fmt::print(
+        "  region {:>2}: {:>5} cells, grade best {:.4f} mean {:.4f}, object frame x [{:+.3f} {:+.3f}] y "
+        "[{:+.3f} "
+        "{:+.3f}] z [{:+.3f} {:+.3f}] m, orientations within {:.1f} deg of the mean",
+        g.id, g.cell_ids.size(), g.best_grade, g.mean_grade, lo.x(), hi.x(), lo.y(), hi.y(), lo.z(), hi.z(),
+        g.max_angle * 180 / 3.14159265358979323846);
+    if (g.samples > 0) fmt::print(", {} of {} samples accepted", g.samples_accepted, g.samples);
+    fmt::print("\n");
   }
+}
+
+void print_grasps(const PlanResult& r) {
   fmt::print("{} grasps ({} frame; quaternions as w, x, y, z):\n", r.grasps.size(), r.frame_id);
   for (std::size_t i = 0; i < r.grasps.size(); ++i) {
     const PlannedGrasp& g = r.grasps[i];

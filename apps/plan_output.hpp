@@ -20,7 +20,13 @@ nlohmann::json plan_all_json(const std::vector<PlanResult>& results, const PlanR
 /// The table and the clusters, the chosen one marked.
 void print_clusters(const PlanResult& result);
 
-/// The map's counts, the rejections by reason, and the grasps or the hint.
+/// The map's counts, the rejections by reason, the grasps or the hint, and the regions if any.
 void print_plan_text(const PlanResult& result);
+
+/// The grasps, one line each (world frame; quaternions w, x, y, z).
+void print_grasps(const PlanResult& result);
+
+/// The pose regions, one line each.
+void print_regions(const PlanResult& result);
 
 }  // namespace graspmap::cli

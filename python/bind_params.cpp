@@ -389,6 +389,14 @@ void bind_params(py::module_& m) {
              "assign a whole GridSpec.")
       .field("max_cells", &MapParams::max_cells, "refuse grids larger than this")
       .finish();
+  StructBinder<RegionParams>(m, "RegionParams",
+                             "Pose regions of a plan (docs/planning.md, \"Pose regions\").")
+      .field("enabled", &RegionParams::enabled, "Planner.plan computes PlanResult.regions")
+      .field("connectivity", &RegionParams::connectivity, "voxel neighbours in position: 6 or 26")
+      .field("samples", &RegionParams::samples, "poses drawn from each region reported and graded")
+      .field("seed", &RegionParams::seed, "the samples' seed")
+      .field("max_regions", &RegionParams::max_regions, "regions reported, largest first (0 = all)")
+      .finish();
   StructBinder<PlanParams>(
       m, "PlanParams",
       "What Planner needs besides the gripper (docs/planning.md); the defaults are the CLI's.\n"
@@ -416,6 +424,7 @@ void bind_params(py::module_& m) {
       .field("min_angle", &PlanParams::min_angle, "non-maximum suppression: orientation difference (rad)")
       .field("retreat_distance", &PlanParams::retreat_distance, "retreat pose height above the grasp (m)")
       .field("frame_id", &PlanParams::frame_id, "the world frame's name")
+      .field("regions", &PlanParams::regions, "RegionParams: pose regions (off by default)")
       .finish();
 }
 

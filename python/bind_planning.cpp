@@ -222,6 +222,7 @@ void bind_planning(py::module_& m) {
           },
           "rejected candidates by reason")
       .def_readonly("hint", &PlanResult::hint, "why there is no grasp ('' when there are)")
+      .def_readonly("regions", &PlanResult::regions, "PlanRegions with params.regions.enabled, else None")
       .def_readonly("timings", &PlanResult::timings);
 
   py::class_<Planner>(m, "Planner", "Grasps on the object of a table scene (docs/planning.md).")
@@ -246,6 +247,14 @@ void bind_planning(py::module_& m) {
            "Plans with a precomputed GraspMap (built with this planner's gripper) placed by the 4x4\n"
            "world_from_model (the pose of the map's input frame, the model file's, in the world): the\n"
            "scene's table and clusters as plan(), then only the query (MapQuery). GIL released.")
+      .def(
+          "pose_evaluator",
+          [](const Planner& p, const PlanResult& r) {
+            return std::const_pointer_cast<PoseEvaluator>(p.pose_evaluator(r));
+          },
+          py::arg("result"),
+          "A PoseEvaluator for the result's object, table and other clusters, under this planner's\n"
+          "constraints (world frame = the result's). Not for a plan from a precomputed map.")
       .def_property_readonly("params", [](const Planner& p) { return p.params(); });
 
   py::class_<MapQuery>(m, "MapQuery",

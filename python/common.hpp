@@ -95,5 +95,6 @@ void bind_inputs(py::module_& m);
 void bind_maps(py::module_& m);
 void bind_building(py::module_& m);
 void bind_planning(py::module_& m);
+void bind_regions(py::module_& m);
 
 }  // namespace graspmap::python

@@ -126,5 +126,6 @@ PYBIND11_MODULE(graspmap, m) {
   bind_inputs(m);
   bind_maps(m);
   bind_building(m);
+  bind_regions(m);
   bind_planning(m);
 }

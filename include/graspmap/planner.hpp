@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,6 +17,8 @@
 #include "graspmap/map.hpp"
 #include "graspmap/map_builder.hpp"
 #include "graspmap/parameters.hpp"
+#include "graspmap/pose_evaluator.hpp"
+#include "graspmap/pose_regions.hpp"
 #include "graspmap/preprocess.hpp"
 #include "graspmap/progress.hpp"
 #include "graspmap/support.hpp"
@@ -66,6 +69,8 @@ struct PlanParams {
   double retreat_distance =
       0.1;  ///< the retreat pose lies this far above the grasp, along the table normal (m)
   std::string frame_id = "world";  ///< the world frame's name, copied to the result
+  /// Pose regions (PlanResult::regions) of the cells left after the constraints (off by default).
+  RegionParams regions;
 };
 
 /// The field table of PlanParams's numeric fields (parameters.hpp), in declaration order.
@@ -73,7 +78,7 @@ const std::vector<ParamField<PlanParams>>& plan_param_fields();
 
 /// Throws graspmap::Error "PlanParams::<field>: ..." (or the nested struct's) for a field out of
 /// range, a non-finite pick or viewpoint, a zero or non-finite approach direction, a negative
-/// cluster id.
+/// cluster id, or regions outside check(RegionParams).
 void check(const PlanParams& params);
 
 /// One cluster of the scene (world frame).
@@ -120,6 +125,17 @@ struct PlanCounts {
   std::int64_t not_examined = 0;
 };
 
+/// A plan's pose regions: the connected sets of the map's cells that meet the constraints (approach
+/// cone, max_width; with a precomputed map, also the scene), largest first.
+struct PlanRegions {
+  RegionParams params;              ///< as used
+  std::vector<PoseRegion> regions;  ///< the first params.max_regions (all when 0)
+  std::size_t found = 0;            ///< regions in all
+  std::size_t cells = 0;            ///< their cells in all
+  /// Their samples were graded by the pose evaluator (not with a precomputed map: no object model).
+  bool graded = false;
+};
+
 struct PlanResult {
   std::string frame_id;
   Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();
@@ -136,6 +152,11 @@ struct PlanResult {
   /// When there is no grasp: one line on why, naming the parameters that may help ("" otherwise).
   std::string hint;
   std::map<std::string, double> timings;  ///< seconds: segmentation, object, map, selection, total
+  /// With PlanParams::regions.enabled: the pose regions of the cells left after the constraints.
+  std::optional<PlanRegions> regions;
+  /// The object's model the map was built from (table as support, other clusters as obstacles;
+  /// null for a precomputed map): what Planner::pose_evaluator grades poses against.
+  std::shared_ptr<const ObjectModel> object;
 };
 
 /// The planner: constant, so plan() may run concurrently on different scenes.
@@ -178,6 +199,16 @@ class Planner {
   /// The grasps of `result.map` (already built) under the constraints, ranked and thinned; fills
   /// result.grasps, counts and hint.
   void select_grasps(PlanResult& result) const;
+
+  /// Grades any wrist pose against `result`'s object, table and other clusters as its map's cells
+  /// were graded, under this planner's approach cone and max_width (PoseEvaluator; world frame =
+  /// result's). Throws graspmap::Error when the result has no object model (a precomputed map).
+  std::shared_ptr<const PoseEvaluator> pose_evaluator(const PlanResult& result) const;
+
+  /// The pose regions of result.map's cells under the constraints (PlanParams::regions), their
+  /// samples graded when the result has an object model; fills result.regions and
+  /// timings["regions"]. plan() calls it when regions.enabled.
+  void find_regions(PlanResult& result) const;
 
   const PlanParams& params() const { return params_; }
   const GripperModel& gripper() const { return gripper_; }

@@ -3,6 +3,7 @@
 // finger-swapped twins counted once, and the hint when nothing is left.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "common/parameter_check.hpp"
 #include "graspmap/error.hpp"
@@ -58,20 +59,10 @@ void check(const PlanParams& p) {
     throw Error("PlanParams::cluster: must be >= 0, got " + std::to_string(*p.cluster));
   if (p.approach_direction && !(p.approach_direction->allFinite() && p.approach_direction->norm() > 0))
     throw Error("PlanParams::approach_direction: must be a finite non-zero vector");
+  check(p.regions);
 }
 
 namespace {
-
-/// Each pad face centre at contact (wrist frame): open centre + travel along its closing direction.
-std::vector<Eigen::Vector3d> pads_at_contact(const GripperModel& gripper, const MapCell& cell) {
-  std::vector<Eigen::Vector3d> pads;
-  for (std::size_t f = 0; f < gripper.fingers.size(); ++f) {
-    const Finger& finger = gripper.fingers[f];
-    const double travel = f < cell.finger_travel.size() ? double(cell.finger_travel[f]) : 0.0;
-    pads.push_back(finger.pad_center + finger.closing.normalized() * travel);
-  }
-  return pads;
-}
 
 PlannedGrasp make_grasp(const GripperModel& gripper, const PlanParams& params, const PlanResult& result,
                         const MapCell& cell) {
@@ -82,13 +73,10 @@ PlannedGrasp make_grasp(const GripperModel& gripper, const PlanParams& params, c
   g.object_from_wrist = object_from_wrist(cell);
   g.world_from_wrist = world_from_object * g.object_from_wrist;
   g.camera_from_wrist = result.world_from_camera.inverse(Eigen::Isometry) * g.world_from_wrist;
-  const std::vector<Eigen::Vector3d> pads = pads_at_contact(gripper, cell);
+  const std::vector<Eigen::Vector3d> pads = detail::pads_at_contact(gripper, cell);
   Eigen::Vector3d tcp = Eigen::Vector3d::Zero();
-  for (std::size_t a = 0; a < pads.size(); ++a) {
-    tcp += pads[a];
-    for (std::size_t b = a + 1; b < pads.size(); ++b)
-      g.opening_width = std::max(g.opening_width, (pads[a] - pads[b]).norm());
-  }
+  for (const Eigen::Vector3d& pad : pads) tcp += pad;
+  g.opening_width = detail::opening_width(pads);
   g.tcp = g.world_from_wrist * (tcp / double(std::max<std::size_t>(pads.size(), 1)));
   g.approach = g.world_from_wrist.linear().col(2);
   g.closing = g.world_from_wrist.linear().col(0);
@@ -161,6 +149,72 @@ std::string plan_hint(const PlanResult& result) {
 
 namespace detail {
 
+std::vector<Eigen::Vector3d> pads_at_contact(const GripperModel& gripper, const MapCell& cell) {
+  std::vector<Eigen::Vector3d> pads;
+  for (std::size_t f = 0; f < gripper.fingers.size(); ++f) {
+    const Finger& finger = gripper.fingers[f];
+    const double travel = f < cell.finger_travel.size() ? double(cell.finger_travel[f]) : 0.0;
+    pads.push_back(finger.pad_center + finger.closing.normalized() * travel);
+  }
+  return pads;
+}
+
+double opening_width(const std::vector<Eigen::Vector3d>& pads) {
+  double width = 0;
+  for (std::size_t a = 0; a < pads.size(); ++a)
+    for (std::size_t b = a + 1; b < pads.size(); ++b) width = std::max(width, (pads[a] - pads[b]).norm());
+  return width;
+}
+
+bool outside_cone(const Eigen::Vector3d& approach, const Eigen::Vector3d& direction, double cone,
+                  double cos_cone) {
+  const double d = approach.dot(direction);
+  return d < cos_cone - 1e-12 || (d < cos_cone + 1e-12 && std::acos(std::clamp(d, -1.0, 1.0)) > cone);
+}
+
+namespace {
+
+// The approach cone in the map's object frame, where the cells' approaches are.
+struct ConeTest {
+  bool on = false;
+  double cone = kPi, cos_cone = -1;
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  ConeTest(const PlanParams& p, const PlanResult& result)
+      : on(p.approach_direction.has_value() && p.approach_cone < kPi),
+        cone(p.approach_cone),
+        cos_cone(std::cos(p.approach_cone)) {
+    if (on)
+      axis =
+          result.map.input_from_object.topLeftCorner<3, 3>().transpose() * p.approach_direction->normalized();
+  }
+  bool outside(const MapCell& cell, std::size_t i, const std::vector<Eigen::Vector3d>& approaches) const {
+    if (!on) return false;
+    const Eigen::Vector3d approach =
+        approaches.empty() ? Eigen::Vector3d(cell.rotation.toRotationMatrix().col(2)) : approaches[i];
+    return outside_cone(approach, axis, cone, cos_cone);
+  }
+};
+
+}  // namespace
+
+std::vector<const MapCell*> constrained_cells(const GripperModel& gripper, const PlanParams& p,
+                                              const std::vector<const MapCell*>& best_first,
+                                              const std::vector<Eigen::Vector3d>& approaches,
+                                              const SceneTest& scene, const PlanResult& result) {
+  const ConeTest cone(p, result);
+  std::vector<const MapCell*> out;
+  for (std::size_t i = 0; i < best_first.size(); ++i) {
+    const MapCell& cell = *best_first[i];
+    if (cone.outside(cell, i, approaches)) continue;
+    if (scene && scene(cell) != CollisionCause::None) continue;
+    if (p.max_width < std::numeric_limits<double>::infinity() &&
+        opening_width(pads_at_contact(gripper, cell)) > p.max_width)
+      continue;
+    out.push_back(&cell);
+  }
+  return out;
+}
+
 void select_grasps(const GripperModel& gripper, const PlanParams& p,
                    const std::vector<const MapCell*>& best_first,
                    const std::vector<Eigen::Vector3d>& approaches, const SceneTest& scene, bool stop_at_k,
@@ -170,25 +224,13 @@ void select_grasps(const GripperModel& gripper, const PlanParams& p,
   result.counts.map_grasps = std::int64_t(best_first.size());
   const bool swappable = swappable_fingers(gripper);
   const Eigen::Matrix3d half_turn = Eigen::Vector3d(-1, -1, 1).asDiagonal();
-  const bool constrained = p.approach_direction.has_value();
-  const Eigen::Vector3d direction =
-      constrained ? p.approach_direction->normalized() : Eigen::Vector3d::UnitZ();
-  const double cos_cone = std::cos(p.approach_cone);
-  // The direction in the map's object frame, where the cells' approaches are.
-  const Eigen::Vector3d direction_object =
-      result.map.input_from_object.topLeftCorner<3, 3>().transpose() * direction;
+  const ConeTest cone(p, result);
   const double twin_distance = std::max(p.min_distance, 1e-9), twin_angle = std::max(p.min_angle, 1e-6);
   for (std::size_t i = 0; i < best_first.size(); ++i) {
     const MapCell& cell = *best_first[i];
-    if (constrained && p.approach_cone < kPi) {  // the approach alone, before the whole grasp
-      const double d =
-          (approaches.empty() ? Eigen::Vector3d(cell.rotation.toRotationMatrix().col(2)) : approaches[i])
-              .dot(direction_object);
-      if (d < cos_cone - 1e-12 ||
-          (d < cos_cone + 1e-12 && std::acos(std::clamp(d, -1.0, 1.0)) > p.approach_cone)) {
-        ++result.counts.outside_cone;
-        continue;
-      }
+    if (cone.outside(cell, i, approaches)) {  // the approach alone, before the whole grasp
+      ++result.counts.outside_cone;
+      continue;
     }
     if (scene) {  // before the whole grasp is made: most cells of a placed map fail here
       const CollisionCause c = scene(cell);

@@ -13,6 +13,8 @@
 #include "graspmap/error.hpp"
 #include "graspmap/map_query.hpp"
 #include "graspmap/planner.hpp"
+#include "graspmap/queries.hpp"
+#include "plan/selection.hpp"
 
 namespace graspmap {
 
@@ -293,15 +295,34 @@ void Planner::plan_object(const Scene& scene, PlanResult& result, const Progress
   object_params.object.obstacles =
       nearby_obstacles(scene, result.chosen, bounds, reach(), params_.downsample);
   result.obstacle_points = object_params.object.obstacles.size();
-  const ObjectModel object = prepare_object(object_cloud, object_params, progress, warning);
+  result.object =
+      std::make_shared<const ObjectModel>(prepare_object(object_cloud, object_params, progress, warning));
   result.timings["object"] = seconds_since(t0);
   const auto t1 = Clock::now();
-  result.map = build_map(object, gripper_, params_.map, progress);
+  result.map = build_map(*result.object, gripper_, params_.map, progress);
   result.map.input_file = scene.cloud.source;
   result.timings["map"] = seconds_since(t1);
   const auto t2 = Clock::now();
   select_grasps(result);
   result.timings["selection"] = seconds_since(t2);
+  if (params_.regions.enabled) find_regions(result);
+}
+
+std::shared_ptr<const PoseEvaluator> Planner::pose_evaluator(const PlanResult& result) const {
+  if (!result.object)
+    throw Error(
+        "PlanResult: no object model to grade poses against (a plan from a precomputed map has none)");
+  return std::make_shared<const PoseEvaluator>(result.object, gripper_, params_.map, result.map.grid,
+                                               Eigen::Isometry3d(result.map.input_from_object),
+                                               pose_constraints(params_));
+}
+
+void Planner::find_regions(PlanResult& result) const {
+  const auto t0 = Clock::now();
+  const std::vector<const MapCell*> cells = detail::constrained_cells(
+      gripper_, params_, best_cells(result.map, int(result.map.cells.size())), {}, {}, result);
+  detail::describe_regions(params_, cells, result.object ? pose_evaluator(result).get() : nullptr, result);
+  result.timings["regions"] = seconds_since(t0);
 }
 
 }  // namespace graspmap

@@ -13,6 +13,31 @@ namespace graspmap::detail {
 /// around a precomputed map. None = clear.
 using SceneTest = std::function<CollisionCause(const MapCell&)>;
 
+/// Each pad face centre at contact (wrist frame): open centre + travel along its closing direction.
+std::vector<Eigen::Vector3d> pads_at_contact(const GripperModel& gripper, const MapCell& cell);
+
+/// The largest distance between two of `pads` (the opening width at contact; 0 for one pad).
+double opening_width(const std::vector<Eigen::Vector3d>& pads);
+
+/// True when the unit `approach` lies more than `cone` (rad, cos_cone = cos(cone)) from the unit
+/// `direction`; the angle itself is computed only within 1e-12 of the boundary.
+bool outside_cone(const Eigen::Vector3d& approach, const Eigen::Vector3d& direction, double cone,
+                  double cos_cone);
+
+/// The cells of `best_first` within the approach cone (the cells' approaches: `approaches`, or
+/// empty to read them) that `scene` (may be empty) does not reject and no wider than max_width:
+/// the cells a plan's regions are made of. result.map.input_from_object is world_from_object.
+std::vector<const MapCell*> constrained_cells(const GripperModel& gripper, const PlanParams& params,
+                                              const std::vector<const MapCell*>& best_first,
+                                              const std::vector<Eigen::Vector3d>& approaches,
+                                              const SceneTest& scene, const PlanResult& result);
+
+/// Fills result.regions: the pose regions of `cells` (cells of
+/// result.map), the first params.regions.max_regions of them with params.regions.samples samples
+/// graded by `evaluator` (none when null), on params.map.threads.
+void describe_regions(const PlanParams& params, const std::vector<const MapCell*>& cells,
+                      const PoseEvaluator* evaluator, PlanResult& result);
+
 /// Fills result.grasps, counts and hint from `best_first` (the map's cells, best first): cells
 /// outside the approach cone are dropped, then those `scene` rejects (counted in
 /// result.map.outcomes as collision_support or collision_obstacle), those wider than max_width,
