@@ -106,6 +106,12 @@ CLI::App* add_plan_command(CLI::App& app, PlanOptions& o) {
       ->default_val(regions.samples)
       ->check(CLI::Range(0, 1 << 20));
   c->add_option("--region-seed", regions.seed, "Pose regions: the samples' seed")->default_val(regions.seed);
+  c->add_option(
+       "--region-min-grade", regions.min_grade,
+       "Pose regions: only cells of at least this grade form them, and only samples of at least this grade "
+       "count as accepted")
+      ->default_val(regions.min_grade)
+      ->check(number_check("within [0, 1]", [](double v) { return v >= 0 && v <= 1; }));
   c->add_option("--max-regions", regions.max_regions,
                 "Pose regions: how many to report, largest first (0 = all)")
       ->default_val(regions.max_regions)

@@ -113,6 +113,7 @@ json regions_json(const PlanResult& r) {
           {"position_extent", 0.5 * grid.resolution},
           {"orientation_extent", 0.5 * orientation_spacing(grid.orientation_count)},
           {"samples_per_region", set.graded ? set.params.samples : 0},
+          {"min_grade", set.params.min_grade},
           {"seed", set.params.seed},
           {"graded", set.graded},
           {"found", set.found},

@@ -396,6 +396,7 @@ void bind_params(py::module_& m) {
       .field("samples", &RegionParams::samples, "poses drawn from each region reported and graded")
       .field("seed", &RegionParams::seed, "the samples' seed")
       .field("max_regions", &RegionParams::max_regions, "regions reported, largest first (0 = all)")
+      .field("min_grade", &RegionParams::min_grade, "cells and samples of a lower grade are left out")
       .finish();
   StructBinder<PlanParams>(
       m, "PlanParams",

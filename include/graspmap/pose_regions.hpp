@@ -21,10 +21,13 @@ struct RegionParams {
   int samples = 100;       ///< continuous poses drawn from each region reported and graded (0 = none)
   std::uint64_t seed = 1;  ///< the samples' seed
   int max_regions = 10;    ///< regions reported, largest first (0 = all)
+  /// Only cells of at least this grade form regions, and a sample counts as accepted only with at
+  /// least this grade (0 = every accepted cell).
+  double min_grade = 0;
 };
 
-/// Throws graspmap::Error "RegionParams::<field>: ..." for a connectivity other than 6 or 26, or a
-/// negative samples or max_regions.
+/// Throws graspmap::Error "RegionParams::<field>: ..." for a connectivity other than 6 or 26, a
+/// negative samples or max_regions, or a min_grade outside [0, 1].
 void check(const RegionParams& params);
 
 /// The angular spacing of orientation_grid(n): the fibre step of its Hopf level, pi / (3 * 2^l)
@@ -93,9 +96,11 @@ class RegionSampler {
 };
 
 /// Draws `samples` poses from each region (RegionSampler with `seed`) and grades them with
-/// `evaluator` (object frame; accepted = PoseGrade::accepted), in parallel on `threads` (0 = all):
-/// fills samples, samples_accepted and sample_mean_grade. The same for any thread count.
+/// `evaluator` (object frame; accepted = PoseGrade::accepted with a grade of at least min_grade),
+/// in parallel on `threads` (0 = all): fills samples, samples_accepted and sample_mean_grade. The
+/// same for any thread count.
 void grade_region_samples(std::vector<PoseRegion>& regions, const GridSpec& grid,
-                          const PoseEvaluator& evaluator, int samples, std::uint64_t seed, int threads);
+                          const PoseEvaluator& evaluator, int samples, std::uint64_t seed, int threads,
+                          double min_grade = 0);
 
 }  // namespace graspmap

@@ -87,6 +87,8 @@ void check(const RegionParams& p) {
   if (p.samples < 0) throw Error("RegionParams::samples: must be >= 0, got " + std::to_string(p.samples));
   if (p.max_regions < 0)
     throw Error("RegionParams::max_regions: must be >= 0, got " + std::to_string(p.max_regions));
+  if (!(p.min_grade >= 0 && p.min_grade <= 1))
+    throw Error("RegionParams::min_grade: must be within [0, 1], got " + std::to_string(p.min_grade));
 }
 
 double orientation_spacing(int n) {
@@ -222,7 +224,8 @@ double RegionSampler::distance(const Eigen::Isometry3d& pose, double metres_per_
 }
 
 void grade_region_samples(std::vector<PoseRegion>& regions, const GridSpec& grid,
-                          const PoseEvaluator& evaluator, int samples, std::uint64_t seed, int threads) {
+                          const PoseEvaluator& evaluator, int samples, std::uint64_t seed, int threads,
+                          double min_grade) {
   std::vector<RegionSampler> samplers;
   for (const PoseRegion& r : regions) samplers.emplace_back(r, grid, seed);
   const std::size_t total = regions.size() * std::size_t(std::max(samples, 0));
@@ -234,7 +237,7 @@ void grade_region_samples(std::vector<PoseRegion>& regions, const GridSpec& grid
     tbb::parallel_for(std::size_t(0), total, [&](std::size_t k) {
       const std::size_t r = k / std::size_t(samples);
       const PoseGrade g = evaluator.grade(samplers[r].sample(k % std::size_t(samples)), workspaces.local());
-      if (g.accepted()) accepted[k] = 1, grades[k] = g.grade();
+      if (g.accepted() && g.grade() >= min_grade) accepted[k] = 1, grades[k] = g.grade();
     });
   });
   for (std::size_t r = 0; r < regions.size(); ++r) {  // in index order: the same sums for any threads
@@ -259,7 +262,10 @@ void describe_regions(const PlanParams& params, const std::vector<const MapCell*
                       const PoseEvaluator* evaluator, PlanResult& result) {
   PlanRegions out;
   out.params = params.regions;
-  out.regions = pose_regions(result.map, cells, out.params.connectivity);
+  std::vector<const MapCell*> kept;
+  for (const MapCell* c : cells)
+    if (c->measures[kGrade] >= out.params.min_grade) kept.push_back(c);
+  out.regions = pose_regions(result.map, kept, out.params.connectivity);
   out.found = out.regions.size();
   for (const PoseRegion& r : out.regions) out.cells += r.cell_ids.size();
   if (out.params.max_regions > 0 && out.regions.size() > std::size_t(out.params.max_regions))
@@ -267,7 +273,7 @@ void describe_regions(const PlanParams& params, const std::vector<const MapCell*
   out.graded = evaluator != nullptr;
   if (evaluator && out.params.samples > 0)
     grade_region_samples(out.regions, result.map.grid, *evaluator, out.params.samples, out.params.seed,
-                         params.map.threads);
+                         params.map.threads, out.params.min_grade);
   result.regions = std::move(out);
 }
 
