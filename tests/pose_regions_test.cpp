@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "analytic_shapes.hpp"
+#include "graspmap/map_query.hpp"
 #include "graspmap/planner.hpp"
 #include "graspmap/pose_evaluator.hpp"
 #include "graspmap/pose_regions.hpp"
@@ -271,6 +272,34 @@ TEST_F(TableBox, RegionSamplesAreMostlyAcceptedTheSameForAnyThreadCount) {
   }
   // The largest region: a fair share of its samples hold (30-degree turns on the 88-rotation grid).
   EXPECT_GT(one[0].accepted_fraction(), 0.1);
+}
+
+TEST_F(TableBox, APrecomputedMapsRegionsAreItsCellsUnderTheConeUngraded) {
+  PlanParams p;
+  p.regions.enabled = true;
+  p.regions.max_regions = 0;
+  p.approach_direction = Eigen::Vector3d(0, 0, -1);
+  p.approach_cone = 0.6;
+  GraspMap map = *map_;
+  map.gripper_name = gripper_->name;
+  const MapQuery query(map, *gripper_, p);
+  PlanResult result;
+  query.query(world_from_object(), std::nullopt, {}, result);
+  ASSERT_TRUE(result.regions.has_value());
+  EXPECT_FALSE(result.regions->graded);
+  // The same regions as the map's cells within the cone, found directly.
+  std::vector<const MapCell*> within;
+  for (const MapCell& c : map.cells)
+    if ((world_from_object().linear() * c.rotation.toRotationMatrix().col(2)).z() <= -std::cos(0.6))
+      within.push_back(&c);
+  const std::vector<PoseRegion> direct = pose_regions(map, within);
+  ASSERT_EQ(result.regions->found, direct.size());
+  ASSERT_FALSE(direct.empty());
+  EXPECT_EQ(result.regions->cells, within.size());
+  for (std::size_t i = 0; i < direct.size(); ++i) {
+    EXPECT_EQ(result.regions->regions[i].cell_ids, direct[i].cell_ids);
+    EXPECT_EQ(result.regions->regions[i].samples, 0);
+  }
 }
 
 }  // namespace
