@@ -18,6 +18,7 @@ if os.environ.get("GRASPMAP_PYTHON_MODULE") == "1":
 else:
     gm = pytest.importorskip("graspmap")
 
+from test_plan_formats import rotation_wxyz  # noqa: E402
 from test_planning import camera_pose, in_camera, scene_world  # noqa: E402  (the same scene)
 
 
@@ -55,16 +56,9 @@ def test_regions_cover_the_constrained_cells_largest_first(planned):
         assert g.best_cell_id in set(g.cell_ids.tolist())
         for cid in g.cell_ids[:50]:
             k = cells[int(cid)]
-            approach = world_from_object[:3, :3] @ quaternion_matrix(quaternions[k])[:, 2]
+            approach = world_from_object[:3, :3] @ rotation_wxyz(quaternions[k])[:, 2]
             assert approach @ down >= np.cos(np.radians(45)) - 1e-9  # the cone holds for every member
             assert np.all(positions[k] >= g.position_min) and np.all(positions[k] <= g.position_max)
-
-
-def quaternion_matrix(q):
-    w, x, y, z = q
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
 
 
 def test_pose_evaluator_regrades_the_grasps_and_names_failures(planned):
