@@ -220,6 +220,12 @@ TEST(PoseRegions, CellsJoinThroughPositionAndOrientationNeighbours) {
   EXPECT_EQ(r6[1].cell_ids.size(), 1u);  // ties in size: the better grade first
   EXPECT_DOUBLE_EQ(r6[1].best_grade, 0.9);
   EXPECT_GRASPMAP_ERROR(pose_regions(map, all_cells(map), 8), "RegionParams::connectivity");
+  PlanParams bad;
+  bad.regions.samples = -1;
+  EXPECT_GRASPMAP_ERROR(Planner(test::parallel_gripper(), bad), "RegionParams::samples");
+  bad.regions.samples = 10;
+  bad.regions.min_grade = 1.5;
+  EXPECT_GRASPMAP_ERROR(Planner(test::parallel_gripper(), bad), "RegionParams::min_grade");
 }
 
 TEST(PoseRegions, SamplesLieInTheRegionAndDependOnlyOnTheSeed) {

@@ -34,7 +34,9 @@ class MapQuery {
   /// at k. Fills result.grasps, counts (the cells after the k-th grasp are not examined:
   /// counts.not_examined), hint, result.map (the map's metadata without its cells, input_from_object
   /// = world_from_object; outcomes count the scene's rejections) and timings["query"]. Reads
-  /// result.world_from_camera and result.frame_id; sets result.table to `table` when given.
+  /// result.world_from_camera and result.frame_id; sets result.table to `table` when given. With
+  /// params.regions.enabled also result.regions: the regions of every cell the scene and the
+  /// constraints leave, their samples not graded (a map holds no object model).
   void query(const Eigen::Isometry3d& world_from_object, const std::optional<SupportPlane>& table,
              const std::vector<Eigen::Vector3d>& obstacles, PlanResult& result) const;
 

@@ -207,7 +207,8 @@ class Planner {
 
   /// The pose regions of result.map's cells under the constraints (PlanParams::regions), their
   /// samples graded when the result has an object model; fills result.regions and
-  /// timings["regions"]. plan() calls it when regions.enabled.
+  /// timings["regions"]. plan() calls it when regions.enabled (result.map must hold its cells:
+  /// a precomputed map's query finds its regions itself, MapQuery::query).
   void find_regions(PlanResult& result) const;
 
   const PlanParams& params() const { return params_; }

@@ -56,8 +56,8 @@ void MapQuery::query(const Eigen::Isometry3d& world_from_object, const std::opti
     return scene.grasp(object_from_wrist(cell), cell.finger_travel);
   };
   detail::select_grasps(gripper_, params_, best_first_, approaches_, test, /*stop_at_k=*/true, result);
-  if (params_.regions
-          .enabled) {  // every cell the scene and the constraints leave; no object to grade samples
+  // The regions of every cell the scene and the constraints leave; no object model to grade samples.
+  if (params_.regions.enabled) {
     const auto t1 = std::chrono::steady_clock::now();
     detail::describe_regions(
         params_, detail::constrained_cells(gripper_, params_, best_first_, approaches_, test, result),
