@@ -2,7 +2,8 @@
 # the same code as a library so that the tests can call the report writers directly.
 add_library(graspmap_cli STATIC
   commands.cpp json_output.cpp progress_bar.cpp quality_report.cpp validate_command.cpp validation_report.cpp
-  shipped_grippers.cpp parameter_flags.cpp number_checks.cpp plan_command.cpp plan_output.cpp plan_formats.cpp pose_option.cpp)
+  shipped_grippers.cpp parameter_flags.cpp number_checks.cpp plan_command.cpp plan_output.cpp plan_formats.cpp pose_option.cpp
+  design_command.cpp)
 target_include_directories(graspmap_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(graspmap_cli PUBLIC graspmap::core graspmap::io graspmap::sensor graspmap::physics
                       fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11)

@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "commands.hpp"
+#include "design_command.hpp"
 #include "field_option.hpp"
 #include "graspmap/atomic_file.hpp"
 #include "graspmap/error.hpp"
@@ -181,6 +182,8 @@ int main(int argc, char** argv) {
   graspmap::cli::add_validate_command(app, validate);
   graspmap::cli::PlanOptions plan;
   graspmap::cli::add_plan_command(app, plan);
+  graspmap::cli::DesignOptions design;
+  graspmap::cli::add_design_command(app, design);
   graspmap::cli::ScanCommandOptions scan;
   bool no_noise = false;
   auto* sc = app.add_subcommand("scan",
@@ -266,6 +269,7 @@ int main(int argc, char** argv) {
     if (sub == "quality") return graspmap::cli::run_quality(contacts);
     if (sub == "validate") return graspmap::cli::run_validate(validate);
     if (sub == "plan") return graspmap::cli::run_plan(plan);
+    if (sub == "design") return graspmap::cli::run_design_command(design);
   } catch (const graspmap::Error& e) {
     return report(json_errors, "error", graspmap::cli::with_option_names(e.what()), 1);
   } catch (const std::exception& e) {

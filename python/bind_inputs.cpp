@@ -46,6 +46,8 @@ fs::path module_dir() {
   return file.parent_path();
 }
 
+}  // namespace
+
 /// GRASPMAP_GRIPPER_DIR, else the first of the module-relative folders that exists: the build
 /// tree's (build/python -> build/share/graspmap/grippers) and the installed layout's.
 std::optional<std::string> gripper_dir() {
@@ -61,6 +63,9 @@ std::optional<std::string> gripper_dir() {
   }
   return std::nullopt;
 }
+
+namespace {
+
 
 py::dict shipped_grippers() {
   py::dict out;

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -90,10 +91,14 @@ void add_struct_protocol(py::class_<T, Options...>& cls, std::vector<std::string
       "__deepcopy__", [](const T& self, const py::dict&) { return T(self); }, py::arg("memo"));
 }
 
+/// GRASPMAP_GRIPPER_DIR, else the shipped grippers' folder relative to this module, or none.
+std::optional<std::string> gripper_dir();
+
 void bind_params(py::module_& m);
 void bind_inputs(py::module_& m);
 void bind_maps(py::module_& m);
 void bind_building(py::module_& m);
 void bind_planning(py::module_& m);
+void bind_design(py::module_& m);
 
 }  // namespace graspmap::python

@@ -127,4 +127,5 @@ PYBIND11_MODULE(graspmap, m) {
   bind_maps(m);
   bind_building(m);
   bind_planning(m);
+  bind_design(m);
 }

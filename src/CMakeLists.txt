@@ -29,13 +29,15 @@ graspmap_component(core
 target_include_directories(graspmap_core PRIVATE ${NANOFLANN_INCLUDE_DIR})
 target_link_libraries(graspmap_core PUBLIC Eigen3::Eigen PRIVATE TBB::tbb Qhull::qhull_r)
 
-# io: file formats (clouds, meshes, gripper and weight YAML, HDF5 maps), atomic writes, hashes.
+# io: file formats (clouds, meshes, gripper and weight YAML, HDF5 maps), atomic writes, hashes;
+# design studies (design files, the batch of maps and its summary: files in, files out).
 graspmap_component(io
   io/io_util.cpp io/lzf.cpp io/cloud_pcd.cpp io/cloud_ply.cpp io/cloud_text.cpp io/mesh_obj.cpp
   io/mesh_off.cpp io/mesh_stl.cpp io/cloud_read.cpp io/pcd_write.cpp io/object_input.cpp
-  io/gripper_yaml.cpp io/gripper_file.cpp io/grade_weights_yaml.cpp io/input_file.cpp io/output_policy.cpp
+  io/yaml_fields.cpp io/gripper_yaml.cpp io/gripper_file.cpp io/grade_weights_yaml.cpp io/input_file.cpp io/output_policy.cpp
   io/atomic_file.cpp io/file_hash.cpp io/map_names.cpp io/map_write.cpp io/map_read.cpp io/map_reader.cpp
-  io/map_checks.cpp)
+  io/map_checks.cpp
+  design/design_yaml.cpp design/design_metrics.cpp design/design_batch.cpp design/design_summary.cpp)
 # HDF5 by its library paths, not FindHDF5's targets: a consumer then needs no find_package(HDF5),
 # which would require the C language in its project.
 target_include_directories(graspmap_io SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})

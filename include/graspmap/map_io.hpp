@@ -9,6 +9,9 @@
 
 namespace graspmap {
 
+/// The map file layout's version (the `format_version` attribute, docs/map-format.md).
+inline constexpr int kMapFormatVersion = 1;
+
 /// The names the map file and the CLI use: "surface", "volume".
 const char* to_string(ScanMethod method);
 /// "single_view", "complete", "not_computed", or "" for Observation::Unknown.

@@ -15,4 +15,10 @@ namespace graspmap {
 ObjectModel load_object(const std::string& path, const ObjectInputParams& params,
                         const ProgressFn& progress = {}, const WarningFn& warning = {});
 
+/// Parses the support syntax of `compute --support` and of design files: "auto", "none", "z=H"
+/// (the plane at height H along `support.up`) or "plane=a,b,c,d" (input frame, (a, b, c) toward
+/// the object), setting `support`'s mode and height or plane. Throws graspmap::Error
+/// "<what>: expected auto, none, z=H or plane=a,b,c,d, got '<text>'" otherwise.
+void parse_support(const std::string& text, SupportParams& support, const std::string& what);
+
 }  // namespace graspmap

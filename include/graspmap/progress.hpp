@@ -22,13 +22,14 @@ enum class ProgressStage {
   Evaluation,  ///< simulating and measuring cells (build_map): cells
   Writing,     ///< writing a map (write_map): bytes of cell data
   PhysicsTrials,  ///< validation trials (run_trials, run_validation): trials
+  Batch,          ///< a design study's maps (run_design): maps
 };
 
 /// "reading", "segmentation", "clustering", "normals", "object model", "map setup", "candidates",
-/// "evaluation", "writing", "physics trials".
+/// "evaluation", "writing", "physics trials", "design maps".
 std::string_view progress_stage_name(ProgressStage stage);
 /// The unit of done and total: "bytes", "iterations", "points", "steps", "orientations", "cells",
-/// "trials".
+/// "trials", "maps".
 std::string_view progress_unit(ProgressStage stage);
 
 /// Called now and then with the stage, the work done in it and its total work; from any thread,

@@ -24,6 +24,8 @@ std::string_view progress_stage_name(ProgressStage stage) {
       return "writing";
     case ProgressStage::PhysicsTrials:
       return "physics trials";
+    case ProgressStage::Batch:
+      return "design maps";
   }
   return "unknown";
 }
@@ -47,6 +49,8 @@ std::string_view progress_unit(ProgressStage stage) {
       return "cells";
     case ProgressStage::PhysicsTrials:
       return "trials";
+    case ProgressStage::Batch:
+      return "maps";
   }
   return "";
 }

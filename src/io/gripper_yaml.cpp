@@ -17,212 +17,17 @@
 #include "graspmap/error.hpp"
 #include "graspmap/gripper.hpp"
 #include "graspmap/gripper_io.hpp"
+#include "yaml_fields.hpp"
 
 namespace graspmap {
 
+using namespace yaml_fields;
+
 namespace {
 
-constexpr double kMaxLength = 1.0;      // m: anything longer than this is a typo (mm for m...)
 constexpr double kDirectionTol = 1e-6;  // |z| of a normalised closing direction
 constexpr double kOverlapTol = 1e-9;    // m: pads closer than this "touch" rather than overlap
 constexpr int kMaxFingers = 16;         // the surface scan keeps one bit per finger
-
-std::string format_number(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[64];
-  auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
-}
-
-std::string format_vector(const Eigen::Vector3d& v) {
-  return "[" + format_number(v.x()) + ", " + format_number(v.y()) + ", " + format_number(v.z()) + "]";
-}
-
-/// Keeps error messages on one line, and short.
-std::string one_line(std::string s) {
-  for (char& c : s)
-    if (c == '\n' || c == '\r' || c == '\t') c = ' ';
-  if (s.size() > 60) s = s.substr(0, 57) + "...";
-  return s;
-}
-
-/// Text from the file as it appears in a message: control characters (a key may hold line
-/// breaks) escaped as \xNN, so that the message stays one line.
-std::string printable(const std::string& s) {
-  std::string out;
-  for (const char c : s) {
-    const auto u = static_cast<unsigned char>(c);
-    if (u >= 32 && u != 127) {
-      out += c;
-    } else {
-      static const char* kHex = "0123456789abcdef";
-      out += {'\\', 'x', kHex[u >> 4], kHex[u & 15]};
-    }
-  }
-  return out;
-}
-
-/// "got ..." part of a type error.
-std::string describe(const YAML::Node& node) {
-  switch (node.Type()) {
-    case YAML::NodeType::Scalar:
-      return "'" + one_line(node.Scalar()) + "'";
-    case YAML::NodeType::Sequence:
-      return "a list";
-    case YAML::NodeType::Map:
-      return "a map";
-    case YAML::NodeType::Null:
-      return "an empty value";
-    default:
-      return "nothing";
-  }
-}
-
-/// Parses a YAML scalar as a double (plain decimal/scientific notation and YAML's .inf/.nan).
-std::optional<double> scalar_to_double(std::string s) {
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.pop_back();
-  std::size_t start = 0;
-  while (start < s.size() && std::isspace(static_cast<unsigned char>(s[start]))) ++start;
-  s = s.substr(start);
-  if (s.empty()) return std::nullopt;
-  std::string lower;
-  for (char c : s) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (lower == ".nan") return std::numeric_limits<double>::quiet_NaN();
-  if (lower == ".inf" || lower == "+.inf") return std::numeric_limits<double>::infinity();
-  if (lower == "-.inf") return -std::numeric_limits<double>::infinity();
-  std::string_view body = s;
-  if (body.front() == '+') body.remove_prefix(1);
-  double v = 0;
-  auto res = std::from_chars(body.data(), body.data() + body.size(), v);
-  if (res.ec != std::errc() || res.ptr != body.data() + body.size()) return std::nullopt;
-  return v;
-}
-
-/// Error reporting for one file: "<source>: <message> (line N)".
-class Reporter {
- public:
-  explicit Reporter(std::string source) : source_(std::move(source)) {}
-
-  [[noreturn]] void fail(const std::string& message, const YAML::Node& at) const {
-    std::string line;
-    if (at.IsDefined()) {
-      const YAML::Mark mark = at.Mark();
-      if (mark.line >= 0) line = " (line " + std::to_string(mark.line + 1) + ")";
-    }
-    throw Error(source_ + ": " + message + line);
-  }
-  [[noreturn]] void fail(const std::string& message) const { throw Error(source_ + ": " + message); }
-
-  [[noreturn]] void field(const std::string& path, const std::string& message, const YAML::Node& at) const {
-    fail("field '" + path + "': " + message, at);
-  }
-
- private:
-  std::string source_;
-};
-
-/// A YAML map whose keys are checked against the allowed ones (unknown and duplicate keys are
-/// errors), with typed accessors that name the full key path in their errors.
-class Fields {
- public:
-  Fields(const Reporter& rep, const YAML::Node& node, std::string path,
-         const std::vector<std::string_view>& allowed,
-         const std::vector<std::string_view>& other_kinds_keys = {}, std::string_view hint = {})
-      : rep_(rep), node_(node), path_(std::move(path)) {
-    if (!node.IsMap()) {
-      if (path_.empty())
-        rep_.fail("expected a map of gripper fields at the top level, got " + describe(node), node);
-      rep_.field(path_, "expected a map, got " + describe(node), node);
-    }
-    std::set<std::string> seen;
-    for (const auto& kv : node) {
-      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : describe(kv.first);
-      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-        std::string msg = "unknown key '" + printable(join(key)) + "'";
-        if (std::find(other_kinds_keys.begin(), other_kinds_keys.end(), key) != other_kinds_keys.end())
-          msg += " " + std::string(hint);
-        rep_.fail(msg, kv.first);
-      }
-      if (!seen.insert(key).second) rep_.fail("duplicate key '" + printable(join(key)) + "'", kv.first);
-      values_.emplace_back(key, kv.second);
-    }
-  }
-
-  const std::string& path() const { return path_; }
-  std::string join(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
-  const YAML::Node& node() const { return node_; }
-
-  bool has(const std::string& key) const { return find(key) != nullptr; }
-
-  /// The value of a key that must be present.
-  const YAML::Node& required(const std::string& key) const {
-    const YAML::Node* v = find(key);
-    if (!v) rep_.fail("missing required field '" + join(key) + "'", node_);
-    return *v;
-  }
-
-  double number(const std::string& key) const { return to_number(join(key), required(key)); }
-  std::optional<double> optional_number(const std::string& key) const {
-    const YAML::Node* v = find(key);
-    if (!v) return std::nullopt;
-    return to_number(join(key), *v);
-  }
-
-  /// A dimension: finite, > 0 (or >= 0 when allow_zero), and at most kMaxLength metres.
-  double length(const std::string& key, bool allow_zero = false) const {
-    return check_length(join(key), number(key), required(key), allow_zero);
-  }
-  std::optional<double> optional_length(const std::string& key, bool allow_zero = false) const {
-    auto v = optional_number(key);
-    if (!v) return std::nullopt;
-    return check_length(join(key), *v, *find(key), allow_zero);
-  }
-
-  std::string string(const std::string& key) const { return to_string(join(key), required(key)); }
-  std::optional<std::string> optional_string(const std::string& key) const {
-    const YAML::Node* v = find(key);
-    if (!v) return std::nullopt;
-    return to_string(join(key), *v);
-  }
-
-  double to_number(const std::string& path, const YAML::Node& v) const {
-    std::optional<double> d;
-    if (v.IsScalar()) d = scalar_to_double(v.Scalar());
-    if (!d) rep_.field(path, "expected a number, got " + describe(v), v);
-    if (!std::isfinite(*d)) rep_.field(path, "must be a finite number, got " + format_number(*d), v);
-    return *d;
-  }
-
-  double check_length(const std::string& path, double d, const YAML::Node& v, bool allow_zero) const {
-    if (allow_zero ? d < 0 : d <= 0)
-      rep_.field(path, std::string(allow_zero ? "must be >= 0" : "must be > 0") + ", got " + format_number(d),
-                 v);
-    if (d > kMaxLength)
-      rep_.field(
-          path,
-          "must be <= " + format_number(kMaxLength) + " m (lengths are in metres), got " + format_number(d),
-          v);
-    return d;
-  }
-
-  std::string to_string(const std::string& path, const YAML::Node& v) const {
-    if (!v.IsScalar()) rep_.field(path, "expected a string, got " + describe(v), v);
-    return v.Scalar();
-  }
-
- private:
-  const YAML::Node* find(const std::string& key) const {
-    for (const auto& [k, v] : values_)
-      if (k == key) return &v;
-    return nullptr;
-  }
-
-  const Reporter& rep_;
-  YAML::Node node_;
-  std::string path_;
-  std::vector<std::pair<std::string, YAML::Node>> values_;
-};
 
 struct Pad {
   double width = 0, height = 0, thickness = 0;
@@ -558,16 +363,8 @@ void parse_custom(const Reporter& rep, const Fields& top, GripperModel& g) {
 }  // namespace
 
 GripperModel parse_gripper(const std::string& yaml_text, const std::string& source) {
-  const Reporter rep(source);
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    std::string where;
-    if (e.mark.line >= 0)
-      where = " at line " + std::to_string(e.mark.line + 1) + ", column " + std::to_string(e.mark.column + 1);
-    rep.fail("YAML syntax error" + where + ": " + one_line(e.msg));
-  }
+  const Reporter rep(source, "gripper fields");
+  const YAML::Node root = load_yaml(yaml_text, rep);
   if (!root.IsDefined() || root.IsNull()) rep.fail("empty gripper description (expected a map of fields)");
   if (!root.IsMap())
     rep.fail("expected a map of gripper fields at the top level, got " + describe(root), root);

@@ -6,10 +6,12 @@
 
 #include <mutex>
 
+#include "graspmap/map_io.hpp"
+
 namespace graspmap::map_hdf5 {
 
 constexpr const char* kFormat = "graspmap-map";
-constexpr int kFormatVersion = 1;
+constexpr int kFormatVersion = kMapFormatVersion;
 
 inline std::mutex& hdf5_mutex() {
   static std::mutex m;

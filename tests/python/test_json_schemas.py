@@ -55,7 +55,7 @@ def test_the_schemas_are_valid_json_schemas():
     found = schemas()
     assert {"grasp.schema.json", "map-summary.schema.json", "best.schema.json", "comparison.schema.json",
             "quality.schema.json", "scan.schema.json", "validation-summary.schema.json",
-            "trials.schema.json", "error.schema.json"} <= set(found)
+            "trials.schema.json", "error.schema.json", "design-summary.schema.json"} <= set(found)
     for name, schema in found.items():
         jsonschema.Draft202012Validator.check_schema(schema)
         assert schema["$id"].endswith("/" + name), name
@@ -175,3 +175,17 @@ def test_the_schemas_reject_the_old_shapes(work):
     assert list(validator("grasp.schema.json").iter_errors(dict(summary["best"][0], extra=1)))
     assert list(validator("error.schema.json").iter_errors({"error": {"kind": "usage", "message": "x",
                                                                       "exit_code": 1}}))
+
+
+def test_design_prints_its_summary(tmp_path):
+    """`design --json` (docs/design.md): one good object and one that fails mid-batch (it exists
+    when the design is checked but holds no cloud), both shapes of an object entry."""
+    (tmp_path / "broken.xyz").write_text("not a cloud\n")
+    design = tmp_path / "study.yaml"
+    design.write_text(f"grippers: [robotiq-2f85]\nobjects: [{OBJECT}, broken.xyz]\n"
+                      "map: {resolution: 0.01, orientations: 72, points: 2000}\n")
+    summary = json_stdout("design", design, "-o", tmp_path / "out", "-q")
+    check("design-summary.schema.json", summary)
+    assert summary["jobs"] == {"total": 2, "computed": 1, "reused": 0, "failed": 1}
+    assert [o["status"] for o in summary["designs"][0]["objects"]] == ["computed", "failed"]
+    assert json.loads((tmp_path / "out" / "summary.json").read_text()) == summary

@@ -1,0 +1,118 @@
+#pragma once
+// Gripper design studies (graspmap::io; docs/design.md): a design file lists gripper variants
+// (files, shipped names, or a base gripper with parameter sweeps), an object set and the map and
+// metric settings; a batch computes every (design, object) map into OUT/maps/, cached by a
+// content hash, and summarises them with metrics that compare grippers fairly
+// (design_metrics.hpp). Jobs are independent and each writes its own file atomically, so a batch
+// resumes after an interruption and may be split across processes (DesignRunOptions::ranks).
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "graspmap/design_metrics.hpp"
+#include "graspmap/gripper.hpp"
+#include "graspmap/map_builder.hpp"
+#include "graspmap/preprocess.hpp"
+#include "graspmap/progress.hpp"
+
+namespace graspmap {
+
+/// One gripper variant of a study.
+struct DesignVariant {
+  std::string name;     ///< unique in the study: the gripper's name, plus "key=value" per swept field
+  std::string source;   ///< the gripper file it came from
+  GripperModel gripper;
+  /// The swept fields' values (gripper YAML key path -> value; empty for a listed gripper).
+  std::map<std::string, double> swept;
+};
+
+/// One object of a study: a cloud or mesh file with its support and mass.
+struct DesignObject {
+  std::string path;  ///< as resolved (relative entries against the design file's folder)
+  std::string name;  ///< the path relative to the design file's folder (unique in the study)
+  SupportParams support;               ///< `support:`, as compute's --support (default auto)
+  std::optional<double> mass;          ///< `mass:` (kg); none = the map settings' object_mass
+  std::string file_hash;               ///< file_fnv1a64 of the file, taken when the study is loaded
+};
+
+struct DesignStudy {
+  std::string source;  ///< the design file
+  std::vector<DesignVariant> designs;
+  std::vector<DesignObject> objects;
+  MapParams map;               ///< `map:`: compute's map settings
+  SamplingParams sampling;     ///< `map: points / mesh_spacing`: how meshes are sampled
+  DesignMetricParams metrics;  ///< `metrics:`
+};
+
+struct DesignLoadOptions {
+  /// The folder of the shipped grippers (bare names like "robotiq-2f85" resolve there); empty:
+  /// only files.
+  std::string gripper_dir;
+};
+
+/// Parses and validates a design file's text (docs/design.md). Every problem — an unknown or
+/// duplicate field, an empty sweep or gripper list, a sweep value that makes an invalid gripper,
+/// a missing object file or a glob that matches nothing, no objects, a map or metric setting out
+/// of range — throws graspmap::Error with one line naming `source` and the field, e.g.
+/// "study.yaml: field 'sweep.max_aperture[2]': value 2: ... (line 7)". `folder` resolves relative
+/// paths. Reads (and hashes) every object file, computes no map.
+DesignStudy parse_design(const std::string& yaml_text, const std::string& source, const std::string& folder,
+                         const DesignLoadOptions& options = {});
+/// parse_design of a file, relative paths against its folder.
+DesignStudy load_design(const std::string& path, const DesignLoadOptions& options = {});
+
+/// One (design, object) map of a study.
+struct DesignJob {
+  std::size_t design = 0, object = 0;  ///< indices into DesignStudy::designs and ::objects
+  std::string key;                     ///< 16 hex digits: design_job_key
+  std::string map_file;                ///< "maps/<key>.h5", relative to the output folder
+};
+
+/// The content hash of a job: FNV-1a 64 of the gripper's parameters (every field of the model),
+/// the object file's hash, its support, mass and sampling, every map setting that changes a map
+/// (not `threads`: maps are the same for any thread count) and the map format version.
+std::string design_job_key(const DesignStudy& study, std::size_t design, std::size_t object);
+
+/// Every job, object by object (each object is prepared once for all designs), designs in order.
+std::vector<DesignJob> design_jobs(const DesignStudy& study);
+
+/// What became of one job.
+struct DesignJobResult {
+  DesignJob job;
+  enum class Status { Computed, Reused, Failed } status = Status::Failed;
+  std::string error;     ///< Failed: the one-line reason
+  double seconds = 0;    ///< wall time of this job (loading, building, writing, metrics)
+  MapMetrics metrics;    ///< when not Failed
+};
+
+struct DesignRunOptions {
+  /// This process takes the jobs whose index i (in design_jobs order) has i % ranks == rank; the
+  /// others are left to other processes (they share the output folder).
+  int rank = 0, ranks = 1;
+  int threads = -1;  ///< -1: the study's map.threads
+  /// Progress over the whole batch: ProgressStage::Batch, jobs done of this rank's jobs.
+  ProgressFn progress;
+  WarningFn warning;  ///< the objects' warnings, "<object>: ..."
+};
+
+struct DesignRun {
+  std::vector<DesignJobResult> jobs;  ///< this rank's jobs, in design_jobs order
+  int computed = 0, reused = 0, failed = 0;
+};
+
+/// Runs this rank's jobs into `out_dir`/maps/ (created): a job whose map file exists and reads
+/// back as a map of that gripper and object file is reused, any other is computed and written
+/// atomically, so a rerun computes nothing and an interrupted run loses at most the map in
+/// progress. A job that fails (an object file that cannot be read or prepared, a map that cannot
+/// be built) is recorded with its error and the batch goes on; graspmap::Cancelled (progress
+/// returned false) stops it. Throws graspmap::Error when `out_dir` cannot be written.
+DesignRun run_design(const DesignStudy& study, const std::string& out_dir, const DesignRunOptions& options = {});
+
+/// Writes `out_dir`/summary.csv and `out_dir`/summary.json (atomically) for these results: one
+/// row per job and one per design with the metrics over its objects (docs/design.md, "Output").
+void write_design_summary(const DesignStudy& study, const DesignRun& run, const std::string& out_dir);
+
+}  // namespace graspmap

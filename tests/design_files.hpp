@@ -1,0 +1,35 @@
+#pragma once
+// A small design study on disk for the design tests: two analytic objects written as
+// "x y z nx ny nz" files and a design file naming shipped grippers (from the source tree) and a
+// coarse grid, so that each map takes a fraction of a second.
+#include <string>
+
+#include "analytic_shapes.hpp"
+#include "cli_runner.hpp"
+#include "test_util.hpp"
+
+namespace graspmap::test {
+
+/// The source tree's shipped grippers (load options' gripper_dir; the CLI finds build/share's).
+inline std::string source_gripper_dir() { return std::string(GRASPMAP_SOURCE_DIR) + "/grippers"; }
+
+/// The map settings every design test uses: coarse, few orientations.
+inline const char* kCoarseMap = "map: {resolution: 0.012, orientations: 72, threads: 2}\n";
+
+/// Writes objects/box.xyz and objects/cylinder.xyz into `dir`.
+inline void write_design_objects(const TempDir& dir) {
+  std::filesystem::create_directories(dir.path() / "objects");
+  write_xyz(dir, "objects/box.xyz", box_cloud(Eigen::Vector3d(0.05, 0.04, 0.07), 0.004));
+  write_xyz(dir, "objects/cylinder.xyz", cylinder_cloud(0.025, 0.08, 0.004));
+}
+
+/// A study of two designs (the 2F-85 at two apertures) on both objects: 4 maps.
+inline std::string write_design_file(const TempDir& dir, const std::string& name = "study.yaml") {
+  write_design_objects(dir);
+  return dir.write(name, std::string("base: robotiq-2f85\n"
+                                     "sweep:\n  max_aperture: [0.07, 0.085]\n"
+                                     "objects:\n  - objects/*.xyz\n") +
+                             kCoarseMap + "metrics: {grade: 0.3, k: 5}\n");
+}
+
+}  // namespace graspmap::test

@@ -1,0 +1,118 @@
+"""Design studies from Python (python/bind_design.cpp, docs/design.md): load, run, cache, summary.
+
+Run by ctest's python_checks (see test_bindings.py); skipped when the module is not importable.
+A sphere and a box as text clouds, 1.2 cm voxels and 72 orientations keep it to seconds.
+"""
+
+import csv
+import json
+import math
+import os
+
+import pytest
+
+np = pytest.importorskip("numpy")
+if os.environ.get("GRASPMAP_PYTHON_MODULE") == "1":
+    import graspmap as gm
+else:
+    gm = pytest.importorskip("graspmap")
+
+
+def write_cloud(path, points, normals):
+    with open(path, "w") as f:
+        for p, n in zip(points, normals):
+            f.write(" ".join(repr(float(v)) for v in (*p, *n)) + "\n")
+
+
+def sphere(radius, n):
+    i = np.arange(n) + 0.5
+    z = 1 - 2 * i / n
+    r = np.sqrt(1 - z * z)
+    phi = math.pi * (3 - math.sqrt(5)) * np.arange(n)
+    d = np.stack([r * np.cos(phi), r * np.sin(phi), z], axis=1)
+    return radius * d, d
+
+
+def box(size, step):
+    pts, nrm = [], []
+    h = np.asarray(size) / 2
+    for axis in range(3):
+        a, b = (axis + 1) % 3, (axis + 2) % 3
+        for side in (-1, 1):
+            for u in np.arange(-h[a], h[a] + 1e-9, step):
+                for v in np.arange(-h[b], h[b] + 1e-9, step):
+                    p = np.zeros(3)
+                    p[axis], p[a], p[b] = side * h[axis], u, v
+                    n = np.zeros(3)
+                    n[axis] = side
+                    pts.append(p)
+                    nrm.append(n)
+    return np.array(pts), np.array(nrm)
+
+
+@pytest.fixture
+def study_file(tmp_path):
+    write_cloud(tmp_path / "ball.xyz", *sphere(0.03, 1500))
+    write_cloud(tmp_path / "brick.xyz", *box((0.05, 0.04, 0.06), 0.004))
+    (tmp_path / "study.yaml").write_text(
+        "grippers: [franka-hand]\n"
+        "base: robotiq-2f85\n"
+        "sweep: {finger_length: [0.05, 0.07]}\n"
+        "objects:\n  - {path: ball.xyz, support: none}\n  - brick.xyz\n"
+        "map: {resolution: 0.012, orientations: 72}\n"
+        "metrics: {grade: 0.3, k: 3}\n"
+    )
+    return tmp_path / "study.yaml"
+
+
+def test_load_run_cache_and_summary(study_file, tmp_path):
+    study = gm.load_design(str(study_file))
+    assert [d.name for d in study.designs] == [
+        "franka-hand",
+        "robotiq-2f85 finger_length=0.05",
+        "robotiq-2f85 finger_length=0.07",
+    ]
+    assert study.designs[2].swept == {"finger_length": 0.07}
+    assert [o.name for o in study.objects] == ["ball.xyz", "brick.xyz"]
+    assert study.map.resolution == 0.012
+    jobs = study.jobs()
+    assert len(jobs) == 6 and len({j.key for j in jobs}) == 6
+
+    stages = []
+    out = tmp_path / "out"
+    run = gm.run_design(study, str(out), progress=lambda s, d, t: stages.append((s, d, t)) or True)
+    assert (run.computed, run.reused, run.failed) == (6, 0, 0)
+    assert stages[0] == ("design maps", 0, 6) and stages[-1] == ("design maps", 6, 6)
+    for r in run.jobs:
+        assert r.status == "computed"
+        assert (out / r.job.map_file).is_file()
+        assert 0 <= r.metrics.approach_coverage <= 1
+        # The metrics of the map file are the run's.
+        m = gm.map_metrics(gm.read_map(str(out / r.job.map_file)), study.metrics)
+        assert m.good_cells == r.metrics.good_cells
+        assert m.cells_graspable == r.metrics.cells_graspable
+
+    again = gm.run_design(study, str(out))
+    assert (again.computed, again.reused) == (0, 6)
+
+    gm.write_design_summary(study, again, str(out))
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["format"] == "graspmap-design-summary"
+    assert summary["jobs"]["reused"] == 6
+    assert [d["name"] for d in summary["designs"]] == [d.name for d in study.designs]
+    with open(out / "summary.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == 3 * 3
+    design_rows = [r for r in rows if r["scope"] == "design"]
+    assert [r["objects"] for r in design_rows] == ["2", "2", "2"]
+    for d, r in zip(summary["designs"], design_rows):
+        assert float(r["object_coverage"]) == d["aggregate"]["object_coverage"]
+
+
+def test_errors_name_the_field(study_file, tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("base: robotiq-2f85\nsweep: {max_aperture: [0.08, 5]}\nobjects: [brick.xyz]\n")
+    with pytest.raises(gm.Error, match=r"bad\.yaml: field 'sweep\.max_aperture\[1\]': 5 makes an invalid gripper"):
+        gm.load_design(str(bad))
+    with pytest.raises(gm.Error, match="no such file"):
+        gm.parse_design("grippers: [franka-hand]\nobjects: [nothing.ply]\n", "x.yaml", str(tmp_path))
