@@ -23,10 +23,13 @@ namespace graspmap::cli {
 namespace fs = std::filesystem;
 
 CLI::App* add_design_command(CLI::App& app, DesignOptions& o) {
-  auto* c = app.add_subcommand("design", "Compare gripper designs over an object set (maps cached in OUT/maps)");
+  auto* c =
+      app.add_subcommand("design", "Compare gripper designs over an object set (maps cached in OUT/maps)");
   c->add_option("DESIGN", o.design, "Design file (YAML, docs/design.md)")->required();
-  c->add_option("--output,-o", o.output, "Output folder: maps/, summary.csv, summary.json")->default_val("design");
-  c->add_option("--threads", o.threads, "Worker threads per map (default: the design file's map.threads, 0 = all)")
+  c->add_option("--output,-o", o.output, "Output folder: maps/, summary.csv, summary.json")
+      ->default_val("design");
+  c->add_option("--threads", o.threads,
+                "Worker threads per map (default: the design file's map.threads, 0 = all)")
       ->check(CLI::Range(0, 4096));
   add_output_flags(c, o.json, o.quiet, "Print summary.json on stdout");
   return c;

@@ -11,12 +11,6 @@ namespace graspmap::python {
 
 namespace {
 
-const char* status_name(DesignJobResult::Status s) {
-  return s == DesignJobResult::Status::Computed ? "computed"
-         : s == DesignJobResult::Status::Reused ? "reused"
-                                                : "failed";
-}
-
 DesignLoadOptions load_options(const std::optional<std::string>& dir) {
   DesignLoadOptions o;
   if (dir)
@@ -26,8 +20,8 @@ DesignLoadOptions load_options(const std::optional<std::string>& dir) {
   return o;
 }
 
-DesignRun py_run_design(const DesignStudy& study, const std::string& out_dir, int rank, int ranks, int threads,
-                        const py::object& progress) {
+DesignRun py_run_design(const DesignStudy& study, const std::string& out_dir, int rank, int ranks,
+                        int threads, const py::object& progress) {
   if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
     throw py::type_error("run_design: progress must be a callable (stage, done, total) -> bool, or None");
   const DesignStudy s = study;  // NOLINT(performance-unnecessary-copy-initialization): taken under the GIL
@@ -53,9 +47,11 @@ void bind_design(py::module_& m) {
                                         "The design metrics' settings (docs/design.md, \"Metrics\").");
   params.def_readwrite("grade", &DesignMetricParams::grade, "a good cell has grade >= this")
       .def_readwrite("k", &DesignMetricParams::k, "an object is covered with >= k good cells")
-      .def_readwrite("top", &DesignMetricParams::top, "epsilon_top averages epsilon_l1 over this many best cells")
+      .def_readwrite("top", &DesignMetricParams::top,
+                     "epsilon_top averages epsilon_l1 over this many best cells")
       .def_readwrite("approach_bands", &DesignMetricParams::approach_bands, "approach bins: bands in z")
-      .def_readwrite("approach_sectors", &DesignMetricParams::approach_sectors, "approach bins: azimuth sectors")
+      .def_readwrite("approach_sectors", &DesignMetricParams::approach_sectors,
+                     "approach bins: azimuth sectors")
       .def_readwrite("orientation_neighbours", &DesignMetricParams::orientation_neighbours,
                      "nearest grid rotations counted as a cell's orientation neighbours");
   add_struct_protocol(params,
@@ -107,7 +103,7 @@ void bind_design(py::module_& m) {
   py::class_<DesignJobResult>(m, "DesignJobResult", "What became of one job.")
       .def_readonly("job", &DesignJobResult::job)
       .def_property_readonly(
-          "status", [](const DesignJobResult& r) { return std::string(status_name(r.status)); },
+          "status", [](const DesignJobResult& r) { return std::string(to_string(r.status)); },
           "'computed', 'reused' or 'failed'")
       .def_readonly("error", &DesignJobResult::error, "the one-line reason of a failure")
       .def_readonly("seconds", &DesignJobResult::seconds)
@@ -129,8 +125,11 @@ void bind_design(py::module_& m) {
   m.def(
       "parse_design",
       [](const std::string& text, const std::string& source, const std::string& folder,
-         const std::optional<std::string>& dir) { return parse_design(text, source, folder, load_options(dir)); },
-      py::arg("text"), py::arg("source") = "<string>", py::arg("folder") = "", py::arg("gripper_dir") = py::none(),
+         const std::optional<std::string>& dir) {
+        return parse_design(text, source, folder, load_options(dir));
+      },
+      py::arg("text"), py::arg("source") = "<string>", py::arg("folder") = "",
+      py::arg("gripper_dir") = py::none(),
       "Parses design file text; relative paths resolve against `folder`.");
   m.def("run_design", &py_run_design, py::arg("study"), py::arg("out_dir"), py::arg("rank") = 0,
         py::arg("ranks") = 1, py::arg("threads") = -1, py::arg("progress") = py::none(),
@@ -141,7 +140,8 @@ void bind_design(py::module_& m) {
         "The content hash naming the map of (design, object).");
   m.def("write_design_summary", &write_design_summary, py::arg("study"), py::arg("run"), py::arg("out_dir"),
         "Writes out_dir/summary.csv and out_dir/summary.json atomically.");
-  m.def("map_metrics", &map_metrics, py::arg("map"), py::arg_v("params", DesignMetricParams{}, "DesignMetricParams()"),
+  m.def("map_metrics", &map_metrics, py::arg("map"),
+        py::arg_v("params", DesignMetricParams{}, "DesignMetricParams()"),
         "The design metrics of a map (docs/design.md).");
   m.def("aggregate_metrics", &aggregate_metrics, py::arg("maps"), py::arg("failed") = 0,
         "The aggregate of a list of MapMetrics (one design over its objects).");

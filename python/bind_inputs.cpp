@@ -66,7 +66,6 @@ std::optional<std::string> gripper_dir() {
 
 namespace {
 
-
 py::dict shipped_grippers() {
   py::dict out;
   const auto dir = gripper_dir();

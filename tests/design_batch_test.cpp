@@ -140,7 +140,8 @@ GraspMap grid_map() {
   return m;
 }
 
-void add_cell(GraspMap& m, const Eigen::Vector3i& voxel, int orientation, double grade, double epsilon = 0.1) {
+void add_cell(GraspMap& m, const Eigen::Vector3i& voxel, int orientation, double grade,
+              double epsilon = 0.1) {
   static const std::vector<Eigen::Quaterniond> rotations = orientation_grid(72);
   MapCell c;
   c.cell_id = m.grid.cell_id(m.grid.voxel_index(voxel), orientation);
@@ -149,13 +150,14 @@ void add_cell(GraspMap& m, const Eigen::Vector3i& voxel, int orientation, double
   c.measures[kGrade] = grade;
   c.measures[kEpsilonL1] = epsilon;
   m.cells.push_back(c);
-  std::sort(m.cells.begin(), m.cells.end(), [](const MapCell& a, const MapCell& b) { return a.cell_id < b.cell_id; });
+  std::sort(m.cells.begin(), m.cells.end(),
+            [](const MapCell& a, const MapCell& b) { return a.cell_id < b.cell_id; });
 }
 
 TEST(DesignMetrics, OneApproachDirectionCoversOneBinsSolidAngle) {
   GraspMap m = grid_map();
   for (int x = 0; x < 5; ++x) add_cell(m, {x, 2, 2}, 5, 0.9);  // one orientation: one approach axis
-  add_cell(m, {0, 0, 0}, 9, 0.1);                             // not good: ignored
+  add_cell(m, {0, 0, 0}, 9, 0.1);                              // not good: ignored
   DesignMetricParams p;
   p.grade = 0.5;
   const MapMetrics r = map_metrics(m, p);
@@ -172,7 +174,8 @@ TEST(DesignMetrics, ApproachBinsHaveEqualSolidAngles) {
   const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
   for (int i = 0; i < n; ++i) {
     const double z = 1.0 - 2.0 * (i + 0.5) / n, r = std::sqrt(1 - z * z);
-    ++count[std::size_t(approach_bin({r * std::cos(golden * i), r * std::sin(golden * i), z}, bands, sectors))];
+    ++count[std::size_t(
+        approach_bin({r * std::cos(golden * i), r * std::sin(golden * i), z}, bands, sectors))];
   }
   for (const int c : count) EXPECT_NEAR(c, n / (bands * sectors), 0.02 * n / (bands * sectors));
   EXPECT_EQ(approach_bin({0, 0, 1}, bands, sectors) / sectors, bands - 1);

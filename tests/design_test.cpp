@@ -43,13 +43,14 @@ const std::string kObjects = "objects: [objects/box.xyz]\n";
 TEST(DesignFile, ListedGrippersAndAProductSweep) {
   TempDir dir;
   write_design_objects(dir);
-  const std::string path = dir.write("study.yaml",
-            "grippers: [franka-hand, radial-3f]\n"
-            "base: robotiq-2f85\n"
-            "sweep:\n  max_aperture: [0.06, 0.11]\n  finger_length: [0.05, 0.07, 0.09]\n"
-            "objects:\n  - {path: objects/box.xyz, support: none, mass: 0.3}\n  - objects/cyl*.xyz\n"
-            "map: {resolution: 0.01, orientations: 88, points: 1234, friction: 0.7}\n"
-            "metrics: {grade: 0.4, k: 3, top: 7}\n");
+  const std::string path =
+      dir.write("study.yaml",
+                "grippers: [franka-hand, radial-3f]\n"
+                "base: robotiq-2f85\n"
+                "sweep:\n  max_aperture: [0.06, 0.11]\n  finger_length: [0.05, 0.07, 0.09]\n"
+                "objects:\n  - {path: objects/box.xyz, support: none, mass: 0.3}\n  - objects/cyl*.xyz\n"
+                "map: {resolution: 0.01, orientations: 88, points: 1234, friction: 0.7}\n"
+                "metrics: {grade: 0.4, k: 3, top: 7}\n");
   const DesignStudy s = load_design(path, shipped());
   ASSERT_EQ(s.designs.size(), 2u + 6u);
   EXPECT_EQ(s.designs[0].name, "franka-hand");
@@ -109,8 +110,9 @@ TEST(DesignFile, UnknownFieldsAreRefused) {
                      "unknown key");
   expect_field_error(design_error(dir, "grippers: [robotiq-2f85]\n" + kObjects + "map: {resolutoin: 0.01}\n"),
                      "'map.resolutoin'", "unknown key");
-  expect_field_error(design_error(dir, "grippers: [robotiq-2f85]\nobjects: [{path: objects/box.xyz, weight: 1}]\n"),
-                     "'objects[0].weight'", "unknown key");
+  expect_field_error(
+      design_error(dir, "grippers: [robotiq-2f85]\nobjects: [{path: objects/box.xyz, weight: 1}]\n"),
+      "'objects[0].weight'", "unknown key");
   expect_field_error(design_error(dir, "grippers: [robotiq-2f85]\n" + kObjects + "metrics: {kk: 3}\n"),
                      "'metrics.kk'", "unknown key");
   // A sweep over a field the gripper kind does not have.
@@ -126,8 +128,10 @@ TEST(DesignFile, EmptySweepsAndListsAreRefused) {
   expect_field_error(design_error(dir, "base: robotiq-2f85\nsweep: {max_aperture: [0.05, x]}\n" + kObjects),
                      "'sweep.max_aperture[1]'", "expected a number");
   expect_field_error(
-      design_error(dir, "base: robotiq-2f85\ncombine: zip\nsweep: {max_aperture: [0.05, 0.06], finger_length: [0.05]}\n" +
-                            kObjects),
+      design_error(
+          dir,
+          "base: robotiq-2f85\ncombine: zip\nsweep: {max_aperture: [0.05, 0.06], finger_length: [0.05]}\n" +
+              kObjects),
       "'combine'", "zip needs sweep lists of one length");
   expect_field_error(design_error(dir, "sweep: {max_aperture: [0.05]}\n" + kObjects), "'sweep'",
                      "needs a 'base'");
@@ -149,21 +153,24 @@ TEST(DesignFile, ASweepValueThatMakesAnInvalidGripperIsNamed) {
 
 TEST(DesignFile, MissingObjectsAreRefused) {
   TempDir dir;
-  expect_field_error(design_error(dir, "grippers: [robotiq-2f85]\nobjects: [objects/mug.ply]\n"), "'objects[0]'",
-                     "no such file");
+  expect_field_error(design_error(dir, "grippers: [robotiq-2f85]\nobjects: [objects/mug.ply]\n"),
+                     "'objects[0]'", "no such file");
   expect_field_error(design_error(dir, "grippers: [robotiq-2f85]\nobjects: [{path: 'objects/*.obj'}]\n"),
                      "'objects[0].path'", "no file matches");
   expect_field_error(design_error(dir, "grippers: [robotiq-2f85]\nobjects: []\n"), "'objects'", "no objects");
   expect_field_error(design_error(dir, "grippers: [robotiq-2f85]\n"), "'objects'", "missing required field");
-  expect_field_error(design_error(dir, "grippers: [robotiq-2f85]\nobjects: [objects/box.xyz, objects/*.xyz]\n"),
-                     "'objects[1]'", "listed twice");
+  expect_field_error(
+      design_error(dir, "grippers: [robotiq-2f85]\nobjects: [objects/box.xyz, objects/*.xyz]\n"),
+      "'objects[1]'", "listed twice");
 }
 
 TEST(DesignFile, SettingsOutOfRangeAreRefused) {
   TempDir dir;
   const std::string g = "grippers: [robotiq-2f85]\n";
-  expect_field_error(design_error(dir, g + kObjects + "map: {resolution: 0}\n"), "'map.resolution'", "must be > 0");
-  expect_field_error(design_error(dir, g + kObjects + "map: {orientations: 100}\n"), "'map'", "orientations");
+  expect_field_error(design_error(dir, g + kObjects + "map: {resolution: 0}\n"), "'map.resolution'",
+                     "must be within (0, 1], got 0");
+  expect_field_error(design_error(dir, g + kObjects + "map: {orientations: 100}\n"), "'map.orientations'",
+                     "must be a grid size: 72");
   expect_field_error(design_error(dir, g + kObjects + "map: {orientations: 72.5}\n"), "'map.orientations'",
                      "expected an integer");
   expect_field_error(design_error(dir, g + kObjects + "map: {method: spiral}\n"), "'map.method'",
@@ -173,8 +180,8 @@ TEST(DesignFile, SettingsOutOfRangeAreRefused) {
   expect_field_error(design_error(dir, g + kObjects + "metrics: {k: 0}\n"), "'metrics.k'", ">= 1");
   expect_field_error(design_error(dir, g + "objects: [{path: objects/box.xyz, support: table}]\n"),
                      "'objects[0].support'", "expected auto, none, z=H");
-  expect_field_error(design_error(dir, g + "objects: [{path: objects/box.xyz, mass: -1}]\n"), "'objects[0].mass'",
-                     "must be > 0");
+  expect_field_error(design_error(dir, g + "objects: [{path: objects/box.xyz, mass: -1}]\n"),
+                     "'objects[0].mass'", "must be > 0");
   expect_field_error(design_error(dir, "grippers: [robotiq-2f85, robotiq-2f85]\n" + kObjects), "bad.yaml",
                      "two designs are named 'robotiq-2f85'");
   expect_field_error(design_error(dir, "grippers: [robotiq-2f85\n"), "bad.yaml", "YAML syntax error");

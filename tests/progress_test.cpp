@@ -46,10 +46,12 @@ TEST(ProgressStages, HaveNamesAndUnits) {
   EXPECT_EQ(progress_unit(ProgressStage::Evaluation), "cells");
   EXPECT_EQ(progress_stage_name(ProgressStage::Model), "object model");
   EXPECT_EQ(progress_unit(ProgressStage::Setup), "steps");
-  for (ProgressStage s :
-       {ProgressStage::Reading, ProgressStage::Segmentation, ProgressStage::Clustering,
-        ProgressStage::Normals, ProgressStage::Model, ProgressStage::Setup, ProgressStage::Candidates,
-        ProgressStage::Evaluation, ProgressStage::Writing, ProgressStage::PhysicsTrials}) {
+  EXPECT_EQ(progress_stage_name(ProgressStage::Batch), "design maps");
+  EXPECT_EQ(progress_unit(ProgressStage::Batch), "maps");
+  for (ProgressStage s : {ProgressStage::Reading, ProgressStage::Segmentation, ProgressStage::Clustering,
+                          ProgressStage::Normals, ProgressStage::Model, ProgressStage::Setup,
+                          ProgressStage::Candidates, ProgressStage::Evaluation, ProgressStage::Writing,
+                          ProgressStage::PhysicsTrials, ProgressStage::Batch}) {
     EXPECT_NE(progress_stage_name(s), "unknown");
     EXPECT_FALSE(progress_unit(s).empty());
   }

@@ -22,8 +22,8 @@ namespace graspmap {
 
 /// One gripper variant of a study.
 struct DesignVariant {
-  std::string name;     ///< unique in the study: the gripper's name, plus "key=value" per swept field
-  std::string source;   ///< the gripper file it came from
+  std::string name;    ///< unique in the study: the gripper's name, plus "key=value" per swept field
+  std::string source;  ///< the gripper file it came from
   GripperModel gripper;
   /// The swept fields' values (gripper YAML key path -> value; empty for a listed gripper).
   std::map<std::string, double> swept;
@@ -31,11 +31,11 @@ struct DesignVariant {
 
 /// One object of a study: a cloud or mesh file with its support and mass.
 struct DesignObject {
-  std::string path;  ///< as resolved (relative entries against the design file's folder)
-  std::string name;  ///< the path relative to the design file's folder (unique in the study)
-  SupportParams support;               ///< `support:`, as compute's --support (default auto)
-  std::optional<double> mass;          ///< `mass:` (kg); none = the map settings' object_mass
-  std::string file_hash;               ///< file_fnv1a64 of the file, taken when the study is loaded
+  std::string path;            ///< as resolved (relative entries against the design file's folder)
+  std::string name;            ///< the path relative to the design file's folder (unique in the study)
+  SupportParams support;       ///< `support:`, as compute's --support (default auto)
+  std::optional<double> mass;  ///< `mass:` (kg); none = the map settings' object_mass
+  std::string file_hash;       ///< file_fnv1a64 of the file, taken when the study is loaded
 };
 
 struct DesignStudy {
@@ -83,10 +83,13 @@ std::vector<DesignJob> design_jobs(const DesignStudy& study);
 struct DesignJobResult {
   DesignJob job;
   enum class Status { Computed, Reused, Failed } status = Status::Failed;
-  std::string error;     ///< Failed: the one-line reason
-  double seconds = 0;    ///< wall time of this job (loading, building, writing, metrics)
-  MapMetrics metrics;    ///< when not Failed
+  std::string error;   ///< Failed: the one-line reason
+  double seconds = 0;  ///< wall time of this job (loading, building, writing, metrics)
+  MapMetrics metrics;  ///< when not Failed
 };
+
+/// "computed", "reused", "failed": the names in the summary files.
+const char* to_string(DesignJobResult::Status status);
 
 struct DesignRunOptions {
   /// This process takes the jobs whose index i (in design_jobs order) has i % ranks == rank; the
@@ -109,7 +112,8 @@ struct DesignRun {
 /// progress. A job that fails (an object file that cannot be read or prepared, a map that cannot
 /// be built) is recorded with its error and the batch goes on; graspmap::Cancelled (progress
 /// returned false) stops it. Throws graspmap::Error when `out_dir` cannot be written.
-DesignRun run_design(const DesignStudy& study, const std::string& out_dir, const DesignRunOptions& options = {});
+DesignRun run_design(const DesignStudy& study, const std::string& out_dir,
+                     const DesignRunOptions& options = {});
 
 /// Writes `out_dir`/summary.csv and `out_dir`/summary.json (atomically) for these results: one
 /// row per job and one per design with the metrics over its objects (docs/design.md, "Output").

@@ -10,11 +10,11 @@
 namespace graspmap {
 
 struct DesignMetricParams {
-  double grade = 0.5;      ///< a "good" cell has grade >= this
-  int k = 10;              ///< an object is covered with >= k good cells
-  int top = 100;           ///< epsilon_top averages epsilon_l1 over this many best cells
-  int approach_bands = 8;  ///< approach bins: equal-height bands of the approach axis's z ...
-  int approach_sectors = 16;  ///< ... times equal sectors of its azimuth: equal solid angles
+  double grade = 0.5;              ///< a "good" cell has grade >= this
+  int k = 10;                      ///< an object is covered with >= k good cells
+  int top = 100;                   ///< epsilon_top averages epsilon_l1 over this many best cells
+  int approach_bands = 8;          ///< approach bins: equal-height bands of the approach axis's z ...
+  int approach_sectors = 16;       ///< ... times equal sectors of its azimuth: equal solid angles
   int orientation_neighbours = 6;  ///< a cell's orientation neighbours: the nearest grid rotations
 };
 
@@ -35,8 +35,8 @@ struct MapMetrics {
 
 /// The metrics over one design's objects (maps that failed are left out).
 struct DesignAggregate {
-  int objects = 0;          ///< objects with a map
-  int objects_failed = 0;   ///< objects whose job failed
+  int objects = 0;             ///< objects with a map
+  int objects_failed = 0;      ///< objects whose job failed
   double object_coverage = 0;  ///< share of `objects` that are covered (0 when none)
   /// Means over `objects` of the per-map values (NaN values left out; NaN when none is left).
   double graspable_cells = 0, graspable_share = 0, good_cells = 0, approach_coverage = 0;

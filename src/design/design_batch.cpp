@@ -29,7 +29,8 @@ void add_fields(std::ostringstream& s, const char* group, const std::vector<Para
 }
 
 void add_vector(std::ostringstream& s, const char* name, const Eigen::Vector3d& v) {
-  s << name << "=" << format_number(v.x()) << "," << format_number(v.y()) << "," << format_number(v.z()) << "\n";
+  s << name << "=" << format_number(v.x()) << "," << format_number(v.y()) << "," << format_number(v.z())
+    << "\n";
 }
 
 /// Every field of the gripper model, in a fixed order: the map depends on these only.
@@ -95,7 +96,8 @@ std::string design_job_key(const DesignStudy& study, std::size_t design, std::si
   add_vector(s, "object.support.up", o.support.up);
   s << "object.support.height=" << format_number(o.support.height) << "\n";
   for (int i = 0; i < 4; ++i) s << "object.support.plane=" << format_number(o.support.plane[i]) << "\n";
-  s << "sampling.points=" << study.sampling.point_count << "\nsampling.spacing=" << format_number(study.sampling.spacing)
+  s << "sampling.points=" << study.sampling.point_count
+    << "\nsampling.spacing=" << format_number(study.sampling.spacing)
     << "\nmap.method=" << to_string(p.method) << "\n";
   add_fields(s, "map", map_param_fields(), p, "threads");
   add_fields(s, "simulation", simulation_param_fields(), p.simulation);
@@ -121,8 +123,8 @@ std::vector<DesignJob> design_jobs(const DesignStudy& study) {
 
 DesignRun run_design(const DesignStudy& study, const std::string& out_dir, const DesignRunOptions& options) {
   if (options.ranks < 1 || options.rank < 0 || options.rank >= options.ranks)
-    throw Error("DesignRunOptions::rank: must be within [0, ranks), got rank " + std::to_string(options.rank) +
-                " of " + std::to_string(options.ranks));
+    throw Error("DesignRunOptions::rank: must be within [0, ranks), got rank " +
+                std::to_string(options.rank) + " of " + std::to_string(options.ranks));
   std::error_code ec;
   fs::create_directories(fs::path(out_dir) / "maps", ec);
   if (ec) throw Error(out_dir + ": cannot create the folder 'maps': " + ec.message());
@@ -136,7 +138,8 @@ DesignRun run_design(const DesignStudy& study, const std::string& out_dir, const
 
   DesignRun run;
   const auto total = std::int64_t(jobs.size());
-  if (options.progress && !options.progress(ProgressStage::Batch, 0, total)) throw Cancelled("design maps cancelled");
+  if (options.progress && !options.progress(ProgressStage::Batch, 0, total))
+    throw Cancelled("design maps cancelled");
   PreparedObject prepared;
   for (const DesignJob& job : jobs) {
     const auto start = std::chrono::steady_clock::now();
@@ -155,8 +158,8 @@ DesignRun run_design(const DesignStudy& study, const std::string& out_dir, const
             const WarningFn warn = [&](const std::string& w) {
               if (options.warning) options.warning(object.name + ": " + w);
             };
-            prepared.model =
-                std::make_unique<ObjectModel>(load_object(object.path, object_input(study, object), {}, warn));
+            prepared.model = std::make_unique<ObjectModel>(
+                load_object(object.path, object_input(study, object), {}, warn));
           } catch (const Cancelled&) {
             throw;
           } catch (const std::exception& e) {

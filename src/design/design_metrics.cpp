@@ -78,7 +78,8 @@ void check(const DesignMetricParams& p) {
   if (!(p.grade >= 0 && p.grade <= 1)) refuse("grade", "within [0, 1]", p.grade);
   if (p.k < 1) refuse("k", ">= 1", p.k);
   if (p.top < 1) refuse("top", ">= 1", p.top);
-  if (p.approach_bands < 1 || p.approach_bands > 1000) refuse("approach_bands", "within [1, 1000]", p.approach_bands);
+  if (p.approach_bands < 1 || p.approach_bands > 1000)
+    refuse("approach_bands", "within [1, 1000]", p.approach_bands);
   if (p.approach_sectors < 1 || p.approach_sectors > 1000)
     refuse("approach_sectors", "within [1, 1000]", p.approach_sectors);
   if (p.orientation_neighbours < 0 || p.orientation_neighbours > 64)
@@ -115,7 +116,8 @@ MapMetrics map_metrics(const GraspMap& map, const DesignMetricParams& params) {
   MapMetrics m;
   m.cells_collision_free = map.counts.cells_collision_free;
   m.cells_graspable = map.counts.cells_graspable;
-  m.graspable_share = m.cells_collision_free > 0 ? double(m.cells_graspable) / double(m.cells_collision_free) : 0.0;
+  m.graspable_share =
+      m.cells_collision_free > 0 ? double(m.cells_graspable) / double(m.cells_collision_free) : 0.0;
   std::vector<std::int64_t> good;
   std::vector<char> bins(std::size_t(params.approach_bands * params.approach_sectors), 0);
   for (const MapCell& c : map.cells) {

@@ -16,18 +16,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const char* status_name(DesignJobResult::Status s) {
-  switch (s) {
-    case DesignJobResult::Status::Computed:
-      return "computed";
-    case DesignJobResult::Status::Reused:
-      return "reused";
-    case DesignJobResult::Status::Failed:
-      return "failed";
-  }
-  return "failed";
-}
-
 /// Shortest round-trip text; "" (CSV) or "null" (JSON) for NaN.
 std::string number(double v, const char* missing) {
   return std::isfinite(v) ? yaml_fields::format_number(v) : std::string(missing);
@@ -89,9 +77,9 @@ const char* kAggregateColumns =
 std::string csv_aggregate(const DesignAggregate& a) {
   std::ostringstream s;
   s << a.objects << "," << a.objects_failed << "," << number(a.object_coverage, "") << ","
-    << number(a.graspable_cells, "") << "," << number(a.graspable_share, "") << "," << number(a.good_cells, "")
-    << "," << number(a.approach_coverage, "") << "," << number(a.pose_tolerance, "") << ","
-    << number(a.epsilon_top, "");
+    << number(a.graspable_cells, "") << "," << number(a.graspable_share, "") << ","
+    << number(a.good_cells, "") << "," << number(a.approach_coverage, "") << ","
+    << number(a.pose_tolerance, "") << "," << number(a.epsilon_top, "");
   return s.str();
 }
 
@@ -129,7 +117,7 @@ std::string csv_summary(const DesignStudy& study, const DesignRun& run) {
   for (std::size_t d = 0; d < study.designs.size(); ++d) {
     for (const DesignJobResult* r : jobs[d]) {
       const bool ok = r->status != DesignJobResult::Status::Failed;
-      row_start("object", study.designs[d], study.objects[r->job.object].name, status_name(r->status));
+      row_start("object", study.designs[d], study.objects[r->job.object].name, to_string(r->status));
       s << csv_aggregate(job_aggregate(*r)) << ","
         << (ok ? std::to_string(r->metrics.cells_collision_free) : std::string()) << ","
         << (ok ? number(r->metrics.best_grade, "") : std::string()) << "," << r->job.map_file << ","
@@ -146,16 +134,17 @@ std::string json_summary(const DesignStudy& study, const DesignRun& run) {
   std::ostringstream s;
   s << "{\n  \"format\": \"graspmap-design-summary\",\n  \"format_version\": 1,\n  \"graspmap_version\": "
     << json_text(version()) << ",\n  \"design_file\": " << json_text(study.source)
-    << ",\n  \"metrics\": {\"grade\": " << number(m.grade, "null") << ", \"k\": " << m.k << ", \"top\": " << m.top
-    << ", \"approach_bands\": " << m.approach_bands << ", \"approach_sectors\": " << m.approach_sectors
-    << ", \"orientation_neighbours\": " << m.orientation_neighbours << "},\n  \"jobs\": {\"total\": "
-    << run.jobs.size() << ", \"computed\": " << run.computed << ", \"reused\": " << run.reused
-    << ", \"failed\": " << run.failed << "},\n  \"designs\": [";
+    << ",\n  \"metrics\": {\"grade\": " << number(m.grade, "null") << ", \"k\": " << m.k
+    << ", \"top\": " << m.top << ", \"approach_bands\": " << m.approach_bands
+    << ", \"approach_sectors\": " << m.approach_sectors
+    << ", \"orientation_neighbours\": " << m.orientation_neighbours
+    << "},\n  \"jobs\": {\"total\": " << run.jobs.size() << ", \"computed\": " << run.computed
+    << ", \"reused\": " << run.reused << ", \"failed\": " << run.failed << "},\n  \"designs\": [";
   const auto jobs = by_design(study, run);
   for (std::size_t d = 0; d < study.designs.size(); ++d) {
     const DesignVariant& v = study.designs[d];
-    s << (d ? "," : "") << "\n    {\"name\": " << json_text(v.name) << ", \"gripper_file\": " << json_text(v.source)
-      << ", \"swept\": {";
+    s << (d ? "," : "") << "\n    {\"name\": " << json_text(v.name)
+      << ", \"gripper_file\": " << json_text(v.source) << ", \"swept\": {";
     bool first = true;
     for (const auto& [key, value] : v.swept) {
       s << (first ? "" : ", ") << json_text(key) << ": " << number(value, "null");
@@ -166,15 +155,16 @@ std::string json_summary(const DesignStudy& study, const DesignRun& run) {
       const DesignJobResult& r = *jobs[d][i];
       const MapMetrics& x = r.metrics;
       s << (i ? "," : "") << "\n       {\"object\": " << json_text(study.objects[r.job.object].name)
-        << ", \"status\": \"" << status_name(r.status) << "\", \"map\": " << json_text(r.job.map_file)
+        << ", \"status\": \"" << to_string(r.status) << "\", \"map\": " << json_text(r.job.map_file)
         << ", \"seconds\": " << number(r.seconds, "null");
       if (r.status == DesignJobResult::Status::Failed) {
         s << ", \"error\": " << json_text(r.error) << "}";
         continue;
       }
-      s << ", \"cells_collision_free\": " << x.cells_collision_free << ", \"cells_graspable\": " << x.cells_graspable
-        << ", \"graspable_share\": " << number(x.graspable_share, "null") << ", \"good_cells\": " << x.good_cells
-        << ", \"covered\": " << (x.covered ? "true" : "false")
+      s << ", \"cells_collision_free\": " << x.cells_collision_free
+        << ", \"cells_graspable\": " << x.cells_graspable
+        << ", \"graspable_share\": " << number(x.graspable_share, "null")
+        << ", \"good_cells\": " << x.good_cells << ", \"covered\": " << (x.covered ? "true" : "false")
         << ", \"approach_coverage\": " << number(x.approach_coverage, "null")
         << ", \"pose_tolerance\": " << number(x.pose_tolerance, "null")
         << ", \"epsilon_top\": " << number(x.epsilon_top, "null")
@@ -187,6 +177,18 @@ std::string json_summary(const DesignStudy& study, const DesignRun& run) {
 }
 
 }  // namespace
+
+const char* to_string(DesignJobResult::Status status) {
+  switch (status) {
+    case DesignJobResult::Status::Computed:
+      return "computed";
+    case DesignJobResult::Status::Reused:
+      return "reused";
+    case DesignJobResult::Status::Failed:
+      break;
+  }
+  return "failed";
+}
 
 void write_design_summary(const DesignStudy& study, const DesignRun& run, const std::string& out_dir) {
   write_file_atomically((fs::path(out_dir) / "summary.csv").string(), csv_summary(study, run));

@@ -16,6 +16,7 @@
 #include "graspmap/input_file.hpp"
 #include "graspmap/map_io.hpp"
 #include "graspmap/object_input.hpp"
+#include "graspmap/so3_grid.hpp"
 #include "io/yaml_fields.hpp"
 
 namespace graspmap {
@@ -25,11 +26,11 @@ using namespace yaml_fields;
 
 namespace {
 
-const std::vector<std::string_view> kTopKeys = {"grippers", "base",    "sweep", "combine",
-                                                "objects",  "map",     "metrics"};
+const std::vector<std::string_view> kTopKeys = {"grippers", "base", "sweep",  "combine",
+                                                "objects",  "map",  "metrics"};
 const std::vector<std::string_view> kObjectKeys = {"path", "support", "mass"};
-const std::vector<std::string_view> kMetricKeys = {"grade", "k", "top", "approach_bands", "approach_sectors",
-                                                   "orientation_neighbours"};
+const std::vector<std::string_view> kMetricKeys = {
+    "grade", "k", "top", "approach_bands", "approach_sectors", "orientation_neighbours"};
 /// map: keys besides the parameter tables' fields.
 const std::vector<std::string_view> kMapExtraKeys = {"method", "points", "mesh_spacing"};
 
@@ -107,12 +108,12 @@ std::vector<std::vector<std::size_t>> combinations(const Reporter& rep, const Fi
                       " values of '" + sweeps.front().key + "' and " + std::to_string(s.values.size()) +
                       " of '" + s.key + "'",
                   top.required("combine"));
-    for (std::size_t i = 0; i < sweeps.front().values.size(); ++i)
-      out.emplace_back(sweeps.size(), i);
+    for (std::size_t i = 0; i < sweeps.front().values.size(); ++i) out.emplace_back(sweeps.size(), i);
     return out;
   }
   if (mode != "product")
-    rep.field("combine", "expected 'product' or 'zip', got '" + one_line(mode) + "'", top.required("combine"));
+    rep.field("combine", "expected 'product' or 'zip', got '" + one_line(mode) + "'",
+              top.required("combine"));
   std::vector<std::size_t> index(sweeps.size(), 0);
   while (true) {
     out.push_back(index);
@@ -194,13 +195,15 @@ void read_base(const Reporter& rep, const Fields& top, const std::string& folder
 std::vector<DesignVariant> read_designs(const Reporter& rep, const Fields& top, const std::string& folder,
                                         const DesignLoadOptions& options) {
   std::vector<DesignVariant> designs;
+  if (top.has("sweep") && !top.has("base"))
+    rep.field("sweep", "needs a 'base' gripper", top.required("sweep"));
   if (!top.has("grippers") && !top.has("base"))
     rep.fail("missing 'grippers' (a list of gripper files or names) or 'base' (a gripper to sweep)",
              top.node());
-  if (top.has("sweep") && !top.has("base")) rep.field("sweep", "needs a 'base' gripper", top.required("sweep"));
   if (top.has("grippers")) {
     const YAML::Node& list = top.required("grippers");
-    if (!list.IsSequence()) rep.field("grippers", "expected a list of gripper files or names, got " + describe(list), list);
+    if (!list.IsSequence())
+      rep.field("grippers", "expected a list of gripper files or names, got " + describe(list), list);
     if (list.size() == 0) rep.field("grippers", "empty list (expected at least one gripper)", list);
     for (std::size_t i = 0; i < list.size(); ++i) {
       const std::string field = "grippers[" + std::to_string(i) + "]";
@@ -223,7 +226,8 @@ std::vector<std::string> expand(const Reporter& rep, const std::string& field, c
   if (full.find_first_of("*?[") == std::string::npos) {
     std::error_code ec;
     if (!fs::exists(full, ec)) rep.field(field, "no such file '" + one_line(full) + "'", at);
-    if (!fs::is_regular_file(full, ec)) rep.field(field, "'" + one_line(full) + "' is not a regular file", at);
+    if (!fs::is_regular_file(full, ec))
+      rep.field(field, "'" + one_line(full) + "' is not a regular file", at);
     return {full};
   }
   glob_t g{};
@@ -240,7 +244,8 @@ std::vector<std::string> expand(const Reporter& rep, const std::string& field, c
 
 std::vector<DesignObject> read_objects(const Reporter& rep, const Fields& top, const std::string& folder) {
   const YAML::Node& list = top.required("objects");
-  if (!list.IsSequence()) rep.field("objects", "expected a list of object files or globs, got " + describe(list), list);
+  if (!list.IsSequence())
+    rep.field("objects", "expected a list of object files or globs, got " + describe(list), list);
   if (list.size() == 0) rep.field("objects", "no objects (expected at least one file or glob)", list);
   std::vector<DesignObject> objects;
   std::set<std::string> seen;
@@ -260,7 +265,8 @@ std::vector<DesignObject> read_objects(const Reporter& rep, const Fields& top, c
         }
       }
       if (const auto mass = f->optional_number("mass")) {
-        if (!(*mass > 0)) rep.field(field + ".mass", "must be > 0 (kg), got " + format_number(*mass), f->required("mass"));
+        if (!(*mass > 0))
+          rep.field(field + ".mass", "must be > 0 (kg), got " + format_number(*mass), f->required("mass"));
         base.mass = mass;
       }
     } else if (list[i].IsScalar()) {
@@ -298,7 +304,8 @@ bool set_table_field(const Reporter& rep, const Fields& f, const std::vector<Par
     std::optional<double> v;
     if (node.IsScalar()) v = scalar_to_double(node.Scalar());
     if (!v) rep.field(path, "expected a number, got " + describe(node), node);
-    if (!field.accepts(*v)) rep.field(path, "must be " + field.range_text() + ", got " + format_number(*v), node);
+    if (!field.accepts(*v))
+      rep.field(path, "must be " + field.range_text() + ", got " + format_number(*v), node);
     std::visit(
         [&](auto member) {
           using T = std::remove_reference_t<decltype(params.*member)>;
@@ -350,6 +357,9 @@ void read_map_settings(const Reporter& rep, const Fields& top, DesignStudy& stud
       study.sampling.spacing = s;
     }
   }
+  if (f.has("orientations") && !is_valid_orientation_count(p.orientations))
+    rep.field("map.orientations", "must be a grid size: " + valid_orientation_counts(),
+              f.required("orientations"));
   try {
     check(p);
   } catch (const Error& e) {
@@ -393,7 +403,6 @@ DesignStudy parse_design(const std::string& yaml_text, const std::string& source
   const Fields top(rep, root, "", kTopKeys);
   DesignStudy study;
   study.source = source;
-  study.map.measures.wrench = true;  // epsilon_top needs epsilon_l1
   read_map_settings(rep, top, study);
   read_metric_settings(rep, top, study.metrics);
   study.designs = read_designs(rep, top, folder, options);
