@@ -5,6 +5,7 @@
 #include <fmt/core.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -71,7 +72,9 @@ int run_design_command(const DesignOptions& options) {
   fmt::print("{} designs x {} objects: {} maps computed, {} reused, {} failed -> {}\n", study.designs.size(),
              study.objects.size(), run.computed, run.reused, run.failed,
              (fs::path(options.output) / "summary.csv").string());
-  fmt::print("{:<40} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9}\n", "design", "objects", "coverage", "good",
+  std::size_t width = 6;
+  for (const DesignVariant& d : study.designs) width = std::max(width, d.name.size());
+  fmt::print("{:<{}} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9}\n", "design", width, "objects", "coverage", "good",
              "approach", "tolerance", "eps_top");
   for (std::size_t d = 0; d < study.designs.size(); ++d) {
     std::vector<MapMetrics> maps;
@@ -84,7 +87,7 @@ int run_design_command(const DesignOptions& options) {
           maps.push_back(r.metrics);
       }
     const DesignAggregate a = aggregate_metrics(maps, failed);
-    fmt::print("{:<40} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9}\n", study.designs[d].name,
+    fmt::print("{:<{}} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9}\n", study.designs[d].name, width,
                fmt::format("{}/{}", a.objects, a.objects + a.objects_failed), fixed(a.object_coverage, 3),
                fixed(a.good_cells, 1), fixed(a.approach_coverage, 3), fixed(a.pose_tolerance, 3),
                fixed(a.epsilon_top, 4));
