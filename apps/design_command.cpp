@@ -76,17 +76,9 @@ int run_design_command(const DesignOptions& options) {
   for (const DesignVariant& d : study.designs) width = std::max(width, d.name.size());
   fmt::print("{:<{}} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9}\n", "design", width, "objects", "coverage", "good",
              "approach", "tolerance", "eps_top");
+  const std::vector<DesignAggregate> aggregates = design_aggregates(study, run);
   for (std::size_t d = 0; d < study.designs.size(); ++d) {
-    std::vector<MapMetrics> maps;
-    int failed = 0;
-    for (const DesignJobResult& r : run.jobs)
-      if (r.job.design == d) {
-        if (r.status == DesignJobResult::Status::Failed)
-          ++failed;
-        else
-          maps.push_back(r.metrics);
-      }
-    const DesignAggregate a = aggregate_metrics(maps, failed);
+    const DesignAggregate& a = aggregates[d];
     fmt::print("{:<{}} {:>8} {:>9} {:>9} {:>9} {:>9} {:>9}\n", study.designs[d].name, width,
                fmt::format("{}/{}", a.objects, a.objects + a.objects_failed), fixed(a.object_coverage, 3),
                fixed(a.good_cells, 1), fixed(a.approach_coverage, 3), fixed(a.pose_tolerance, 3),

@@ -140,6 +140,8 @@ void bind_design(py::module_& m) {
         "The content hash naming the map of (design, object).");
   m.def("write_design_summary", &write_design_summary, py::arg("study"), py::arg("run"), py::arg("out_dir"),
         "Writes out_dir/summary.csv and out_dir/summary.json atomically.");
+  m.def("design_aggregates", &design_aggregates, py::arg("study"), py::arg("run"),
+        "The DesignAggregate of each design (study order) over its jobs in the run.");
   m.def("map_metrics", &map_metrics, py::arg("map"),
         py::arg_v("params", DesignMetricParams{}, "DesignMetricParams()"),
         "The design metrics of a map (docs/design.md).");

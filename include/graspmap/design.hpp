@@ -115,6 +115,9 @@ struct DesignRun {
 DesignRun run_design(const DesignStudy& study, const std::string& out_dir,
                      const DesignRunOptions& options = {});
 
+/// The aggregate metrics of each design (in study order) over its jobs in `run`.
+std::vector<DesignAggregate> design_aggregates(const DesignStudy& study, const DesignRun& run);
+
 /// Writes `out_dir`/summary.csv and `out_dir`/summary.json (atomically) for these results: one
 /// row per job and one per design with the metrics over its objects (docs/design.md, "Output").
 void write_design_summary(const DesignStudy& study, const DesignRun& run, const std::string& out_dir);

@@ -178,6 +178,12 @@ std::string json_summary(const DesignStudy& study, const DesignRun& run) {
 
 }  // namespace
 
+std::vector<DesignAggregate> design_aggregates(const DesignStudy& study, const DesignRun& run) {
+  std::vector<DesignAggregate> out;
+  for (const auto& jobs : by_design(study, run)) out.push_back(design_aggregate(jobs));
+  return out;
+}
+
 const char* to_string(DesignJobResult::Status status) {
   switch (status) {
     case DesignJobResult::Status::Computed:

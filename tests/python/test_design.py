@@ -105,8 +105,10 @@ def test_load_run_cache_and_summary(study_file, tmp_path):
     assert len(rows) == 3 * 3
     design_rows = [r for r in rows if r["scope"] == "design"]
     assert [r["objects"] for r in design_rows] == ["2", "2", "2"]
-    for d, r in zip(summary["designs"], design_rows):
-        assert float(r["object_coverage"]) == d["aggregate"]["object_coverage"]
+    aggregates = gm.design_aggregates(study, again)
+    for d, r, a in zip(summary["designs"], design_rows, aggregates):
+        assert float(r["object_coverage"]) == d["aggregate"]["object_coverage"] == a.object_coverage
+        assert a.objects == 2 and a.objects_failed == 0
 
 
 def test_errors_name_the_field(study_file, tmp_path):
