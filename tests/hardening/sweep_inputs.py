@@ -655,6 +655,46 @@ def quality_cases(Case, w):
     return cases, path
 
 
+def design_cases(Case, w, cloud):
+    """`graspmap design` files (docs/design.md): each bad one fails before any map, naming the
+    file and the field."""
+    cases = []
+    objects = f"objects: [{cloud}]\n"
+    coarse = "map: {resolution: 0.01, orientations: 72}\n"
+    good = w.put("d_good.yaml", ("grippers: [robotiq-2f85]\n" + objects + coarse).encode())
+    cases.append(Case("good/design", ["design", good, "-q", "-o", w.out("design_good")], [], good=True))
+    for label, text, field in (
+        ("unknown_key", "grippers: [robotiq-2f85]\n" + objects + "colour: red\n", "colour"),
+        ("unknown_map_key", "grippers: [robotiq-2f85]\n" + objects + "map: {resolutoin: 0.01}\n", "map.resolutoin"),
+        ("empty_sweep", "base: robotiq-2f85\nsweep: {max_aperture: []}\n" + objects, "sweep.max_aperture"),
+        ("sweep_text", "base: robotiq-2f85\nsweep: {max_aperture: [wide]}\n" + objects, "sweep.max_aperture[0]"),
+        ("sweep_invalid_gripper", "base: robotiq-2f85\nsweep: {max_aperture: [0.08, 3]}\n" + objects,
+         "sweep.max_aperture[1]"),
+        ("sweep_unknown_field", "base: robotiq-2f85\nsweep: {open_radius: [0.05]}\n" + objects, "sweep"),
+        ("sweep_not_lists", "base: robotiq-2f85\nsweep: {max_aperture: 0.08}\n" + objects, "sweep.max_aperture"),
+        ("zip_lengths", "base: robotiq-2f85\ncombine: zip\nsweep: {max_aperture: [0.08, 0.09], finger_length: [0.05]}\n"
+         + objects, "combine"),
+        ("missing_object", "grippers: [robotiq-2f85]\nobjects: [no_such_object.ply]\n", "objects[0]"),
+        ("glob_no_match", "grippers: [robotiq-2f85]\nobjects: ['*.nothing']\n", "objects[0]"),
+        ("no_objects", "grippers: [robotiq-2f85]\nobjects: []\n", "objects"),
+        ("objects_missing", "grippers: [robotiq-2f85]\n", "objects"),
+        ("no_grippers", objects, "grippers"),
+        ("empty_grippers", "grippers: []\n" + objects, "grippers"),
+        ("unknown_gripper", "grippers: [no-such-gripper]\n" + objects, "grippers[0]"),
+        ("bad_support", f"grippers: [robotiq-2f85]\nobjects: [{{path: {cloud}, support: table}}]\n", "objects[0].support"),
+        ("bad_mass", f"grippers: [robotiq-2f85]\nobjects: [{{path: {cloud}, mass: -2}}]\n", "objects[0].mass"),
+        ("bad_orientations", "grippers: [robotiq-2f85]\n" + objects + "map: {orientations: 5}\n", "map.orientations"),
+        ("bad_resolution", "grippers: [robotiq-2f85]\n" + objects + "map: {resolution: nan}\n", "map.resolution"),
+        ("bad_grade", "grippers: [robotiq-2f85]\n" + objects + "metrics: {grade: 2}\n", "metrics.grade"),
+        ("yaml_syntax", "grippers: [robotiq-2f85\n", "YAML"),
+        ("empty", "", "empty design file"),
+        ("a_list", "- 1\n- 2\n", "top level"),
+    ):
+        path = w.put(f"d_{label}.yaml", text.encode())
+        cases.append(Case(f"design/{label}", ["design", path, "-q", "-o", w.out(f"design_{label}")], [field]))
+    return cases
+
+
 def all_cases(Case, cli, work):
     w = Writer(work)
     pts, nrm = box_cloud()
@@ -668,4 +708,5 @@ def all_cases(Case, cli, work):
     return (cloud_cases(Case, w) + mesh_cases(Case, w) + gripper_cases(Case, w, cloud) +
             weights_cases(Case, w, cloud) + map_cases(Case, w, cli, cloud) +
             option_cases(Case, w, cli, cloud, mesh, good_map) +
-            special_file_cases(Case, w, cloud, good_map, contacts) + output_cases(Case, w, cloud, mesh) + q_cases)
+            special_file_cases(Case, w, cloud, good_map, contacts) + output_cases(Case, w, cloud, mesh) + q_cases +
+            design_cases(Case, w, cloud))
