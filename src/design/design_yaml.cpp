@@ -255,7 +255,7 @@ std::vector<DesignObject> read_objects(const Reporter& rep, const Fields& top, c
     std::string pattern;
     std::optional<Fields> f;
     if (list[i].IsMap()) {
-      f.emplace(rep, list[i], field, kObjectKeys);
+      f.emplace(rep, list[i], field, kObjectKeys, std::vector<std::string_view>{}, std::string_view{}, true);
       pattern = f->string("path");
       if (const auto support = f->optional_string("support")) {
         try {
@@ -369,7 +369,7 @@ void read_map_settings(const Reporter& rep, const Fields& top, DesignStudy& stud
 
 void read_metric_settings(const Reporter& rep, const Fields& top, DesignMetricParams& m) {
   if (!top.has("metrics")) return;
-  const Fields f(rep, top.required("metrics"), "metrics", kMetricKeys);
+  const Fields f(rep, top.required("metrics"), "metrics", kMetricKeys, {}, {}, true);
   if (const auto g = f.optional_number("grade")) m.grade = *g;
   const auto integer = [&](const char* key, int& out) {
     const auto v = f.optional_number(key);
@@ -400,7 +400,7 @@ DesignStudy parse_design(const std::string& yaml_text, const std::string& source
   const Reporter rep(source, "design fields");
   const YAML::Node root = load_yaml(yaml_text, rep);
   if (!root.IsDefined() || root.IsNull()) rep.fail("empty design file (expected grippers and objects)");
-  const Fields top(rep, root, "", kTopKeys);
+  const Fields top(rep, root, "", kTopKeys, {}, {}, true);
   DesignStudy study;
   study.source = source;
   read_map_settings(rep, top, study);

@@ -63,12 +63,14 @@ class Reporter {
 };
 
 /// A YAML map whose keys are checked against the allowed ones (unknown and duplicate keys are
-/// errors), with typed accessors that name the full key path in their errors.
+/// errors; `list_allowed`: the message lists the allowed keys), with typed accessors that name
+/// the full key path in their errors.
 class Fields {
  public:
   Fields(const Reporter& rep, const YAML::Node& node, std::string path,
          const std::vector<std::string_view>& allowed,
-         const std::vector<std::string_view>& other_kinds_keys = {}, std::string_view hint = {})
+         const std::vector<std::string_view>& other_kinds_keys = {}, std::string_view hint = {},
+         bool list_allowed = false)
       : rep_(rep), node_(node), path_(std::move(path)) {
     if (!node.IsMap()) {
       if (path_.empty())
@@ -82,6 +84,11 @@ class Fields {
         std::string msg = "unknown key '" + printable(join(key)) + "'";
         if (std::find(other_kinds_keys.begin(), other_kinds_keys.end(), key) != other_kinds_keys.end())
           msg += " " + std::string(hint);
+        if (list_allowed) {
+          msg += " (expected ";
+          for (std::size_t i = 0; i < allowed.size(); ++i) msg += (i ? ", " : "") + std::string(allowed[i]);
+          msg += ")";
+        }
         rep_.fail(msg, kv.first);
       }
       if (!seen.insert(key).second) rep_.fail("duplicate key '" + printable(join(key)) + "'", kv.first);
