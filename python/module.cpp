@@ -128,4 +128,5 @@ PYBIND11_MODULE(graspmap, m) {
   bind_building(m);
   bind_regions(m);
   bind_planning(m);
+  bind_design(m);
 }
