@@ -138,8 +138,15 @@ int main(int argc, char** argv) {
       const double evals_per_core = double(surface.map.counts.cells_evaluated) / (t_surface * threads);
       worst_ratio = std::max(worst_ratio, t_surface / t_volume);
       worst_recall = std::min(worst_recall, c.weighted_recall);
-      fmt::print(stderr, "{}: surface candidates {:.3f} s, evaluation {:.3f} s\n", name,
-                 surface.map.timings.at("candidates"), surface.map.timings.at("evaluation"));
+      const OutcomeCounts& why = surface.map.outcomes;
+      fmt::print(stderr,
+                 "{}: surface candidates {:.3f} s, evaluation {:.3f} s; CPU s volume {:.2f}, surface {:.3f}, "
+                 "ratio {:.4f}; surface outcomes: collision support {} object {}, too few contacts {}, "
+                 "support {}, friction cone {}, push {}, friction load {}, graspable {}\n",
+                 name, surface.map.timings.at("candidates"), surface.map.timings.at("evaluation"), c_volume,
+                 c_surface, c_surface / c_volume, why.collision_support, why.collision_object,
+                 why.too_few_contacts, why.rejected_support, why.rejected_friction_cone, why.rejected_push,
+                 why.rejected_friction_load, why.graspable);
       fmt::print(
           "| {} | {:.2f} | {:.3f} | {:.4f} | {} | {} | {} | {:.4f} | {:.4f} | {:.4f} | {} | {:.0f} |\n", name,
           t_volume, t_surface, t_surface / t_volume, volume.map.counts.cells_evaluated,

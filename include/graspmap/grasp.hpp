@@ -105,6 +105,9 @@ class GraspSimulator {
   /// The same, adding the point queries it makes to `counts`.
   CollisionCause open_gripper_collision(const Eigen::Isometry3d& object_from_wrist,
                                         QueryCounts& counts) const;
+  /// True when the open gripper or its approach corridor comes within the collision margin of the
+  /// object's support (the first test of simulate; false without a support): a few dot products.
+  bool open_gripper_meets_support(const Eigen::Isometry3d& object_from_wrist) const;
   /// Depth of the contact patch behind the first contact: compliance + noise_band x noise (m).
   double contact_band() const { return contact_band_; }
   /// The margin the open gripper keeps from cloud and obstacle points: collision_margin less

@@ -108,12 +108,16 @@ CollisionCause GraspSimulator::open_gripper_collision(const Eigen::Isometry3d& o
 CollisionCause GraspSimulator::open_gripper_collision(const Eigen::Isometry3d& object_from_wrist,
                                                       QueryCounts& counts) const {
   // The support first: a few dot products per box, against point queries below.
-  if (scene_->open_gripper_meets_support(object_from_wrist)) return CollisionCause::Support;
+  if (open_gripper_meets_support(object_from_wrist)) return CollisionCause::Support;
   if (open_gripper_holds_points(*points_, *geometry_, object_from_wrist, point_margin_,
                                 params_.approach_clearance, counts))
     return CollisionCause::Object;
   if (scene_->open_gripper_meets_obstacles(object_from_wrist)) return CollisionCause::Obstacle;
   return CollisionCause::None;
+}
+
+bool GraspSimulator::open_gripper_meets_support(const Eigen::Isometry3d& object_from_wrist) const {
+  return scene_->open_gripper_meets_support(object_from_wrist);
 }
 
 bool GraspSimulator::open_gripper_fits(const Eigen::Isometry3d& object_from_wrist) const {

@@ -20,12 +20,6 @@ double lowest_height(const SupportPlane& plane, const Frame& frame, const LocalB
   return centre - (0.5 * (box.hi - box.lo)).cwiseProduct(n).cwiseAbs().sum() + std::min(0.0, sweep.dot(n));
 }
 
-// The box extended back along local -z (wrist -z, the reverse approach) by `length`.
-LocalBox extended_back(LocalBox box, double length) {
-  box.lo.z() -= length;
-  return box;
-}
-
 }  // namespace
 
 bool any_point_inside(const PointGrid& points, const Frame& frame, const LocalBox& box, double margin,
@@ -57,21 +51,11 @@ bool any_point_inside(const PointGrid& points, const Frame& frame, const LocalBo
 bool open_gripper_holds_points(const PointGrid& points, const GripperGeometry& geometry,
                                const Eigen::Isometry3d& object_from_wrist, double margin, double back,
                                QueryCounts& counts) {
-  for (const FingerGeometry& finger : geometry.fingers) {
-    const Frame frame = frame_of(object_from_wrist, finger.wrist_from_local);
-    if (back > 0) {
-      if (any_point_inside(points, frame, extended_back(finger.body_box(), back), margin, counts))
-        return true;
-      continue;
-    }
-    if (any_point_inside(points, frame, finger.pad, margin, counts)) return true;
-    if (finger.link.hi.z() > finger.link.lo.z() &&
-        any_point_inside(points, frame, finger.link, margin, counts))
-      return true;
-  }
-  const LocalBox palm = back > 0 ? extended_back(geometry.palm, back) : geometry.palm;
-  return any_point_inside(points, frame_of(object_from_wrist, Eigen::Isometry3d::Identity()), palm, margin,
-                          counts);
+  return any_open_gripper_box(geometry, back, [&](int f, const LocalBox& box) {
+    const Eigen::Isometry3d wrist_from_local =
+        f < 0 ? Eigen::Isometry3d::Identity() : geometry.fingers[std::size_t(f)].wrist_from_local;
+    return any_point_inside(points, frame_of(object_from_wrist, wrist_from_local), box, margin, counts);
+  });
 }
 
 SceneCollision::SceneCollision(const GripperGeometry& geometry, const SimulationParams& params,

@@ -54,4 +54,29 @@ struct GripperGeometry {
   double reach() const;
 };
 
+/// The box extended back along local -z (wrist -z, the reverse approach) by `length`.
+inline LocalBox extended_back(LocalBox box, double length) {
+  box.lo.z() -= length;
+  return box;
+}
+
+/// The boxes of the open gripper that must hold no cloud point, in the order the simulation
+/// tests them: with an approach corridor (`back` > 0) each finger's body box, then the palm,
+/// extended back by `back` (they hold the open pads, links and palm); without one each finger's
+/// pad and (non-empty) link, then the palm. Calls fn(finger, box) for each, finger = -1 for the
+/// palm (wrist frame; else finger f's local frame), until fn returns true; returns whether it did.
+template <class Fn>
+bool any_open_gripper_box(const GripperGeometry& geometry, double back, const Fn& fn) {
+  for (std::size_t f = 0; f < geometry.fingers.size(); ++f) {
+    const FingerGeometry& finger = geometry.fingers[f];
+    if (back > 0) {
+      if (fn(int(f), extended_back(finger.body_box(), back))) return true;
+      continue;
+    }
+    if (fn(int(f), finger.pad)) return true;
+    if (finger.link.hi.z() > finger.link.lo.z() && fn(int(f), finger.link)) return true;
+  }
+  return fn(-1, back > 0 ? extended_back(geometry.palm, back) : geometry.palm);
+}
+
 }  // namespace graspmap
