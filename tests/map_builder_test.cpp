@@ -8,8 +8,11 @@
 #include <unordered_map>
 
 #include "analytic_shapes.hpp"
+#include "graspmap/gripper_io.hpp"
 #include "graspmap/map_builder.hpp"
+#include "graspmap/object_input.hpp"
 #include "graspmap/queries.hpp"
+#include "map/surface_scan.hpp"
 
 namespace graspmap {
 namespace {
@@ -172,6 +175,55 @@ TEST_F(MapBuilderBox, PoseEvaluatorNamesWhyAPoseFails) {
   ASSERT_EQ(evaluator.evaluate_pose(object_from_wrist(best), workspace, cell), PoseOutcome::Graspable);
   EXPECT_NEAR(cell.measures[kGrade], best.measures[kGrade], 1e-9);
   EXPECT_TRUE(cell.position.isApprox(best.position));
+}
+
+// The surface scan's pruning (docs/map-builder.md, "Surface scan", step 4) is lossless: every
+// candidate it drops is one the evaluator rejects, so the map holds exactly the graspable cells of
+// all the unpruned candidates, bit for bit.
+void expect_pruning_lossless(const ObjectModel& object, const GripperModel& gripper,
+                             const MapParams& params) {
+  const CellEvaluator evaluator(object, gripper, map_grid(object, gripper, params), params);
+  const std::vector<std::int64_t> all =
+      detail::surface_scan_cells(evaluator, params.surface, 2, {}, detail::SurfacePruning::None);
+  const std::vector<std::int64_t> pruned =
+      detail::surface_scan_cells(evaluator, params.surface, 2, {}, detail::SurfacePruning::Lossless);
+  EXPECT_TRUE(std::includes(all.begin(), all.end(), pruned.begin(), pruned.end()));
+  EXPECT_LT(pruned.size(), all.size() * 3 / 4) << "the pruning should drop a good share";
+  EvaluationWorkspace workspace;
+  MapCell cell;
+  std::vector<MapCell> expected;
+  for (std::int64_t id : all)
+    if (evaluator.evaluate_cell(id, workspace, cell) == PoseOutcome::Graspable) expected.push_back(cell);
+  ASSERT_GT(expected.size(), 10u);
+  const GraspMap map = build_map(object, gripper, params);
+  EXPECT_EQ(map.counts.cells_evaluated, std::int64_t(pruned.size()));
+  ASSERT_EQ(map.cells.size(), expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i)
+    ASSERT_TRUE(same_bits(map.cells[i], expected[i])) << "cell index " << i << ", id " << expected[i].cell_id;
+}
+
+TEST_F(MapBuilderBox, SurfacePruningDropsOnlyCellsTheEvaluatorRejects) {
+  expect_pruning_lossless(*object_, *gripper_, params(ScanMethod::Surface, 2));
+}
+
+TEST(SurfacePruning, DropsOnlyRejectedCellsOfACylinderOnItsSupport) {
+  ObjectParams standing;
+  standing.support = SupportPlane{Eigen::Vector3d::UnitZ(), 0.04};  // the bottom cap, z = -0.04
+  const ObjectModel cylinder(test::cylinder_cloud(0.03, 0.08, 0.003), standing);
+  ASSERT_TRUE(cylinder.support().has_value());
+  MapParams params = test::coarse_box_map_params(ScanMethod::Surface, 2);
+  params.resolution = 0.01;
+  expect_pruning_lossless(cylinder, test::parallel_gripper(), params);
+}
+
+TEST(SurfacePruning, DropsOnlyRejectedCellsOfTheSoupCan) {
+  const ObjectModel can = load_object(std::string(GRASPMAP_SOURCE_DIR) + "/examples/005_tomato_soup_can.obj",
+                                      ObjectInputParams{});
+  ASSERT_TRUE(can.support().has_value());  // it stands on its lowest point's plane
+  MapParams params;
+  params.resolution = 0.01;
+  expect_pruning_lossless(can, load_gripper(std::string(GRASPMAP_SOURCE_DIR) + "/grippers/robotiq-2f85.yaml"),
+                          params);
 }
 
 }  // namespace
