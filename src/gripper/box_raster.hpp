@@ -101,6 +101,96 @@ void rasterise_superset(const GridFrame& grid, const Eigen::Matrix3d& rotation, 
   }
 }
 
+/// RasterMode::Exact, one column at a time. `divided` is the definition: each row's bounds on c_z
+/// divided out, then the cell range, divided by the step. `cells` gives the same cells faster:
+/// it multiplies by the reciprocals instead (a few ulps from the quotients), and takes that
+/// result only when no bound lies within kTolerance of a cell centre (in steps; the products'
+/// error is below 1e-12 steps for boxes within 1e3 m of the origin), so that the rounding cannot
+/// change a cell; otherwise, and far from the origin, it calls `divided`.
+class ExactColumns {
+ public:
+  ExactColumns(const GridFrame& grid, const Eigen::Matrix3d& rotation, const Eigen::Vector3d& origin,
+               const LocalBox& box, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+               const Eigen::Vector3i& vlo, const Eigen::Vector3i& vhi)
+      : rotation_(rotation),
+        ro_(rotation.transpose() * origin),
+        box_(box),
+        lo_z_(lo.z()),
+        hi_z_(hi.z()),
+        first_z_(grid.first_center.z()),
+        step_(grid.step),
+        inverse_step_(1.0 / grid.step),
+        vlo_z_(vlo.z()),
+        vhi_z_(vhi.z()) {
+    for (int i = 0; i < 3; ++i) inverse_[i] = 1.0 / rotation.col(i).z();
+    fast_ = std::max({std::abs(lo.z()), std::abs(hi.z()), std::abs(first_z_), origin.cwiseAbs().maxCoeff(),
+                      box.lo.cwiseAbs().maxCoeff(), box.hi.cwiseAbs().maxCoeff()}) < 1e3;
+  }
+
+  /// The cells z0..z1 of column (cx, cy) whose centres lie in the box; false when there are none.
+  bool cells(double cx, double cy, int& z0, int& z1) const {
+    if (!fast_) return divided(cx, cy, z0, z1);
+    double zlo = lo_z_, zhi = hi_z_;
+    for (int i = 0; i < 3; ++i) {
+      const Eigen::Vector3d r = rotation_.col(i);
+      const double a = r.x() * cx + r.y() * cy - ro_[i];
+      if (std::abs(r.z()) < 1e-12) {
+        if (a < box_.lo[i] || a > box_.hi[i]) return false;  // as `divided` decides it
+        continue;
+      }
+      const double b0 = (box_.lo[i] - a) * inverse_[i], b1 = (box_.hi[i] - a) * inverse_[i];
+      zlo = std::max(zlo, std::min(b0, b1));
+      zhi = std::min(zhi, std::max(b0, b1));
+    }
+    if (zlo > zhi + kTolerance * step_) return false;
+    const double tlo = (zlo - first_z_) * inverse_step_, thi = (zhi - first_z_) * inverse_step_;
+    if (zlo < zhi - kTolerance * step_ && clear_of_centres(tlo) && clear_of_centres(thi)) {
+      z0 = std::max(vlo_z_, ceil_to_int(tlo));
+      z1 = std::min(vhi_z_, floor_to_int(thi));
+      return z0 <= z1;
+    }
+    return divided(cx, cy, z0, z1);
+  }
+
+  /// The definition of the cells (the division form).
+  bool divided(double cx, double cy, int& z0, int& z1) const {
+    double zlo = lo_z_, zhi = hi_z_;
+    // Row i of the constraint: q_i = r_i . (c - origin) = r_i . c - r_i . origin, r_i = column i.
+    for (int i = 0; i < 3 && zlo <= zhi; ++i) {
+      const Eigen::Vector3d r = rotation_.col(i);
+      const double a = r.x() * cx + r.y() * cy - ro_[i];  // q_i = a + r_z c_z
+      if (std::abs(r.z()) < 1e-12) {
+        if (a < box_.lo[i] || a > box_.hi[i]) zhi = -1e300;
+        continue;
+      }
+      double b0 = (box_.lo[i] - a) / r.z(), b1 = (box_.hi[i] - a) / r.z();
+      if (b0 > b1) std::swap(b0, b1);
+      zlo = std::max(zlo, b0);
+      zhi = std::min(zhi, b1);
+    }
+    if (zlo > zhi) return false;
+    z0 = std::max(vlo_z_, ceil_to_int((zlo - first_z_) / step_));
+    z1 = std::min(vhi_z_, floor_to_int((zhi - first_z_) / step_));
+    return z0 <= z1;
+  }
+
+ private:
+  static constexpr double kTolerance = 1e-6;
+  static bool clear_of_centres(double t) {
+    if (!(std::abs(t) < 1e9)) return false;
+    const double f = t - floor_to_int(t);
+    return f > kTolerance && f < 1 - kTolerance;
+  }
+
+  Eigen::Matrix3d rotation_;
+  Eigen::Vector3d ro_;
+  LocalBox box_;
+  double inverse_[3];
+  double lo_z_, hi_z_, first_z_, step_, inverse_step_;
+  int vlo_z_, vhi_z_;
+  bool fast_ = false;
+};
+
 }  // namespace detail
 
 /// Calls span(x, y, z0, z1) for every column x, y whose cells z0..z1 (inclusive, non-empty)
@@ -114,29 +204,12 @@ void rasterise_oriented_box(const GridFrame& grid, const Eigen::Matrix3d& rotati
   Eigen::Vector3d lo, hi;
   Eigen::Vector3i vlo, vhi;
   if (!detail::box_bounds(grid, rotation, origin, box, lo, hi, vlo, vhi)) return;
-  // Row i of the constraint: q_i = r_i . (c - origin) = r_i . c - r_i . origin, r_i = column i.
-  const Eigen::Vector3d ro = rotation.transpose() * origin;
+  const detail::ExactColumns columns(grid, rotation, origin, box, lo, hi, vlo, vhi);
   for (int y = vlo.y(); y <= vhi.y(); ++y) {
     const double cy = grid.first_center.y() + grid.step * y;
     for (int x = vlo.x(); x <= vhi.x(); ++x) {
-      const double cx = grid.first_center.x() + grid.step * x;
-      double zlo = lo.z(), zhi = hi.z();
-      for (int i = 0; i < 3 && zlo <= zhi; ++i) {
-        const Eigen::Vector3d r = rotation.col(i);
-        const double a = r.x() * cx + r.y() * cy - ro[i];  // q_i = a + r_z c_z
-        if (std::abs(r.z()) < 1e-12) {
-          if (a < box.lo[i] || a > box.hi[i]) zhi = -1e300;
-          continue;
-        }
-        double z0 = (box.lo[i] - a) / r.z(), z1 = (box.hi[i] - a) / r.z();
-        if (z0 > z1) std::swap(z0, z1);
-        zlo = std::max(zlo, z0);
-        zhi = std::min(zhi, z1);
-      }
-      if (zlo > zhi) continue;
-      const int z0 = std::max(vlo.z(), detail::ceil_to_int((zlo - grid.first_center.z()) / grid.step));
-      const int z1 = std::min(vhi.z(), detail::floor_to_int((zhi - grid.first_center.z()) / grid.step));
-      if (z0 <= z1) span(x, y, z0, z1);
+      int z0, z1;
+      if (columns.cells(grid.first_center.x() + grid.step * x, cy, z0, z1)) span(x, y, z0, z1);
     }
   }
 }
