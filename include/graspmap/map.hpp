@@ -53,7 +53,9 @@ struct MapCounts {
 /// What became of the cells build_map evaluated, by reason: the first collision found (support,
 /// object, obstacle points), too few touching fingers, or the first acceptance test failed
 /// (AcceptanceParams, in its order). Kept in memory only (not stored in map files: a map read
-/// from a file has zeros). The counts add up to MapCounts::cells_evaluated.
+/// from a file has zeros). The counts add up to MapCounts::cells_evaluated, except that
+/// collision_support also counts the surface scan's candidates whose open gripper meets the support:
+/// the evaluator's first test, which the scan applies itself, before simulating (docs/map-builder.md).
 struct OutcomeCounts {
   std::int64_t collision_support = 0;
   std::int64_t collision_object = 0;

@@ -16,6 +16,7 @@
 #include "graspmap/map_builder.hpp"
 #include "graspmap/so3_grid.hpp"
 #include "graspmap/version.hpp"
+#include "map/surface_scan.hpp"
 
 namespace graspmap {
 
@@ -215,6 +216,7 @@ GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const
   const int orientations = map.grid.orientation_count;
 
   std::vector<BlockOutput> outputs;
+  std::int64_t support_dropped = 0;  // surface-scan candidates the support test dropped unsimulated
   if (params.method == ScanMethod::Volume) {
     // Every cell of the grid, simulated: the exhaustive baseline.
     Progress progress(progress_fn, ProgressStage::Evaluation, map.grid.cell_count());
@@ -228,7 +230,8 @@ GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const
   } else {
     const auto t0 = Clock::now();
     const std::vector<std::int64_t> cells =
-        surface_scan_cells(evaluator, params.surface, params.threads, progress_fn);
+        detail::surface_scan_cells(evaluator, params.surface, params.threads, progress_fn,
+                                   detail::SurfacePruning::Lossless, &support_dropped);
     map.timings["candidates"] = seconds_since(t0);
     Progress progress(progress_fn, ProgressStage::Evaluation, std::int64_t(cells.size()));
     outputs = run_blocks(std::int64_t(cells.size()), 256, 1, params.threads, progress,
@@ -237,6 +240,7 @@ GraspMap build_map(const ObjectModel& object, const GripperModel& gripper, const
                          });
   }
   collect(outputs, map);
+  map.outcomes.collision_support += support_dropped;
   map.timings["total"] = seconds_since(t_start);
   map.timings["evaluation"] = map.timings["total"] - map.timings["candidates"];
   MapParams resolved = params;

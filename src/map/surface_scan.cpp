@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 #include "common/parameter_check.hpp"
 #include "common/progress.hpp"
@@ -84,12 +85,13 @@ void prefix_sum_z(const GridSpec& grid, std::vector<std::int32_t>& counts) {
 }
 
 // Voxels where a sample lies inside a box of the open gripper (any_open_gripper_box without a
-// corridor: the pads, links and palm, which the simulation's collision test or its corridor
-// holds) grown by the point margin: each such voxel is a collision (`blocked` > 0). The boxes are rasterised
-// in RasterMode::Superset on the box shrunk by kCollisionShrink first, so that every voxel found has its
-// sample well inside the box grown by the margin (the rasteriser's rounding, and the simulation's, are orders
-// of magnitude below it). The palm, which is large, takes the coarser palm samples. (Rasterising the approach
-// corridor's longer boxes as well costs more than the few collisions it adds save: docs/map-builder.md.)
+// corridor: the pads, links and palm, which the simulation's boxes, with or without a corridor,
+// hold) grown by the point margin: each such voxel is a collision (`blocked` > 0). The boxes are
+// rasterised in RasterMode::Superset on the box shrunk by kCollisionShrink first, so that every
+// voxel found has its sample well inside the box grown by the margin (the rasteriser's rounding,
+// and the simulation's, are orders of magnitude below it). The palm, which is large, takes the
+// coarser palm samples. (The approach corridor's longer boxes would be exact too, but cost more
+// to rasterise than evaluating the few collisions they add: docs/map-builder.md.)
 void mark_collisions(const GridSpec& grid, const GripperGeometry& geometry, const Eigen::Matrix3d& rotation,
                      const Cloud& samples, const Cloud& palm_samples, double point_margin,
                      std::vector<std::int32_t>& blocked) {
@@ -122,7 +124,8 @@ std::vector<std::int64_t> surface_scan_cells(const CellEvaluator& evaluator, con
 
 std::vector<std::int64_t> detail::surface_scan_cells(const CellEvaluator& evaluator,
                                                      const SurfaceScanParams& params, int threads,
-                                                     const ProgressFn& progress_fn, SurfacePruning pruning) {
+                                                     const ProgressFn& progress_fn, SurfacePruning pruning,
+                                                     std::int64_t* support_dropped) {
   require_fields(params, surface_scan_param_fields(), "SurfaceScanParams");
   const GridSpec& grid = evaluator.grid();
   // One unit per orientation scanned; reported before the surface samples are drawn.
@@ -143,6 +146,7 @@ std::vector<std::int64_t> detail::surface_scan_cells(const CellEvaluator& evalua
   // Checked (GridSpec::voxel_count throws past int64); the mask is indexed by it.
   const std::int64_t voxels = grid.voxel_count();
   std::vector<std::vector<std::int64_t>> per_orientation(static_cast<std::size_t>(n_orient));
+  std::vector<std::int64_t> dropped(static_cast<std::size_t>(n_orient), 0);  // for the support
   tbb::enumerable_thread_specific<Scratch> scratches;
 
   tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
@@ -183,7 +187,10 @@ std::vector<std::int64_t> detail::surface_scan_cells(const CellEvaluator& evalua
         if (prune) {
           if (scratch.blocked[std::size_t(v)] > 0) continue;
           object_from_wrist.translation() = grid.voxel_center(v);
-          if (simulator.open_gripper_meets_support(object_from_wrist)) continue;
+          if (simulator.open_gripper_meets_support(object_from_wrist)) {
+            ++dropped[std::size_t(o)];
+            continue;
+          }
         }
         cells.push_back(grid.cell_id(v, o));
       }
@@ -192,6 +199,7 @@ std::vector<std::int64_t> detail::surface_scan_cells(const CellEvaluator& evalua
   });
   progress.finish();
 
+  if (support_dropped) *support_dropped = std::accumulate(dropped.begin(), dropped.end(), std::int64_t(0));
   std::vector<std::int64_t> cells;
   for (const auto& c : per_orientation) cells.insert(cells.end(), c.begin(), c.end());
   std::sort(cells.begin(), cells.end());

@@ -14,8 +14,11 @@ enum class SurfacePruning {
   Lossless,  ///< also drop the voxels whose open gripper holds a sample or meets the support
 };
 
-/// surface_scan_cells with the given pruning.
+/// surface_scan_cells with the given pruning; `support_dropped`, when given, receives how many
+/// candidates it dropped because their open gripper meets the support (the evaluator's first test:
+/// build_map counts them as OutcomeCounts::collision_support).
 std::vector<std::int64_t> surface_scan_cells(const CellEvaluator& evaluator, const SurfaceScanParams& params,
-                                             int threads, const ProgressFn& progress, SurfacePruning pruning);
+                                             int threads, const ProgressFn& progress, SurfacePruning pruning,
+                                             std::int64_t* support_dropped = nullptr);
 
 }  // namespace graspmap::detail
