@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <ostream>
 #include <random>
 #include <string>
 
@@ -87,6 +88,10 @@ struct GraspFamily {
   double noise, friction;
   int edges, grasps;
 };
+
+// Printed by its name: GoogleTest would otherwise list the parameter as its raw bytes, the
+// name's pointer among them, so that the test names ctest discovers change from run to run.
+void PrintTo(const GraspFamily& f, std::ostream* os) { *os << f.name; }
 
 class FastEpsilonOn : public testing::TestWithParam<GraspFamily> {};
 
