@@ -453,18 +453,23 @@ class Study:
         names = [o["object"] for o in runs[0]["objects"]]
         x = np.arange(len(names))
         w = 0.8 / len(runs)
+
+        def value(o, key):  # None (an object whose volume scan keeps no cell: no recall) -> no bar
+            return np.nan if o[key] is None else o[key]
+
         for k, run in enumerate(runs):
             by = {o["object"]: o for o in run["objects"]}
             lab = f"{run['resolution'] * 1000:g} mm"
-            axes[0].bar(x + k * w, [by[n]["time_ratio"] for n in names], w, label=lab)
-            axes[1].bar(x + k * w, [by[n]["weighted_recall"] for n in names], w, label=lab)
+            axes[0].bar(x + k * w, [value(by[n], "time_ratio") for n in names], w, label=lab)
+            axes[1].bar(x + k * w, [value(by[n], "weighted_recall") for n in names], w, label=lab)
         axes[0].axhline(RATIO_MUST, color="r", ls="--", lw=1, label=f"must ≤ {RATIO_MUST}")
         axes[0].axhline(RATIO_AIM, color="g", ls=":", lw=1, label=f"aim ≤ {RATIO_AIM}")
         axes[1].axhline(RECALL_MUST, color="r", ls="--", lw=1, label=f"must ≥ {RECALL_MUST}")
         axes[1].axhline(RECALL_AIM, color="g", ls=":", lw=1, label=f"aim ≥ {RECALL_AIM}")
         axes[0].set_ylabel("surface / volume wall time")
         axes[1].set_ylabel("grade-weighted recall")
-        lo = min(min(o["weighted_recall"] for o in run["objects"]) for run in runs)
+        lo = min((o["weighted_recall"] for run in runs for o in run["objects"] if o["weighted_recall"] is not None),
+                 default=1.0)
         axes[1].set_ylim(min(0.9, lo - 0.01), 1.0)
         for ax in axes:
             ax.set_xticks(x + w * (len(runs) - 1) / 2)
