@@ -42,3 +42,17 @@ def test_update_replaces_only_the_named_section():
     # splicing again replaces the note instead of adding a second one
     again = study.splice_sections(new, {title: f"## {title}\n\nreplaced"}, "> NOTE", "> NOTE")
     assert again.count("> NOTE") == 1
+
+
+def test_part1_figure_leaves_out_objects_without_cells(tmp_path):
+    # An object whose volume scan keeps no cell has no recall (None): its bar is left out, the
+    # figure is still written.
+    study = load_study()
+    args = type("Args", (), {"build_dir": "build", "data": "data", "work": str(tmp_path), "verbose": False,
+                             "figures": str(tmp_path)})()
+    s = study.Study(args)
+    objects = [{"object": "002_master_chef_can", "time_ratio": 0.07, "weighted_recall": None},
+               {"object": "005_tomato_soup_can", "time_ratio": 0.12, "weighted_recall": 1.0}]
+    s.figure_part1([{"resolution": 0.005, "objects": objects}, {"resolution": 0.01, "objects": objects}])
+    png = tmp_path / "surface_vs_volume.png"
+    assert png.read_bytes().startswith(b"\x89PNG")
