@@ -1,7 +1,9 @@
 // `graspmap quality`: wrench measures of point contacts read from JSON (docs/measures.md).
 #include "quality_report.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
@@ -63,11 +65,13 @@ std::string quality_report_json(const std::string& json_text, const std::string&
   if (!jc.is_array()) fail(source, "contacts", "must be an array of {\"position\", \"normal\"}");
   if (jc.empty()) fail(source, "contacts", "must hold at least 1 contact");
   std::vector<Contact> contacts;
+  std::vector<int> finger;  // empty: each contact its own finger
+  const bool by_finger = jc[0].is_object() && jc[0].contains("finger");
   for (std::size_t i = 0; i < jc.size(); ++i) {
     const std::string name = "contacts[" + std::to_string(i) + "]";
     const json& c = jc[i];
     if (!c.is_object()) fail(source, name, "must be an object {\"position\", \"normal\"}");
-    check_keys(c, {"position", "normal"}, source, name + ".");
+    check_keys(c, {"position", "normal", "finger"}, source, name + ".");
     if (!c.contains("position")) fail(source, name + ".position", "missing");
     if (!c.contains("normal")) fail(source, name + ".normal", "missing");
     Contact k;
@@ -80,6 +84,26 @@ std::string quality_report_json(const std::string& json_text, const std::string&
       fail(source, name + ".normal", "must be a non-zero finite 3-vector");
     k.normal /= len;
     contacts.push_back(k);
+    if (c.contains("finger") != by_finger)
+      fail(source, name + ".finger",
+           by_finger ? "missing (contacts[0] has a finger: every contact needs one)"
+                     : "given, but contacts[0] has none (all or none have a finger)");
+    if (by_finger) {
+      const json& f = c["finger"];
+      if (!f.is_number_integer() || f.get<std::int64_t>() < 0 || f.get<std::int64_t>() > 1000000)
+        fail(source, name + ".finger", "must be an integer in [0, 1000000], got " + f.dump());
+      const int id = int(f.get<std::int64_t>());
+      if (i > 0 && id != finger.back() && std::find(finger.begin(), finger.end(), id) != finger.end())
+        fail(source, name + ".finger",
+             "finger " + std::to_string(id) +
+                 " again after another finger (a finger's contacts must be consecutive)");
+      finger.push_back(id);
+    }
+  }
+  std::size_t fingers = contacts.size();
+  if (by_finger) {
+    fingers = 1;
+    for (std::size_t i = 1; i < finger.size(); ++i) fingers += finger[i] != finger[i - 1];
   }
 
   WrenchParams p;
@@ -124,7 +148,7 @@ std::string quality_report_json(const std::string& json_text, const std::string&
     p.torque_scale = r >= 1e-12 ? r : 1.0;
   }
 
-  const WrenchMeasures w = wrench_measures(contacts, p);
+  const WrenchMeasures w = wrench_measures(contacts, finger, p);
   auto num = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
   json out = json::object();
   out["contact_count"] = contacts.size();
@@ -135,6 +159,7 @@ std::string quality_report_json(const std::string& json_text, const std::string&
       {"center_default", default_center},
       {"torque_scale", p.torque_scale},
       {"torque_scale_default", default_scale},
+      {"fingers", fingers},
   };
   out["force_closure"] = w.force_closure;
   out["epsilon_l1"] = num(w.epsilon_l1);

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "graspmap/error.hpp"
+#include "graspmap/wrench.hpp"
 #include "quality_report.hpp"
 
 using graspmap::cli::quality_report_json;
@@ -112,4 +113,64 @@ TEST(QualityReport, ErrorsNameTheSourceAndTheField) {
   EXPECT_EQ(
       json::parse(quality_report_json("{" + one + R"(,"cone_edges":5.0})", "c"))["parameters"]["cone_edges"],
       5);
+}
+
+TEST(QualityReport, FingersGroupContactsForLinfOnly) {
+  // Two pads of four contacts on opposite faces of a box, grouped as two fingers: the report is
+  // wrench_measures with those fingers (each contact its own finger would take seconds here).
+  json doc;
+  std::vector<graspmap::Contact> contacts;
+  std::vector<int> finger;
+  for (int s : {-1, 1})
+    for (int i = 0; i < 4; ++i) {
+      graspmap::Contact c;
+      c.position = Eigen::Vector3d(0.03 * s, i & 1 ? 0.01 : -0.01, i & 2 ? 0.01 : -0.01);
+      c.normal = Eigen::Vector3d(-s, 0, 0);
+      contacts.push_back(c);
+      finger.push_back(s < 0 ? 0 : 7);
+      doc["contacts"].push_back({{"position", {c.position.x(), c.position.y(), c.position.z()}},
+                                 {"normal", {c.normal.x(), c.normal.y(), c.normal.z()}},
+                                 {"finger", finger.back()}});
+    }
+  const json r = json::parse(quality_report_json(doc.dump(), "pads.json"));
+  EXPECT_EQ(r["parameters"]["fingers"], 2);
+  graspmap::WrenchParams p;
+  p.center = Eigen::Vector3d::Zero();
+  p.torque_scale = r["parameters"]["torque_scale"].get<double>();
+  const graspmap::WrenchMeasures w = graspmap::wrench_measures(contacts, finger, p);
+  ASSERT_TRUE(w.force_closure);
+  ASSERT_TRUE(std::isfinite(w.epsilon_linf));
+  EXPECT_EQ(r["epsilon_linf"].get<double>(), w.epsilon_linf);
+  EXPECT_EQ(r["epsilon_l1"].get<double>(), w.epsilon_l1);
+  EXPECT_EQ(r["gws_volume_l1"].get<double>(), w.gws_volume_l1);
+  // Three contacts, the last two one finger: one unit of force less than three fingers, so
+  // epsilon_linf shrinks; epsilon_l1 stays.
+  json three = json::parse(kThree);
+  for (int i = 0; i < 3; ++i) three["contacts"][std::size_t(i)]["finger"] = i == 0 ? 0 : 1;
+  const json grouped = json::parse(quality_report_json(three.dump(), "c.json"));
+  const json alone = json::parse(quality_report_json(kThree, "c.json"));
+  EXPECT_EQ(grouped["parameters"]["fingers"], 2);
+  EXPECT_EQ(alone["parameters"]["fingers"], 3);
+  EXPECT_LT(grouped["epsilon_linf"].get<double>(), alone["epsilon_linf"].get<double>());
+  EXPECT_EQ(grouped["epsilon_l1"], alone["epsilon_l1"]);
+}
+
+TEST(QualityReport, FingerErrorsNameTheContact) {
+  const std::string a = R"({"position":[0,0,0],"normal":[1,0,0])";
+  const std::string b = R"({"position":[1,0,0],"normal":[-1,0,0])";
+  EXPECT_EQ(error_of(R"({"contacts":[)" + a + R"(,"finger":0},)" + b + "}]}"),
+            "contacts.json: contacts[1].finger: missing (contacts[0] has a finger: every contact needs one)");
+  EXPECT_EQ(error_of(R"({"contacts":[)" + a + "}," + b + R"(,"finger":0}]})"),
+            "contacts.json: contacts[1].finger: given, but contacts[0] has none (all or none have a finger)");
+  EXPECT_NE(
+      error_of(R"({"contacts":[)" + a + R"(,"finger":-1}]})").find("contacts[0].finger: must be an integer"),
+      std::string::npos);
+  EXPECT_NE(
+      error_of(R"({"contacts":[)" + a + R"(,"finger":1.5}]})").find("contacts[0].finger: must be an integer"),
+      std::string::npos);
+  EXPECT_EQ(
+      error_of(R"({"contacts":[)" + a + R"(,"finger":0},)" + b + R"(,"finger":1},)" + a +
+               R"(,"finger":0}]})"),
+      "contacts.json: contacts[2].finger: finger 0 again after another finger (a finger's contacts must be "
+      "consecutive)");
 }
