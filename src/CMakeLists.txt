@@ -23,7 +23,7 @@ graspmap_component(core
   gripper/gripper.cpp gripper/gripper_geometry.cpp
   grasp/grasp_simulation.cpp grasp/scene_collision.cpp grasp/wrench.cpp grasp/nearest_facet.cpp
   grasp/geometric_measures.cpp grasp/grade.cpp grasp/stability.cpp
-  map/grid.cpp map/so3_grid.cpp map/observation.cpp map/cell_evaluator.cpp map/surface_scan.cpp
+  map/grid.cpp map/so3_grid.cpp map/orientation_neighbours.cpp map/observation.cpp map/cell_evaluator.cpp map/surface_scan.cpp
   map/map_builder.cpp map/map_params.cpp map/queries.cpp
   plan/planner.cpp plan/grasp_selection.cpp plan/grasp_formats.cpp plan/map_query.cpp plan/pose_evaluator.cpp
   plan/pose_regions.cpp)

@@ -221,7 +221,7 @@ TEST(DesignMetrics, PoseToleranceCountsGoodGridNeighbours) {
 
 TEST(DesignMetrics, OrientationNeighboursAreTheNearestOthers) {
   const auto rotations = orientation_grid(72);
-  const auto near = orientation_neighbours(72, 6);
+  const auto near = nearest_orientations(72, 6);
   ASSERT_EQ(near.size(), 72u);
   for (std::size_t i = 0; i < near.size(); ++i) {
     ASSERT_EQ(near[i].size(), 6u);

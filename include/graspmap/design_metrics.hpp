@@ -54,10 +54,6 @@ MapMetrics map_metrics(const GraspMap& map, const DesignMetricParams& params);
 /// The approach bin (0 .. bands * sectors - 1) of a unit approach direction (object frame).
 int approach_bin(const Eigen::Vector3d& approach, int bands, int sectors);
 
-/// For each orientation of a grid of `orientation_count` rotations, the indices of its `count`
-/// nearest others (geodesic angle; ties by index), nearest first.
-std::vector<std::vector<int>> orientation_neighbours(int orientation_count, int count);
-
 /// The aggregate of the metrics of one design's maps; `failed` objects counted apart.
 DesignAggregate aggregate_metrics(const std::vector<MapMetrics>& maps, int failed);
 

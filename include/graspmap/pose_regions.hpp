@@ -10,6 +10,7 @@
 
 #include "graspmap/grid.hpp"
 #include "graspmap/map.hpp"
+#include "graspmap/so3_grid.hpp"  // orientation_neighbours, the regions' orientation adjacency
 
 namespace graspmap {
 
@@ -29,17 +30,6 @@ struct RegionParams {
 /// Throws graspmap::Error "RegionParams::<field>: ..." for a connectivity other than 6 or 26, a
 /// negative samples or max_regions, or a min_grade outside [0, 1].
 void check(const RegionParams& params);
-
-/// The angular spacing of orientation_grid(n): the fibre step of its Hopf level, pi / (3 * 2^l)
-/// (60 degrees for 72 and 88 rotations, 30 for 576 and 600, ...). Throws for an invalid n.
-double orientation_spacing(int orientation_count);
-
-/// Two rotations of orientation_grid(n) are neighbours when their geodesic angle is at most this:
-/// 1.5 x orientation_spacing(n) (8 to 18 neighbours each; docs/planning.md).
-double orientation_neighbour_angle(int orientation_count);
-
-/// For each rotation of orientation_grid(n), its neighbours' indices, ascending.
-std::vector<std::vector<int>> orientation_neighbours(int orientation_count);
 
 /// One region: a connected set of cells.
 struct PoseRegion {

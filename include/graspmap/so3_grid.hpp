@@ -30,6 +30,26 @@ std::vector<Eigen::Quaterniond> hopf_grid(int n);
 /// +x, -x, +y, -y, +z, -z. Quaternions have w >= 0 (w = 0: first non-zero component > 0).
 std::vector<Eigen::Quaterniond> axis_aligned_rotations();
 
+/// The geodesic angle (radians, [0, pi]) between the rotations of two unit quaternions:
+/// 2 acos |a . b|.
+double rotation_angle(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b);
+
+/// The angular spacing of orientation_grid(n): the fibre step of its Hopf level, pi / (3 * 2^l)
+/// (60 degrees for 72 and 88 rotations, 30 for 576 and 600, ...). Throws for an invalid n.
+double orientation_spacing(int orientation_count);
+
+/// Two rotations of orientation_grid(n) are neighbours when their geodesic angle is at most this:
+/// 1.5 x orientation_spacing(n) (8 to 18 neighbours each; docs/planning.md, pose regions).
+double orientation_neighbour_angle(int orientation_count);
+
+/// For each rotation of orientation_grid(n), its neighbours (within orientation_neighbour_angle)'s
+/// indices, ascending.
+std::vector<std::vector<int>> orientation_neighbours(int orientation_count);
+
+/// For each rotation of orientation_grid(n), the indices of its `count` nearest others
+/// (geodesic angle; ties by index), nearest first (docs/design.md, pose tolerance).
+std::vector<std::vector<int>> nearest_orientations(int orientation_count, int count);
+
 /// Covering radius (radians, geodesic angle) measured for the grid of size n: the largest angle
 /// from any rotation to its nearest grid rotation (estimated by dense random sampling, seeded).
 double covering_radius(const std::vector<Eigen::Quaterniond>& grid, int samples = 20000);

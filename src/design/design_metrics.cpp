@@ -29,7 +29,7 @@ double pose_tolerance(const GraspMap& map, const std::vector<std::int64_t>& good
   if (good.empty()) return std::numeric_limits<double>::quiet_NaN();
   const GridSpec& grid = map.grid;
   const int n = grid.orientation_count;
-  const std::vector<std::vector<int>> near = orientation_neighbours(n, std::min(neighbour_count, n - 1));
+  const std::vector<std::vector<int>> near = nearest_orientations(n, std::min(neighbour_count, n - 1));
   double sum = 0;
   for (const std::int64_t id : good) {
     const std::int64_t voxel = id / n;
@@ -92,23 +92,6 @@ int approach_bin(const Eigen::Vector3d& approach, int bands, int sectors) {
   const double phi = std::atan2(approach.y(), approach.x()) + std::numbers::pi;  // [0, 2 pi]
   const int sector = std::clamp(int(std::floor(phi / (2 * std::numbers::pi) * sectors)), 0, sectors - 1);
   return band * sectors + sector;
-}
-
-std::vector<std::vector<int>> orientation_neighbours(int orientation_count, int count) {
-  const std::vector<Eigen::Quaterniond> rotations = orientation_grid(orientation_count);
-  const int n = int(rotations.size());
-  count = std::clamp(count, 0, n - 1);
-  std::vector<std::vector<int>> out(static_cast<std::size_t>(n));
-  std::vector<std::pair<double, int>> by_angle;
-  for (int i = 0; i < n; ++i) {
-    by_angle.clear();
-    for (int j = 0; j < n; ++j)
-      if (j != i)  // |q_i . q_j| is the cosine of half the geodesic angle: larger is nearer
-        by_angle.emplace_back(-std::abs(rotations[std::size_t(i)].dot(rotations[std::size_t(j)])), j);
-    std::partial_sort(by_angle.begin(), by_angle.begin() + count, by_angle.end());
-    for (int k = 0; k < count; ++k) out[std::size_t(i)].push_back(by_angle[std::size_t(k)].second);
-  }
-  return out;
 }
 
 MapMetrics map_metrics(const GraspMap& map, const DesignMetricParams& params) {

@@ -23,10 +23,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-double angle_between(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
-  return 2 * std::acos(std::min(1.0, std::abs(a.dot(b))));
-}
-
 // Union-find with path halving; the smaller index becomes the root (deterministic).
 struct Components {
   std::vector<std::size_t> parent;
@@ -76,7 +72,7 @@ void describe(const GraspMap& map, const std::vector<const MapCell*>& cells,
   for (const MapCell* c : cells)
     r.max_angle = std::max(
         r.max_angle,
-        angle_between(r.central_rotation, orientations[std::size_t(c->cell_id % g.orientation_count)]));
+        rotation_angle(r.central_rotation, orientations[std::size_t(c->cell_id % g.orientation_count)]));
 }
 
 }  // namespace
@@ -89,27 +85,6 @@ void check(const RegionParams& p) {
     throw Error("RegionParams::max_regions: must be >= 0, got " + std::to_string(p.max_regions));
   if (!(p.min_grade >= 0 && p.min_grade <= 1))
     throw Error("RegionParams::min_grade: must be within [0, 1], got " + std::to_string(p.min_grade));
-}
-
-double orientation_spacing(int n) {
-  if (!is_valid_orientation_count(n))
-    throw Error("orientation count: must be one of " + valid_orientation_counts() + "; got " +
-                std::to_string(n));
-  int level = 0;
-  for (std::int64_t hopf = 72 * 8; hopf <= n; hopf *= 8) ++level;
-  return kPi / (3.0 * double(1 << level));
-}
-
-double orientation_neighbour_angle(int n) { return 1.5 * orientation_spacing(n); }
-
-std::vector<std::vector<int>> orientation_neighbours(int n) {
-  const double limit = orientation_neighbour_angle(n);
-  const std::vector<Eigen::Quaterniond> grid = orientation_grid(n);
-  std::vector<std::vector<int>> out(grid.size());
-  for (std::size_t i = 0; i < grid.size(); ++i)
-    for (std::size_t j = 0; j < grid.size(); ++j)
-      if (i != j && angle_between(grid[i], grid[j]) <= limit) out[i].push_back(int(j));
-  return out;
 }
 
 std::vector<PoseRegion> pose_regions(const GraspMap& map, const std::vector<const MapCell*>& members,
@@ -216,7 +191,7 @@ double RegionSampler::distance(const Eigen::Isometry3d& pose, double metres_per_
   for (std::size_t c = 0; c < centres_.size(); ++c) {
     const Eigen::Vector3d outside = ((p - centres_[c]).cwiseAbs().array() - half_resolution_).max(0.0);
     const double d =
-        outside.norm() + metres_per_radian * std::max(0.0, angle_between(q, rotations_[c]) - extent_);
+        outside.norm() + metres_per_radian * std::max(0.0, rotation_angle(q, rotations_[c]) - extent_);
     best = std::min(best, d);
     if (best == 0) break;
   }
