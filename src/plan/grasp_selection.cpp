@@ -166,6 +166,10 @@ double opening_width(const std::vector<Eigen::Vector3d>& pads) {
   return width;
 }
 
+bool cone_limits(const std::optional<Eigen::Vector3d>& direction, double cone) {
+  return direction.has_value() && cone < kPi;
+}
+
 bool outside_cone(const Eigen::Vector3d& approach, const Eigen::Vector3d& direction, double cone,
                   double cos_cone) {
   const double d = approach.dot(direction);
@@ -180,7 +184,7 @@ struct ConeTest {
   double cone = kPi, cos_cone = -1;
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
   ConeTest(const PlanParams& p, const PlanResult& result)
-      : on(p.approach_direction.has_value() && p.approach_cone < kPi),
+      : on(cone_limits(p.approach_direction, p.approach_cone)),
         cone(p.approach_cone),
         cos_cone(std::cos(p.approach_cone)) {
     if (on)

@@ -90,7 +90,7 @@ PoseGrade PoseEvaluator::grade(const Eigen::Vector3d& position, const Eigen::Qua
   if (grasp) g.opening_width = detail::opening_width(detail::pads_at_contact(*gripper_, g.cell));
   // The approach the planner tests: the rotation's z axis, as a stored cell's.
   const Eigen::Quaterniond q = grasp ? g.cell.rotation : rotation.normalized();
-  if (constraints_.approach_direction && constraints_.approach_cone < 3.14159265358979323846)
+  if (detail::cone_limits(constraints_.approach_direction, constraints_.approach_cone))
     g.outside_cone = detail::outside_cone(q.toRotationMatrix().col(2), direction_object_,
                                           constraints_.approach_cone, std::cos(constraints_.approach_cone));
   g.too_wide = g.outcome == PoseOutcome::Graspable && g.opening_width > constraints_.max_width;

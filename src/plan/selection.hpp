@@ -2,6 +2,7 @@
 // The planner's choice of grasps from a best-first list of map cells (src/plan/grasp_selection.cpp),
 // shared by Planner::select_grasps (a map built for the scene) and MapQuery (a precomputed map).
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "graspmap/grasp.hpp"
@@ -18,6 +19,9 @@ std::vector<Eigen::Vector3d> pads_at_contact(const GripperModel& gripper, const 
 
 /// The largest distance between two of `pads` (the opening width at contact; 0 for one pad).
 double opening_width(const std::vector<Eigen::Vector3d>& pads);
+
+/// Whether an approach cone limits anything: a direction given and a cone under half a turn.
+bool cone_limits(const std::optional<Eigen::Vector3d>& direction, double cone);
 
 /// True when the unit `approach` lies more than `cone` (rad, cos_cone = cos(cone)) from the unit
 /// `direction`; the angle itself is computed only within 1e-12 of the boundary.
