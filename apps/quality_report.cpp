@@ -66,6 +66,7 @@ std::string quality_report_json(const std::string& json_text, const std::string&
   if (jc.empty()) fail(source, "contacts", "must hold at least 1 contact");
   std::vector<Contact> contacts;
   std::vector<int> finger;  // empty: each contact its own finger
+  std::set<int> ended;      // fingers whose run of contacts has ended
   const bool by_finger = jc[0].is_object() && jc[0].contains("finger");
   for (std::size_t i = 0; i < jc.size(); ++i) {
     const std::string name = "contacts[" + std::to_string(i) + "]";
@@ -93,18 +94,17 @@ std::string quality_report_json(const std::string& json_text, const std::string&
       if (!f.is_number_integer() || f.get<std::int64_t>() < 0 || f.get<std::int64_t>() > 1000000)
         fail(source, name + ".finger", "must be an integer in [0, 1000000], got " + f.dump());
       const int id = int(f.get<std::int64_t>());
-      if (i > 0 && id != finger.back() && std::find(finger.begin(), finger.end(), id) != finger.end())
-        fail(source, name + ".finger",
-             "finger " + std::to_string(id) +
-                 " again after another finger (a finger's contacts must be consecutive)");
+      if (!finger.empty() && id != finger.back()) {
+        ended.insert(finger.back());
+        if (ended.count(id))
+          fail(source, name + ".finger",
+               "finger " + std::to_string(id) +
+                   " again after another finger (a finger's contacts must be consecutive)");
+      }
       finger.push_back(id);
     }
   }
-  std::size_t fingers = contacts.size();
-  if (by_finger) {
-    fingers = 1;
-    for (std::size_t i = 1; i < finger.size(); ++i) fingers += finger[i] != finger[i - 1];
-  }
+  const std::size_t fingers = by_finger ? ended.size() + 1 : contacts.size();
 
   WrenchParams p;
   if (root.contains("friction")) {
