@@ -15,7 +15,7 @@
 namespace graspmap::cli {
 namespace {
 
-using json = nlohmann::ordered_json;
+using nlohmann::ordered_json;
 
 [[noreturn]] void fail(const std::string& source, const std::string& field, const std::string& what) {
   throw Error(source + ": " + field + ": " + what);
@@ -24,12 +24,12 @@ using json = nlohmann::ordered_json;
 // Farther than this, lever arms and the torque scale lose their meaning (and overflow).
 constexpr double kMaxCoordinate = 1e6;  // m
 
-Eigen::Vector3d vec3(const json& j, const std::string& source, const std::string& field,
+Eigen::Vector3d vec3(const ordered_json& j, const std::string& source, const std::string& field,
                      const char* requirement) {
   if (!j.is_array() || j.size() != 3) fail(source, field, requirement);
   Eigen::Vector3d v;
   for (int k = 0; k < 3; ++k) {
-    const json& x = j[std::size_t(k)];
+    const ordered_json& x = j[std::size_t(k)];
     if (!x.is_number()) fail(source, field, requirement);
     v(k) = x.get<double>();
     if (!std::isfinite(v(k))) fail(source, field, requirement);
@@ -37,7 +37,7 @@ Eigen::Vector3d vec3(const json& j, const std::string& source, const std::string
   return v;
 }
 
-void check_keys(const json& obj, const std::set<std::string>& allowed, const std::string& source,
+void check_keys(const ordered_json& obj, const std::set<std::string>& allowed, const std::string& source,
                 const std::string& prefix) {
   for (auto it = obj.begin(); it != obj.end(); ++it) {
     if (!allowed.count(it.key())) {
@@ -51,9 +51,9 @@ void check_keys(const json& obj, const std::set<std::string>& allowed, const std
 }  // namespace
 
 std::string quality_report_json(const std::string& json_text, const std::string& source) {
-  json root;
+  ordered_json root;
   try {
-    root = json::parse(json_text);
+    root = ordered_json::parse(json_text);
   } catch (const nlohmann::json::parse_error& e) {
     throw Error(source + ": invalid JSON: " + e.what());
   }
@@ -61,7 +61,7 @@ std::string quality_report_json(const std::string& json_text, const std::string&
   check_keys(root, {"contacts", "friction", "cone_edges", "center", "torque_scale"}, source, "");
 
   if (!root.contains("contacts")) fail(source, "contacts", "missing (an array of contacts)");
-  const json& jc = root["contacts"];
+  const ordered_json& jc = root["contacts"];
   if (!jc.is_array()) fail(source, "contacts", "must be an array of {\"position\", \"normal\"}");
   if (jc.empty()) fail(source, "contacts", "must hold at least 1 contact");
   std::vector<Contact> contacts;
@@ -70,7 +70,7 @@ std::string quality_report_json(const std::string& json_text, const std::string&
   const bool by_finger = jc[0].is_object() && jc[0].contains("finger");
   for (std::size_t i = 0; i < jc.size(); ++i) {
     const std::string name = "contacts[" + std::to_string(i) + "]";
-    const json& c = jc[i];
+    const ordered_json& c = jc[i];
     if (!c.is_object()) fail(source, name, "must be an object {\"position\", \"normal\"}");
     check_keys(c, {"position", "normal", "finger"}, source, name + ".");
     if (!c.contains("position")) fail(source, name + ".position", "missing");
@@ -90,7 +90,7 @@ std::string quality_report_json(const std::string& json_text, const std::string&
            by_finger ? "missing (contacts[0] has a finger: every contact needs one)"
                      : "given, but contacts[0] has none (all or none have a finger)");
     if (by_finger) {
-      const json& f = c["finger"];
+      const ordered_json& f = c["finger"];
       if (!f.is_number_integer() || f.get<std::int64_t>() < 0 || f.get<std::int64_t>() > 1000000)
         fail(source, name + ".finger", "must be an integer in [0, 1000000], got " + f.dump());
       const int id = int(f.get<std::int64_t>());
@@ -108,14 +108,14 @@ std::string quality_report_json(const std::string& json_text, const std::string&
 
   WrenchParams p;
   if (root.contains("friction")) {
-    const json& f = root["friction"];
+    const ordered_json& f = root["friction"];
     if (!f.is_number()) fail(source, "friction", "must be a number >= 0");
     p.friction = f.get<double>();
     if (!std::isfinite(p.friction) || p.friction < 0)
       fail(source, "friction", "must be a finite number >= 0, got " + f.dump());
   }
   if (root.contains("cone_edges")) {
-    const json& m = root["cone_edges"];
+    const ordered_json& m = root["cone_edges"];
     bool ok = m.is_number_integer();
     if (!ok && m.is_number_float()) {
       const double d = m.get<double>();
@@ -136,7 +136,7 @@ std::string quality_report_json(const std::string& json_text, const std::string&
     p.center = c / double(contacts.size());
   }
   if (root.contains("torque_scale")) {
-    const json& t = root["torque_scale"];
+    const ordered_json& t = root["torque_scale"];
     if (!t.is_number()) fail(source, "torque_scale", "must be a number > 0");
     p.torque_scale = t.get<double>();
     if (!std::isfinite(p.torque_scale) || !(p.torque_scale > 0))
@@ -149,8 +149,8 @@ std::string quality_report_json(const std::string& json_text, const std::string&
   }
 
   const WrenchMeasures w = wrench_measures(contacts, finger, p);
-  auto num = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
-  json out = json::object();
+  auto num = [](double x) { return std::isfinite(x) ? ordered_json(x) : ordered_json(nullptr); };
+  ordered_json out = ordered_json::object();
   out["contact_count"] = contacts.size();
   out["parameters"] = {
       {"friction", p.friction},

@@ -29,7 +29,7 @@ std::string write_box(const test::TempDir& dir) {
   return write_xyz(dir, "box.xyz", test::box_cloud({0.04, 0.05, 0.06}, 0.0025));
 }
 
-const std::string kGripper = std::string(GRASPMAP_SOURCE_DIR) + "/grippers/robotiq-2f85.yaml";
+const std::string kGripper = test::shipped_gripper("robotiq-2f85");
 
 TEST(Cli, HelpAndUsageErrors) {
   test::TempDir dir;

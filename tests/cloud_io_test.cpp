@@ -20,7 +20,7 @@ namespace {
 using test::append_bytes;
 using test::TempDir;
 using V3 = Eigen::Vector3d;
-constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+constexpr float kNaNf = std::numeric_limits<float>::quiet_NaN();
 
 void expect_near(const V3& a, const V3& b, double tol = 1e-6) {
   EXPECT_LT((a - b).norm(), tol) << "got " << a.transpose() << ", expected " << b.transpose();
@@ -117,7 +117,7 @@ std::string organised_binary_pcd(bool doubles_xyz) {
   for (int i = 0; i < 6; ++i) {
     const bool nan = i == 1 || i == 4;
     for (int a = 0; a < 3; ++a) {
-      const float v = nan ? kNaN : float(i * 10 + a);
+      const float v = nan ? kNaNf : float(i * 10 + a);
       if (doubles_xyz)
         append_bytes(s, double(v));
       else
@@ -152,7 +152,7 @@ std::string compressed_pcd(int n, std::string* raw_out = nullptr) {
       }
       float v = 0;
       if (f < 3)
-        v = (i == 3) ? kNaN : float(i % 4) * 0.25f + float(f);  // repetitive
+        v = (i == 3) ? kNaNf : float(i % 4) * 0.25f + float(f);  // repetitive
       else
         v = (f == 5) ? 1.0f : 0.0f;
       append_bytes(raw, v);

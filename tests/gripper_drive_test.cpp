@@ -52,9 +52,7 @@ TEST(GripperDrive, BadValuesAreRejectedWithTheFieldNamed) {
 }
 
 TEST(GripperDrive, ShippedGrippersCarryTheirDataSheetValues) {
-  const auto shipped = [](const std::string& name) {
-    return load_gripper(std::string(GRASPMAP_SOURCE_DIR) + "/grippers/" + name + ".yaml");
-  };
+  const auto shipped = [](const std::string& name) { return load_gripper(test::shipped_gripper(name)); };
   const GripperModel robotiq = shipped("robotiq-2f85"), franka = shipped("franka-hand"),
                      radial = shipped("radial-3f");
   EXPECT_EQ(robotiq.force, 235.0);

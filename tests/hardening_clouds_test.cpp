@@ -23,8 +23,8 @@
 namespace graspmap {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using test::kInf;
+using test::kNaN;
 
 bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;

@@ -50,8 +50,7 @@ TEST(CliFiles, OutputThatIsAnInputIsRefused) {
   fs::create_symlink(box, dir.file("alias.h5"));
   expect_one_line_error(run_cli("compute " + box + kCompute + " -o " + dir.file("alias.h5"), dir),
                         "it is the input file");
-  const std::string gripper =
-      dir.write("g.yaml", slurp(std::string(GRASPMAP_SOURCE_DIR) + "/grippers/robotiq-2f85.yaml"));
+  const std::string gripper = dir.write("g.yaml", slurp(test::shipped_gripper("robotiq-2f85")));
   expect_one_line_error(run_cli("compute " + box + " --gripper " + gripper + " -q -o " + gripper, dir),
                         "it is the input file '" + gripper + "'");
   EXPECT_EQ(slurp(box), before);

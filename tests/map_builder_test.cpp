@@ -13,6 +13,7 @@
 #include "graspmap/object_input.hpp"
 #include "graspmap/queries.hpp"
 #include "map/surface_scan.hpp"
+#include "test_util.hpp"
 
 namespace graspmap {
 namespace {
@@ -222,8 +223,7 @@ TEST(SurfacePruning, DropsOnlyRejectedCellsOfTheSoupCan) {
   ASSERT_TRUE(can.support().has_value());  // it stands on its lowest point's plane
   MapParams params;
   params.resolution = 0.01;
-  expect_pruning_lossless(can, load_gripper(std::string(GRASPMAP_SOURCE_DIR) + "/grippers/robotiq-2f85.yaml"),
-                          params);
+  expect_pruning_lossless(can, load_gripper(test::shipped_gripper("robotiq-2f85")), params);
 }
 
 }  // namespace

@@ -47,10 +47,7 @@ void write_text(const std::string& path, const std::string& text) {
   out << text;
 }
 
-template <class T>
-bool same_bits(const T& a, const T& b) {
-  return std::memcmp(&a, &b, sizeof(T)) == 0;
-}
+using test::same_bits;
 
 void expect_identical(const GraspMap& a, const GraspMap& b) {
   EXPECT_EQ(a.grid.dims, b.grid.dims);

@@ -15,8 +15,8 @@
 namespace graspmap {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using test::kInf;
+using test::kNaN;
 
 // Sets field `f` of the struct that `part` selects in `p` to `v` (rounded for an int field).
 template <class Params>

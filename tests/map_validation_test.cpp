@@ -20,8 +20,8 @@ using test::edited_map;
 using test::sample_map;
 using test::TempDir;
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using test::kInf;
+using test::kNaN;
 
 /// Reads `dataset` whole as T (`type`), lets `edit` change the values, writes them back.
 template <class T>

@@ -407,7 +407,6 @@ TEST_F(ObservationBoxView, BestCellsCanSkipFlaggedCells) {
 // ------------------------------------------------------------------------------------------
 
 const std::string kCan = std::string(GRASPMAP_SOURCE_DIR) + "/examples/005_tomato_soup_can.obj";
-const std::string kRobotiq = std::string(GRASPMAP_SOURCE_DIR) + "/grippers/robotiq-2f85.yaml";
 
 TEST(ObservationScan, CanSeenFromPlusXHasFlaggedAndObservedCells) {
   const Mesh mesh = read_mesh(kCan);
@@ -417,7 +416,7 @@ TEST(ObservationScan, CanSeenFromPlusXHasFlaggedAndObservedCells) {
   const DepthScan scan = scan_mesh(mesh, view_from_direction({1, 0, 0}, 0.6, bounds.center()), options);
   const ObjectModel object(finite_cloud(scan));
   ASSERT_TRUE(object.viewpoint().has_value());
-  const GripperModel gripper = load_gripper(kRobotiq);
+  const GripperModel gripper = load_gripper(test::shipped_gripper("robotiq-2f85"));
   MapParams params;
   params.resolution = 0.01;
   const GraspMap map = build_map(object, gripper, params);
@@ -457,7 +456,7 @@ TEST(ObservationCli, InfoAndBestObservedOnly) {
   TempDir dir;
   const std::string view = write_xyz(dir, "view.xyz", visible_box_cloud());
   const std::string full = write_xyz(dir, "full.xyz", turned_box_cloud());
-  const std::string common = " --gripper " + kRobotiq + " --resolution 0.01 -q";
+  const std::string common = " --gripper " + test::shipped_gripper("robotiq-2f85") + " --resolution 0.01 -q";
   CliRun r = run_cli("compute " + view + " --viewpoint 0.6,0,0" + common + " -o " + dir.file("view.h5"), dir);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("unobserved: "), std::string::npos) << r.out;

@@ -25,7 +25,7 @@ using test::parallel_gripper;
 using test::top_down_pose;
 
 // A 4 x 6 x 6 cm box centred at the origin; its bottom face z = -3 cm rests on the table.
-const Eigen::Vector3d kBox(0.04, 0.06, 0.06);
+const Eigen::Vector3d kRestingBox(0.04, 0.06, 0.06);
 const SupportPlane kTable{Eigen::Vector3d::UnitZ(), 0.03};  // z = -0.03
 
 TEST(PhysicsTable, OpenGripperBelowTheTableIsRejected) {
@@ -34,11 +34,11 @@ TEST(PhysicsTable, OpenGripperBelowTheTableIsRejected) {
   Eigen::Isometry3d from_below = Eigen::Isometry3d::Identity();
   from_below.translation() = Eigen::Vector3d(0, 0, -0.065);
   TrialWorkspace ws;
-  const PhysicsTrial floating(box_object(kBox), parallel_gripper(), short_protocol());
+  const PhysicsTrial floating(box_object(kRestingBox), parallel_gripper(), short_protocol());
   const TrialResult free_result = floating.run(from_below, ws);
   EXPECT_EQ(free_result.outcome, TrialOutcome::Success) << describe(free_result);
 
-  const PhysicsTrial on_table(box_object(kBox), parallel_gripper(), short_protocol(), kTable);
+  const PhysicsTrial on_table(box_object(kRestingBox), parallel_gripper(), short_protocol(), kTable);
   const TrialResult r = on_table.run(from_below, ws);
   EXPECT_EQ(r.outcome, TrialOutcome::TableCollision) << describe(r);
   EXPECT_FALSE(r.feasible());
@@ -52,15 +52,17 @@ TEST(PhysicsTable, PadsBelowTheTableByMoreThanTheToleranceAreRejectedWithinItThe
   // Fingers 6.55 cm long (pads 2 cm tall) from a wrist 3.5 cm above the box centre: the pads' lower
   // edge 0.5 mm below the table, within penetration_tolerance (1 mm); 7 cm long: 5 mm below.
   TrialWorkspace ws;
-  const PhysicsTrial within(box_object(kBox), parallel_gripper(0.085, Closing::Symmetric, 0.02, 0.02, 0.0655),
-                            short_protocol(), kTable);
+  const PhysicsTrial within(box_object(kRestingBox),
+                            parallel_gripper(0.085, Closing::Symmetric, 0.02, 0.02, 0.0655), short_protocol(),
+                            kTable);
   const TrialResult ok = within.run(top_down_pose({0, 0, 0.035}), ws);
   EXPECT_TRUE(ok.feasible()) << describe(ok);
   // The gripper meets the table penetration_tolerance lower: the pads close and hold the box.
   EXPECT_EQ(ok.outcome, TrialOutcome::Success) << describe(ok);
 
-  const PhysicsTrial below(box_object(kBox), parallel_gripper(0.085, Closing::Symmetric, 0.02, 0.02, 0.07),
-                           short_protocol(), kTable);
+  const PhysicsTrial below(box_object(kRestingBox),
+                           parallel_gripper(0.085, Closing::Symmetric, 0.02, 0.02, 0.07), short_protocol(),
+                           kTable);
   const TrialResult r = below.run(top_down_pose({0, 0, 0.035}), ws);
   EXPECT_EQ(r.outcome, TrialOutcome::TableCollision) << describe(r);
   EXPECT_NE(r.detail.find("pad 1 is 5.0 mm below the table (penetration_tolerance 1.0 mm)"),
@@ -70,7 +72,7 @@ TEST(PhysicsTable, PadsBelowTheTableByMoreThanTheToleranceAreRejectedWithinItThe
 
 TEST(PhysicsTable, TopDownGraspOfABoxRestingOnTheTableSucceeds) {
   const PhysicsParams params;  // the full protocol
-  const PhysicsTrial trial(box_object(kBox), parallel_gripper(), params, kTable);
+  const PhysicsTrial trial(box_object(kRestingBox), parallel_gripper(), params, kTable);
   ASSERT_TRUE(trial.table());
   // The box already lies on the table: settling moves it by the contact's compliance only.
   EXPECT_LT(trial.settled_pose().translation().norm(), 2e-4);
@@ -88,7 +90,7 @@ TEST(PhysicsTable, TopDownGraspOfABoxRestingOnTheTableSucceeds) {
 }
 
 TEST(PhysicsTable, TrialsOnATableAreBitIdenticalInAnyWorkspaceAndOrder) {
-  const PhysicsTrial trial(box_object(kBox), parallel_gripper(), short_protocol(), kTable);
+  const PhysicsTrial trial(box_object(kRestingBox), parallel_gripper(), short_protocol(), kTable);
   TrialWorkspace a, b;
   const TrialResult first = trial.run(top_down_pose({-0.005, 0, 0.035}), a);
   (void)trial.run(top_down_pose({0.004, 0.01, 0.035}), a);  // another trial in between
@@ -106,13 +108,13 @@ TEST(PhysicsTable, TrialsOnATableAreBitIdenticalInAnyWorkspaceAndOrder) {
 TEST(PhysicsTable, TheObjectSettlesOnTheTableUnderGravityAlongMinusTheNormal) {
   // The table 1 cm under the box: it falls onto it and rests.
   PhysicsParams params = short_protocol();
-  const PhysicsTrial trial(box_object(kBox), parallel_gripper(), params,
+  const PhysicsTrial trial(box_object(kRestingBox), parallel_gripper(), params,
                            SupportPlane{Eigen::Vector3d::UnitZ(), 0.04});
   EXPECT_NEAR(trial.settled_pose().translation().z(), -0.01, 2e-4);
   EXPECT_NEAR(trial.settled_pose().translation().head<2>().norm(), 0.0, 2e-5);
   EXPECT_LT(Eigen::AngleAxisd(trial.settled_pose().linear()).angle(), 1e-3);
   // A wall: the plane x = -0.03 with normal +x, 1 cm beside the box's -x face; gravity along -x.
-  const PhysicsTrial wall(box_object(kBox), parallel_gripper(), params,
+  const PhysicsTrial wall(box_object(kRestingBox), parallel_gripper(), params,
                           SupportPlane{Eigen::Vector3d::UnitX(), 0.03});
   EXPECT_NEAR(wall.settled_pose().translation().x(), -0.01, 2e-4);
   EXPECT_NEAR(wall.settled_pose().translation().tail<2>().norm(), 0.0, 2e-5);
@@ -122,7 +124,7 @@ TEST(PhysicsTable, TheObjectSettlesOnTheTableUnderGravityAlongMinusTheNormal) {
       << wall.mjcf();
   EXPECT_NE(wall.mjcf().find("name=\"table_gripper\" type=\"plane\" size=\"0 0 1\" pos=\"-0.031 0 0\""),
             std::string::npos);
-  const PhysicsTrial floating(box_object(kBox), parallel_gripper(), params);
+  const PhysicsTrial floating(box_object(kRestingBox), parallel_gripper(), params);
   EXPECT_EQ(floating.mjcf().find("name=\"table\""), std::string::npos);
   EXPECT_FALSE(floating.table());
   EXPECT_TRUE(floating.settled_pose().isApprox(Eigen::Isometry3d::Identity()));
@@ -133,7 +135,7 @@ TEST(PhysicsTable, TheFirstJawToTouchPushesTheBoxAcrossTheTable) {
   // and finger 1's 3.25 cm from the -x face; the coupled jaws close alike, so finger 2 touches
   // first and pushes the box 1 cm toward -x across the table until both touch.
   TrialWorkspace ws;
-  const PhysicsTrial trial(box_object(kBox), parallel_gripper(), short_protocol(), kTable);
+  const PhysicsTrial trial(box_object(kRestingBox), parallel_gripper(), short_protocol(), kTable);
   TrialRecord record;
   record.stride = 1;
   const TrialResult r = trial.run(top_down_pose({-0.01, 0, 0.035}), ws, &record);
@@ -158,7 +160,7 @@ TEST(PhysicsDrive, TheGrippersForceAndSpeedReplaceTheFallbacksUnlessGiven) {
   p.finger_force = 30;  // given (a CLI flag): wins
   EXPECT_EQ(resolve_drive(p, g).finger_force, 30);
   EXPECT_EQ(resolve_drive(p, g).close_speed, 0.05);
-  const PhysicsTrial trial(box_object(kBox), g, PhysicsParams{});
+  const PhysicsTrial trial(box_object(kRestingBox), g, PhysicsParams{});
   EXPECT_EQ(trial.params().finger_force, 70);
   EXPECT_EQ(trial.params().close_speed, 0.05);
   // The motor's force limit and the damping force / speed are the gripper's.

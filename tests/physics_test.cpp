@@ -142,9 +142,7 @@ TEST(PhysicsTrial, IndependentFingersAndThreeFingerRadialHandGraspToo) {
   ObjectGeometry cylinder;
   cylinder.hulls.push_back(test::cylinder_cloud(0.033, 0.1, 0.005).points);
   cylinder.source = "test cylinder";
-  const PhysicsTrial radial(cylinder,
-                            load_gripper(std::string(GRASPMAP_SOURCE_DIR) + "/grippers/radial-3f.yaml"),
-                            short_protocol());
+  const PhysicsTrial radial(cylinder, load_gripper(test::shipped_gripper("radial-3f")), short_protocol());
   const TrialResult r = radial.run(top_down_pose({0, 0, 0.06}), ws);
   EXPECT_EQ(r.outcome, TrialOutcome::Success) << describe(r);
   EXPECT_EQ(r.pads_in_contact, 3);
@@ -495,7 +493,7 @@ TEST(PhysicsTrial, SoupCanHullsGiveARunningTrial) {
   const ObjectGeometry can = load_collision_hulls(dir.string(), object_from_input);
   ASSERT_EQ(can.hulls.size(), 1u);
   EXPECT_GT(can.hulls[0].size(), 1000u);
-  const GripperModel robotiq = load_gripper(std::string(GRASPMAP_SOURCE_DIR) + "/grippers/robotiq-2f85.yaml");
+  const GripperModel robotiq = load_gripper(test::shipped_gripper("robotiq-2f85"));
   const PhysicsTrial trial(can, robotiq, PhysicsParams{});
   // Side grasp: approach along object +y, closing along x across the 6.7 cm diameter, pad
   // centres (4.07 cm in front of the palm face) at the can's axis.

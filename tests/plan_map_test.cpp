@@ -24,19 +24,15 @@ using test::kClutterSize;
 using test::kObjectCenter;
 using test::kObjectSize;
 
-PlanParams quick_params() { return test::quick_plan_params(); }
-
-const Eigen::Isometry3d& camera() {
-  static const Eigen::Isometry3d pose = test::camera_looking_at_origin({-0.3, -0.4, 0.5});
-  return pose;
-}
+using test::camera;
+using test::quick_plan_params;
 
 // The box alone (closed, centred on its model origin), no support: cells from every side,
 // below included.
 const GraspMap& box_map() {
   static const GraspMap map = [] {
     const ObjectModel box(test::box_cloud(kObjectSize, 0.004));
-    return build_map(box, test::parallel_gripper(), quick_params().map);
+    return build_map(box, test::parallel_gripper(), quick_plan_params().map);
   }();
   return map;
 }
@@ -54,7 +50,7 @@ TEST(PlanWithMap, GraspsOfAPlacedMapClearTheTableAndTheClutter) {
   const GripperModel gripper = test::parallel_gripper();
   const Cloud scene = test::in_camera_frame(test::table_scene_world(true), camera());
   const PlanResult r =
-      Planner(gripper, quick_params()).plan_with_map(scene, camera(), box_map(), box_in_scene());
+      Planner(gripper, quick_plan_params()).plan_with_map(scene, camera(), box_map(), box_in_scene());
   ASSERT_FALSE(r.grasps.empty()) << r.hint;
   EXPECT_EQ(r.chosen_by, "object pose");
   EXPECT_LT((r.clusters[std::size_t(r.chosen)].centroid - kObjectCenter).head<2>().norm(), 0.01);
@@ -66,7 +62,7 @@ TEST(PlanWithMap, GraspsOfAPlacedMapClearTheTableAndTheClutter) {
   ObjectParams world_frame;
   world_frame.input_from_object = Eigen::Matrix4d::Identity();
   const ObjectModel clutter(test::standing_box(kClutterSize, kClutterCenter, 0.004), world_frame);
-  const GraspSimulator clutter_sim(clutter, gripper, quick_params().map.simulation);
+  const GraspSimulator clutter_sim(clutter, gripper, quick_plan_params().map.simulation);
   for (const PlannedGrasp& g : r.grasps) {
     EXPECT_FALSE(below_table(gripper, g.world_from_wrist)) << g.cell.cell_id;
     EXPECT_FALSE(below_table(gripper, g.world_from_pregrasp)) << g.cell.cell_id;
@@ -80,7 +76,7 @@ TEST(PlanWithMap, WithoutTheSceneTheMapsBestGraspsGoThroughTheTable) {
   // The same query with no table and no obstacles keeps cells below the table: the scene test
   // is what removes them.
   const GripperModel gripper = test::parallel_gripper();
-  PlanParams p = quick_params();
+  PlanParams p = quick_plan_params();
   p.k = 100000;
   p.min_distance = 0;
   p.min_angle = 0;
@@ -101,7 +97,7 @@ TEST(PlanWithMap, TheSceneTestOfAMapsCellsKeepsExactlyTheCellsOfAMapBuiltWithThe
   // The box resting on the table (model frame: the table at z = -0.05) with the clutter as
   // obstacle points, against the same map without them, filtered by SceneCollision.
   const GripperModel gripper = test::parallel_gripper();
-  const MapParams params = quick_params().map;
+  const MapParams params = quick_plan_params().map;
   const Cloud box = test::box_cloud(kObjectSize, 0.004);
   ObjectParams resting;
   resting.support = SupportPlane{Eigen::Vector3d::UnitZ(), 0.5 * kObjectSize.z()};
@@ -125,7 +121,7 @@ TEST(PlanWithMap, TheSceneTestOfAMapsCellsKeepsExactlyTheCellsOfAMapBuiltWithThe
 
 TEST(PlanWithMap, PosesThatAreNotRotationsAreRefused) {
   const Cloud scene = test::in_camera_frame(test::table_scene_world(true), camera());
-  const Planner planner(test::parallel_gripper(), quick_params());
+  const Planner planner(test::parallel_gripper(), quick_plan_params());
   Eigen::Isometry3d scaled = box_in_scene();
   scaled.linear() *= 1.01;
   EXPECT_GRASPMAP_ERROR(planner.plan_with_map(scene, camera(), box_map(), scaled), "world_from_model",
@@ -134,13 +130,13 @@ TEST(PlanWithMap, PosesThatAreNotRotationsAreRefused) {
   mirrored.linear().col(0) *= -1;
   EXPECT_GRASPMAP_ERROR(planner.plan_with_map(scene, camera(), box_map(), mirrored), "world_from_model",
                         "determinant +1");
-  const MapQuery query(box_map(), test::parallel_gripper(), quick_params());
+  const MapQuery query(box_map(), test::parallel_gripper(), quick_plan_params());
   PlanResult r;
   EXPECT_GRASPMAP_ERROR(query.query(scaled, std::nullopt, {}, r), "world_from_object",
                         "not a rigid transform");
   GripperModel three = test::parallel_gripper();
   three.fingers.push_back(three.fingers[0]);
-  EXPECT_GRASPMAP_ERROR(MapQuery(box_map(), three, quick_params()), "fingers");
+  EXPECT_GRASPMAP_ERROR(MapQuery(box_map(), three, quick_plan_params()), "fingers");
 }
 
 }  // namespace

@@ -75,6 +75,12 @@ inline Eigen::Isometry3d camera_looking_at_origin(const Eigen::Vector3d& eye) {
 }
 
 /// The scene expressed in the camera frame of `world_from_camera`.
+/// The camera of the planner tests' scenes: at (-0.3, -0.4, 0.5), looking at the origin.
+inline const Eigen::Isometry3d& camera() {
+  static const Eigen::Isometry3d pose = camera_looking_at_origin({-0.3, -0.4, 0.5});
+  return pose;
+}
+
 inline Cloud in_camera_frame(const Cloud& world, const Eigen::Isometry3d& world_from_camera) {
   Cloud out = world;
   const Eigen::Isometry3d camera_from_world = world_from_camera.inverse();

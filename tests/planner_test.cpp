@@ -20,20 +20,15 @@ using test::kClutterCenter;
 using test::kClutterSize;
 using test::kObjectCenter;
 
-PlanParams quick_params() { return test::quick_plan_params(); }
-
-const Eigen::Isometry3d& camera() {
-  static const Eigen::Isometry3d pose = test::camera_looking_at_origin({-0.3, -0.4, 0.5});
-  return pose;
-}
+using test::camera;
+using test::quick_plan_params;
 
 PlanResult plan_scene(bool clutter, const PlanParams& params) {
   const Cloud scene = test::in_camera_frame(test::table_scene_world(clutter), camera());
   return Planner(test::parallel_gripper(), params).plan(scene, camera());
 }
 
-// Bit for bit (NaN, the measures not computed, equals NaN).
-bool same_bits(const MeasureValues& a, const MeasureValues& b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+using test::same_bits;
 
 double angle_between(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
   return Eigen::AngleAxisd(a.transpose() * b).angle();
@@ -41,7 +36,7 @@ double angle_between(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
 
 TEST(Planner, FindsTheTableAndBothBoxesAndChoosesTheOneNearestTheCamera) {
   const Cloud scene = test::in_camera_frame(test::table_scene_world(true), camera());
-  const PlanResult r = Planner(test::parallel_gripper(), quick_params()).segment(scene, camera());
+  const PlanResult r = Planner(test::parallel_gripper(), quick_plan_params()).segment(scene, camera());
   EXPECT_NEAR(std::abs(r.table.normal.z()), 1.0, 1e-6);
   EXPECT_GT(r.table.normal.z(), 0);  // toward the camera
   EXPECT_NEAR(r.table.offset, 0.0, 1e-3);
@@ -62,7 +57,7 @@ TEST(Planner, FindsTheTableAndBothBoxesAndChoosesTheOneNearestTheCamera) {
 
 TEST(Planner, PickAndClusterIdChooseTheOtherBox) {
   const Cloud scene = test::in_camera_frame(test::table_scene_world(true), camera());
-  PlanParams p = quick_params();
+  PlanParams p = quick_plan_params();
   p.pick = kClutterCenter + Eigen::Vector3d(0, 0, 0.05);
   const PlanResult by_pick = Planner(test::parallel_gripper(), p).segment(scene, camera());
   EXPECT_EQ(by_pick.chosen_by, "pick");
@@ -75,7 +70,7 @@ TEST(Planner, PickAndClusterIdChooseTheOtherBox) {
 }
 
 TEST(Planner, GraspsClearTheClutterAndTheTable) {
-  const PlanParams params = quick_params();
+  const PlanParams params = quick_plan_params();
   const PlanResult r = plan_scene(true, params);
   ASSERT_FALSE(r.grasps.empty()) << r.hint;
   EXPECT_GT(r.obstacle_points, 0u);
@@ -108,7 +103,7 @@ TEST(Planner, GraspsClearTheClutterAndTheTable) {
 }
 
 TEST(Planner, ApproachConeAndMaxWidthAreRespected) {
-  PlanParams p = quick_params();
+  PlanParams p = quick_plan_params();
   p.approach_direction = Eigen::Vector3d(0, 0, -2);  // top-down, not normalised
   p.approach_cone = 30 * M_PI / 180;
   p.max_width = 0.052;
@@ -127,7 +122,7 @@ TEST(Planner, ApproachConeAndMaxWidthAreRespected) {
 }
 
 TEST(Planner, SuppressionSpacesTheGraspsAndCountsTwinsOnce) {
-  PlanParams p = quick_params();
+  PlanParams p = quick_plan_params();
   p.min_distance = 0.02;
   p.min_angle = 30 * M_PI / 180;
   const PlanResult r = plan_scene(false, p);
@@ -164,7 +159,7 @@ TEST(Planner, SuppressionSpacesTheGraspsAndCountsTwinsOnce) {
 }
 
 TEST(Planner, SameGraspsForAnyThreadCount) {
-  PlanParams p = quick_params();
+  PlanParams p = quick_plan_params();
   p.map.threads = 1;
   const PlanResult one = plan_scene(true, p);
   p.map.threads = 2;
@@ -180,7 +175,7 @@ TEST(Planner, SameGraspsForAnyThreadCount) {
 }
 
 TEST(Planner, BadScenesAndPosesGiveOneClearError) {
-  const Planner planner(test::parallel_gripper(), quick_params());
+  const Planner planner(test::parallel_gripper(), quick_plan_params());
   const Eigen::Isometry3d identity = Eigen::Isometry3d::Identity();
   Cloud box_only = test::standing_box({0.03, 0.03, 0.03}, kObjectCenter, 0.004);  // faces under 200 points
   box_only.source = "box.pcd";
@@ -194,10 +189,10 @@ TEST(Planner, BadScenesAndPosesGiveOneClearError) {
   scaled.linear() *= 1.1;
   EXPECT_GRASPMAP_ERROR(planner.plan(test::table_scene_world(false), scaled),
                         "world_from_camera: not a rigid transform");
-  PlanParams bad = quick_params();
+  PlanParams bad = quick_plan_params();
   bad.approach_direction = Eigen::Vector3d::Zero();
   EXPECT_GRASPMAP_ERROR(Planner(test::parallel_gripper(), bad), "PlanParams::approach_direction");
-  bad = quick_params();
+  bad = quick_plan_params();
   bad.k = 0;
   EXPECT_GRASPMAP_ERROR(Planner(test::parallel_gripper(), bad), "PlanParams::k: must be > 0");
 }

@@ -67,7 +67,7 @@ std::shared_ptr<const ObjectModel>* TableBox::object_ = nullptr;
 GripperModel* TableBox::gripper_ = nullptr;
 GraspMap* TableBox::map_ = nullptr;
 
-bool same_bits(const MeasureValues& a, const MeasureValues& b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+using test::same_bits;
 
 TEST_F(TableBox, PoseEvaluatorGivesEveryKeptCellItsValuesBitForBit) {
   ASSERT_GT(map_->cells.size(), 100u);

@@ -18,7 +18,7 @@ const char* kThree = R"({"contacts":[
   {"position":[-0.5,0.8660254037844386,0],"normal":[0.5,-0.8660254037844386,0]},
   {"position":[-0.5,-0.8660254037844386,0],"normal":[0.5,0.8660254037844386,0]}]})";
 
-std::string error_of(const std::string& text) {
+std::string quality_error_of(const std::string& text) {
   try {
     quality_report_json(text, "contacts.json");
   } catch (const graspmap::Error& e) {
@@ -75,40 +75,45 @@ TEST(QualityReport, SingleContactAndCoincidentContacts) {
 }
 
 TEST(QualityReport, ErrorsNameTheSourceAndTheField) {
-  EXPECT_EQ(
-      error_of(R"({"contacts":[{"position":[0,0,0],"normal":[1,0,0]},{"position":[1,0,0],"normal":[0,0,1]},
+  EXPECT_EQ(quality_error_of(
+                R"({"contacts":[{"position":[0,0,0],"normal":[1,0,0]},{"position":[1,0,0],"normal":[0,0,1]},
     {"position":[0,1,0],"normal":[0,0,0]}]})"),
-      "contacts.json: contacts[2].normal: must be a non-zero finite 3-vector");
-  EXPECT_NE(error_of(R"({"contacts":[]})").find("contacts.json: contacts:"), std::string::npos);
-  EXPECT_NE(error_of(R"({"friction":0.5})").find("contacts.json: contacts:"), std::string::npos);
-  EXPECT_NE(error_of(R"({"contacts":{}})").find("contacts.json: contacts:"), std::string::npos);
-  EXPECT_NE(
-      error_of(R"({"contacts":[{"position":[0,"a",0],"normal":[1,0,0]}]})").find("contacts[0].position"),
-      std::string::npos);
-  EXPECT_NE(error_of(R"({"contacts":[{"position":[0,0],"normal":[1,0,0]}]})").find("contacts[0].position"),
+            "contacts.json: contacts[2].normal: must be a non-zero finite 3-vector");
+  EXPECT_NE(quality_error_of(R"({"contacts":[]})").find("contacts.json: contacts:"), std::string::npos);
+  EXPECT_NE(quality_error_of(R"({"friction":0.5})").find("contacts.json: contacts:"), std::string::npos);
+  EXPECT_NE(quality_error_of(R"({"contacts":{}})").find("contacts.json: contacts:"), std::string::npos);
+  EXPECT_NE(quality_error_of(R"({"contacts":[{"position":[0,"a",0],"normal":[1,0,0]}]})")
+                .find("contacts[0].position"),
             std::string::npos);
-  EXPECT_NE(error_of(R"({"contacts":[{"position":[0,0,0]}]})").find("contacts[0].normal"), std::string::npos);
+  EXPECT_NE(
+      quality_error_of(R"({"contacts":[{"position":[0,0],"normal":[1,0,0]}]})").find("contacts[0].position"),
+      std::string::npos);
+  EXPECT_NE(quality_error_of(R"({"contacts":[{"position":[0,0,0]}]})").find("contacts[0].normal"),
+            std::string::npos);
   // Absurd lever arms (their torque scale overflowed to a null in the report).
-  EXPECT_EQ(error_of(R"({"contacts":[{"position":[1e308,0,0],"normal":[1,0,0]},
+  EXPECT_EQ(quality_error_of(R"({"contacts":[{"position":[1e308,0,0],"normal":[1,0,0]},
     {"position":[-1e308,0,0],"normal":[1,0,0]}]})"),
             "contacts.json: contacts[0].position: must lie within 1e6 m of the origin (is it in metres?)");
-  EXPECT_NE(
-      error_of(R"({"contacts":[{"position":[0,0,0],"normal":[1,0,0],"force":1}]})").find("contacts[0].force"),
-      std::string::npos);
+  EXPECT_NE(quality_error_of(R"({"contacts":[{"position":[0,0,0],"normal":[1,0,0],"force":1}]})")
+                .find("contacts[0].force"),
+            std::string::npos);
   const std::string one = R"("contacts":[{"position":[0,0,0],"normal":[1,0,0]}])";
-  EXPECT_NE(error_of("{" + one + R"(,"friction":-0.1})").find("contacts.json: friction:"), std::string::npos);
-  EXPECT_NE(error_of("{" + one + R"(,"friction":"high"})").find("contacts.json: friction:"),
+  EXPECT_NE(quality_error_of("{" + one + R"(,"friction":-0.1})").find("contacts.json: friction:"),
             std::string::npos);
-  EXPECT_NE(error_of("{" + one + R"(,"cone_edges":2})").find("contacts.json: cone_edges:"),
+  EXPECT_NE(quality_error_of("{" + one + R"(,"friction":"high"})").find("contacts.json: friction:"),
             std::string::npos);
-  EXPECT_NE(error_of("{" + one + R"(,"cone_edges":4.5})").find("contacts.json: cone_edges:"),
+  EXPECT_NE(quality_error_of("{" + one + R"(,"cone_edges":2})").find("contacts.json: cone_edges:"),
             std::string::npos);
-  EXPECT_NE(error_of("{" + one + R"(,"center":[0,0]})").find("contacts.json: center:"), std::string::npos);
-  EXPECT_NE(error_of("{" + one + R"(,"torque_scale":0})").find("contacts.json: torque_scale:"),
+  EXPECT_NE(quality_error_of("{" + one + R"(,"cone_edges":4.5})").find("contacts.json: cone_edges:"),
             std::string::npos);
-  EXPECT_NE(error_of("{" + one + R"(,"frcition":0.3})").find("contacts.json: frcition:"), std::string::npos);
-  EXPECT_NE(error_of("{" + one).find("contacts.json: invalid JSON"), std::string::npos);
-  EXPECT_NE(error_of("[1,2]").find("contacts.json:"), std::string::npos);
+  EXPECT_NE(quality_error_of("{" + one + R"(,"center":[0,0]})").find("contacts.json: center:"),
+            std::string::npos);
+  EXPECT_NE(quality_error_of("{" + one + R"(,"torque_scale":0})").find("contacts.json: torque_scale:"),
+            std::string::npos);
+  EXPECT_NE(quality_error_of("{" + one + R"(,"frcition":0.3})").find("contacts.json: frcition:"),
+            std::string::npos);
+  EXPECT_NE(quality_error_of("{" + one).find("contacts.json: invalid JSON"), std::string::npos);
+  EXPECT_NE(quality_error_of("[1,2]").find("contacts.json:"), std::string::npos);
   // An integral float is accepted as cone_edges.
   EXPECT_EQ(
       json::parse(quality_report_json("{" + one + R"(,"cone_edges":5.0})", "c"))["parameters"]["cone_edges"],
@@ -158,19 +163,19 @@ TEST(QualityReport, FingersGroupContactsForLinfOnly) {
 TEST(QualityReport, FingerErrorsNameTheContact) {
   const std::string a = R"({"position":[0,0,0],"normal":[1,0,0])";
   const std::string b = R"({"position":[1,0,0],"normal":[-1,0,0])";
-  EXPECT_EQ(error_of(R"({"contacts":[)" + a + R"(,"finger":0},)" + b + "}]}"),
+  EXPECT_EQ(quality_error_of(R"({"contacts":[)" + a + R"(,"finger":0},)" + b + "}]}"),
             "contacts.json: contacts[1].finger: missing (contacts[0] has a finger: every contact needs one)");
-  EXPECT_EQ(error_of(R"({"contacts":[)" + a + "}," + b + R"(,"finger":0}]})"),
+  EXPECT_EQ(quality_error_of(R"({"contacts":[)" + a + "}," + b + R"(,"finger":0}]})"),
             "contacts.json: contacts[1].finger: given, but contacts[0] has none (all or none have a finger)");
-  EXPECT_NE(
-      error_of(R"({"contacts":[)" + a + R"(,"finger":-1}]})").find("contacts[0].finger: must be an integer"),
-      std::string::npos);
-  EXPECT_NE(
-      error_of(R"({"contacts":[)" + a + R"(,"finger":1.5}]})").find("contacts[0].finger: must be an integer"),
-      std::string::npos);
+  EXPECT_NE(quality_error_of(R"({"contacts":[)" + a + R"(,"finger":-1}]})")
+                .find("contacts[0].finger: must be an integer"),
+            std::string::npos);
+  EXPECT_NE(quality_error_of(R"({"contacts":[)" + a + R"(,"finger":1.5}]})")
+                .find("contacts[0].finger: must be an integer"),
+            std::string::npos);
   EXPECT_EQ(
-      error_of(R"({"contacts":[)" + a + R"(,"finger":0},)" + b + R"(,"finger":1},)" + a +
-               R"(,"finger":0}]})"),
+      quality_error_of(R"({"contacts":[)" + a + R"(,"finger":0},)" + b + R"(,"finger":1},)" + a +
+                       R"(,"finger":0}]})"),
       "contacts.json: contacts[2].finger: finger 0 again after another finger (a finger's contacts must be "
       "consecutive)");
 }

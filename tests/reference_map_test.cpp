@@ -157,7 +157,7 @@ TEST(ReferenceMapCli, ComputeOnAReferenceMap) {
   TempDir dir;
   const Cloud full_cloud = moved_box();
   const std::string full = write_xyz(dir, "full.xyz", full_cloud);
-  const std::string gripper = std::string(GRASPMAP_SOURCE_DIR) + "/grippers/robotiq-2f85.yaml";
+  const std::string gripper = test::shipped_gripper("robotiq-2f85");
   // No support: a moved box resting on a corner would leave few cells (the support is tested in
   // SupportCli; here the frame and the grid are).
   const std::string common = " --gripper " + gripper + " -q --support none";

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -16,6 +17,15 @@
 #include "graspmap/error.hpp"
 
 namespace graspmap::test {
+
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Bit for bit (NaN equals NaN): for plain values such as MeasureValues.
+template <class T>
+bool same_bits(const T& a, const T& b) {
+  return std::memcmp(&a, &b, sizeof(T)) == 0;
+}
 
 /// A fresh directory under the system temp dir, removed with everything in it at the end.
 class TempDir {
@@ -67,6 +77,11 @@ void append_bytes(std::string& out, T value, bool big_endian = false) {
 
 /// The real-data folder ../shared/data (relative to the project root).
 inline std::filesystem::path shared_data() { return GRASPMAP_SHARED_DATA; }
+
+/// A gripper file shipped in grippers/, e.g. shipped_gripper("robotiq-2f85").
+inline std::string shipped_gripper(const std::string& name) {
+  return std::string(GRASPMAP_SOURCE_DIR) + "/grippers/" + name + ".yaml";
+}
 
 /// The message of the graspmap::Error thrown by f(); records a failure (and returns "")
 /// when f throws nothing or something else.

@@ -28,8 +28,6 @@ std::string fmt_vertex(int i) {
   return s.str();
 }
 
-const std::string kRobotiq = std::string(GRASPMAP_SOURCE_DIR) + "/grippers/robotiq-2f85.yaml";
-
 // A 40 x 50 x 60 mm box: the cloud ("x y z nx ny nz") and its one convex hull (OBJ) in hulls/.
 struct BoxFiles {
   std::string cloud, hulls, map;
@@ -77,10 +75,11 @@ TEST(ValidationCli, BadInputsAreOneLineAndExitOne) {
   EXPECT_EQ(lines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find("not-a-map.h5"), std::string::npos) << r.err;
 
-  ASSERT_EQ(
-      run_cli("compute " + box.cloud + " --gripper " + kRobotiq + " --resolution 0.01 -q -o " + box.map, dir)
-          .code,
-      0);
+  ASSERT_EQ(run_cli("compute " + box.cloud + " --gripper " + test::shipped_gripper("robotiq-2f85") +
+                        " --resolution 0.01 -q -o " + box.map,
+                    dir)
+                .code,
+            0);
   r = run_cli("validate " + box.map + " --object " + dir.file("nothing.xyz") + " -q -o " + dir.file("out"),
               dir);
   EXPECT_EQ(r.code, 1);
@@ -117,10 +116,11 @@ TEST(ValidationCli, BadInputsAreOneLineAndExitOne) {
 TEST(ValidationCli, EndToEndOnABoxAnyThreadCount) {
   test::TempDir dir;
   const BoxFiles box = write_box_files(dir);
-  ASSERT_EQ(
-      run_cli("compute " + box.cloud + " --gripper " + kRobotiq + " --resolution 0.01 -q -o " + box.map, dir)
-          .code,
-      0);
+  ASSERT_EQ(run_cli("compute " + box.cloud + " --gripper " + test::shipped_gripper("robotiq-2f85") +
+                        " --resolution 0.01 -q -o " + box.map,
+                    dir)
+                .code,
+            0);
   const std::string common = "validate " + box.map + " --object " + box.cloud + " --collision " + box.hulls +
                              " --trials 6 --top-k 2 --top10-sample 3 --seed 3 -q";
   CliRun r = run_cli(common + " --threads 1 --record-trial 1 -o " + dir.file("out1"), dir);
@@ -171,7 +171,7 @@ TEST(ValidationCli, EndToEndOnABoxAnyThreadCount) {
   const std::string copy = dir.write("box-edited.xyz", edited);
   r = run_cli("validate " + box.map + " --object " + copy + " --collision " + box.hulls +
                   " --trials 6 --top-k 2 --top10-sample 3 --seed 3 -q --json --threads 2 --gripper " +
-                  kRobotiq + " -o " + dir.file("out2"),
+                  test::shipped_gripper("robotiq-2f85") + " -o " + dir.file("out2"),
               dir);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(lines(r.err), 1) << r.err;
@@ -194,10 +194,11 @@ TEST(ValidationCli, EndToEndOnABoxAnyThreadCount) {
 TEST(ValidationCli, SpheresWithoutCollisionHulls) {
   test::TempDir dir;
   const BoxFiles box = write_box_files(dir);
-  ASSERT_EQ(
-      run_cli("compute " + box.cloud + " --gripper " + kRobotiq + " --resolution 0.01 -q -o " + box.map, dir)
-          .code,
-      0);
+  ASSERT_EQ(run_cli("compute " + box.cloud + " --gripper " + test::shipped_gripper("robotiq-2f85") +
+                        " --resolution 0.01 -q -o " + box.map,
+                    dir)
+                .code,
+            0);
   // --object defaults to the map's input file (it still exists)
   CliRun r = run_cli(
       "validate " + box.map +
@@ -215,10 +216,11 @@ TEST(ValidationCli, SpheresWithoutCollisionHulls) {
 TEST(ValidationCli, ConvexPiecesByDefaultTableStateAndTheGrippersDrive) {
   test::TempDir dir;
   const BoxFiles box = write_box_files(dir);
-  ASSERT_EQ(
-      run_cli("compute " + box.cloud + " --gripper " + kRobotiq + " --resolution 0.01 -q -o " + box.map, dir)
-          .code,
-      0);
+  ASSERT_EQ(run_cli("compute " + box.cloud + " --gripper " + test::shipped_gripper("robotiq-2f85") +
+                        " --resolution 0.01 -q -o " + box.map,
+                    dir)
+                .code,
+            0);
   const std::string common = "validate " + box.map + " --trials 4 --top-k 2 --top10-sample 0 --seed 2 -q";
   CliRun r = run_cli(common + " -o " + dir.file("default"), dir);
   ASSERT_EQ(r.code, 0) << r.err;
@@ -232,7 +234,7 @@ TEST(ValidationCli, ConvexPiecesByDefaultTableStateAndTheGrippersDrive) {
   EXPECT_EQ(summary["table"]["normal"], nlohmann::json({0.0, 0.0, 1.0}));
   EXPECT_EQ(summary["outcomes"]["table_collision"], 0);  // the map keeps no cell through it
   // A map without a support: free-floating, and the summary says so.
-  ASSERT_EQ(run_cli("compute " + box.cloud + " --gripper " + kRobotiq +
+  ASSERT_EQ(run_cli("compute " + box.cloud + " --gripper " + test::shipped_gripper("robotiq-2f85") +
                         " --resolution 0.01 --support none -q -o " + dir.file("free.h5"),
                     dir)
                 .code,
@@ -271,9 +273,11 @@ TEST(ValidationCli, ConvexHullOfTheObjectMeshEqualsTheSameHullGivenAsAFolder) {
   test::TempDir dir;
   const BoxFiles box = write_box_files(dir);
   const std::string mesh = box.hulls + "/box.obj";
-  ASSERT_EQ(
-      run_cli("compute " + mesh + " --gripper " + kRobotiq + " --resolution 0.01 -q -o " + box.map, dir).code,
-      0);
+  ASSERT_EQ(run_cli("compute " + mesh + " --gripper " + test::shipped_gripper("robotiq-2f85") +
+                        " --resolution 0.01 -q -o " + box.map,
+                    dir)
+                .code,
+            0);
   const std::string common = "validate " + box.map + " --object " + mesh + " --trials 6 --top-k 2 -q";
   CliRun r = run_cli(common + " --collision-hull-of-object -o " + dir.file("hull"), dir);
   ASSERT_EQ(r.code, 0) << r.err;

@@ -25,7 +25,7 @@ namespace {
 
 using test::slurp;
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using test::kNaN;
 
 // A map whose cell i has grade grades[i], cell ids 3, 10, 17, ... (not contiguous), distinct
 // poses and measures derived from the grade.

@@ -47,8 +47,7 @@ TEST(YcbMaps, EveryScanIsGraspableByEveryShippedGripperThatFitsIt) {
   ASSERT_GE(meshes.size(), 10u);
   std::set<std::string> empty_maps;
   for (const char* name : {"robotiq-2f85", "franka-hand", "radial-3f"}) {
-    const GripperModel gripper =
-        load_gripper(std::string(GRASPMAP_SOURCE_DIR) + "/grippers/" + name + ".yaml");
+    const GripperModel gripper = load_gripper(test::shipped_gripper(name));
     for (const fs::path& mesh : meshes) {
       SCOPED_TRACE(std::string(name) + " on " + mesh.filename().string());
       ObjectInputParams in;
@@ -98,7 +97,7 @@ TEST(YcbMaps, EveryScanIsGraspableByEveryShippedGripperThatFitsIt) {
 TEST(YcbMaps, SurfaceScanIsASubsetOfTheVolumeScanOnARealScan) {
   const auto meshes = ycb_meshes();
   if (meshes.empty()) GTEST_SKIP() << "no YCB scans at " << test::shared_data() << " (../shared absent)";
-  const GripperModel gripper = load_gripper(std::string(GRASPMAP_SOURCE_DIR) + "/grippers/robotiq-2f85.yaml");
+  const GripperModel gripper = load_gripper(test::shipped_gripper("robotiq-2f85"));
   ObjectInputParams in;
   in.sampling.point_count = 1500;
   // The tomato soup can: the master chef can (the first scan) is wider than the 2F-85 opens, and

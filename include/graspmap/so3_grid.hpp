@@ -33,6 +33,8 @@ std::vector<Eigen::Quaterniond> axis_aligned_rotations();
 /// The geodesic angle (radians, [0, pi]) between the rotations of two unit quaternions:
 /// 2 acos |a . b|.
 double rotation_angle(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b);
+/// The same angle between two rotation matrices: acos((trace(a^T b) - 1) / 2).
+double rotation_angle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b);
 
 /// The angular spacing of orientation_grid(n): the fibre step of its Hopf level, pi / (3 * 2^l)
 /// (60 degrees for 72 and 88 rotations, 30 for 576 and 600, ...). Throws for an invalid n.

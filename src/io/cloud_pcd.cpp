@@ -18,7 +18,7 @@ struct Field {
   Scalar scalar = Scalar::F32;
 };
 
-struct Header {
+struct PcdHeader {
   std::vector<Field> fields;
   long long width = -1, height = -1, points = -1;
   std::optional<Eigen::Vector3d> viewpoint;
@@ -62,8 +62,8 @@ std::optional<Scalar> scalar_of(char type, int size) {
   }
 }
 
-Header parse_header(std::string_view text, const std::string& path) {
-  Header h;
+PcdHeader parse_pcd_header(std::string_view text, const std::string& path) {
+  PcdHeader h;
   LineReader lines(text);
   std::string_view line;
   std::vector<std::string_view> tok;
@@ -157,7 +157,7 @@ struct Wanted {
   int normal[3] = {-1, -1, -1};
 };
 
-Wanted find_fields(const Header& h, const std::string& path) {
+Wanted find_fields(const PcdHeader& h, const std::string& path) {
   Wanted w;
   static const char* kXyz[3] = {"x", "y", "z"};
   static const char* kNormal[3] = {"normal_x", "normal_y", "normal_z"};
@@ -180,7 +180,7 @@ Wanted find_fields(const Header& h, const std::string& path) {
   return w;
 }
 
-void read_ascii(std::string_view text, const Header& h, const Wanted& w, const std::string& path,
+void read_ascii(std::string_view text, const PcdHeader& h, const Wanted& w, const std::string& path,
                 ReadProgress& progress, std::vector<Eigen::Vector3d>& pts,
                 std::vector<Eigen::Vector3d>& nrm) {
   std::vector<long long> column(h.fields.size());  // first token of each field
@@ -230,9 +230,9 @@ void read_ascii(std::string_view text, const Header& h, const Wanted& w, const s
 
 /// Binary layouts: the value of field f for point i is at base[f] + i * stride[f] in `data`.
 /// Progress: the file's bytes from `start` (the data's `bytes`), in proportion to points decoded.
-void read_binary(const char* data, const Header& h, const Wanted& w, bool column_wise, ReadProgress& progress,
-                 std::size_t start, std::size_t bytes, std::vector<Eigen::Vector3d>& pts,
-                 std::vector<Eigen::Vector3d>& nrm) {
+void read_binary(const char* data, const PcdHeader& h, const Wanted& w, bool column_wise,
+                 ReadProgress& progress, std::size_t start, std::size_t bytes,
+                 std::vector<Eigen::Vector3d>& pts, std::vector<Eigen::Vector3d>& nrm) {
   const std::size_t nf = h.fields.size();
   std::vector<std::size_t> base(nf), stride(nf);
   std::size_t offset = 0, point_step = 0;
@@ -266,7 +266,7 @@ void read_binary(const char* data, const Header& h, const Wanted& w, bool column
 
 Cloud parse_pcd(std::string_view text, const std::string& path, const ProgressFn& progress_fn) {
   ReadProgress progress(progress_fn, text.size());
-  const Header h = parse_header(text, path);
+  const PcdHeader h = parse_pcd_header(text, path);
   const Wanted w = find_fields(h, path);
   std::vector<Eigen::Vector3d> pts, nrm;
   if (h.data == "ascii") {

@@ -32,7 +32,7 @@ struct Element {
   }
 };
 
-struct Header {
+struct PlyHeader {
   Format format = Format::Ascii;
   std::vector<Element> elements;
   std::size_t body_start = 0;
@@ -52,8 +52,8 @@ std::optional<Scalar> scalar_named(std::string_view t) {
   return std::nullopt;
 }
 
-Header parse_header(std::string_view text, const std::string& path) {
-  Header h;
+PlyHeader parse_ply_header(std::string_view text, const std::string& path) {
+  PlyHeader h;
   LineReader lines(text);
   std::string_view line;
   std::vector<std::string_view> tok;
@@ -114,7 +114,7 @@ Header parse_header(std::string_view text, const std::string& path) {
 /// Sequential access to the values of the body, ascii tokens or binary scalars.
 class Body {
  public:
-  Body(std::string_view text, const Header& h, const std::string& path)
+  Body(std::string_view text, const PlyHeader& h, const std::string& path)
       : text_(text), pos_(h.body_start), format_(h.format), path_(path) {}
   const std::string* element = nullptr;  // where we are, for messages
   long long row = 0;
@@ -221,7 +221,7 @@ bool read_row(Body& body, const Element& e, std::vector<double>& scalars, int li
 PlyData parse_ply(std::string_view text, const std::string& path, bool want_faces,
                   const ProgressFn& progress_fn) {
   ReadProgress progress(progress_fn, text.size());
-  const Header h = parse_header(text, path);
+  const PlyHeader h = parse_ply_header(text, path);
   Body body(text, h, path);
   PlyData out;
   bool have_vertices = false, have_faces = false;
@@ -302,7 +302,7 @@ Mesh parse_ply_mesh(std::string_view text, const std::string& path, const Progre
 
 bool ply_text_has_faces(std::string_view head, const std::string& path) {
   try {
-    const Header h = parse_header(head, path);
+    const PlyHeader h = parse_ply_header(head, path);
     for (const Element& e : h.elements)
       if (e.name == "face" && e.count > 0) return true;
   } catch (const Error&) {

@@ -2,15 +2,14 @@
 // numeric fields, SimulationParams, MeasureParams, SurfaceScanParams and AcceptanceParams. The
 // checks, the parameters a map stores and the CLI's defaults, ranges and help all come from here.
 #include <cmath>
+#include <numbers>
 
 #include "common/parameter_check.hpp"
 #include "graspmap/error.hpp"
 #include "graspmap/map_builder.hpp"
 
 namespace graspmap {
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-}  // namespace
+namespace {}  // namespace
 
 const std::vector<ParamField<MapParams>>& map_param_fields() {
   using P = MapParams;
@@ -67,7 +66,7 @@ const std::vector<ParamField<SurfaceScanParams>>& surface_scan_param_fields() {
   using R = ParamRange;
   static const std::vector<ParamField<P>> fields = {
       {"normal_cone", &P::normal_cone, R::NonNegative, "rad", "Surface scan: finger/normal cone half-angle",
-       kPi / 2},
+       std::numbers::pi / 2},
       {"sample_spacing", &P::sample_spacing, R::NonNegative, "m",
        "Surface scan: sample spacing (0 = 1.5 x resolution, at most half the smallest pad side)", 1.0},
       {"margin_factor", &P::margin_factor, R::NonNegative, "",

@@ -16,6 +16,11 @@ double rotation_angle(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) 
   return 2 * std::acos(std::min(1.0, std::abs(a.dot(b))));
 }
 
+double rotation_angle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+  const double c = 0.5 * ((a.transpose() * b).trace() - 1);
+  return std::acos(std::clamp(c, -1.0, 1.0));
+}
+
 double orientation_spacing(int n) {
   if (!is_valid_orientation_count(n))
     throw Error("orientation count: must be one of " + valid_orientation_counts() + "; got " +

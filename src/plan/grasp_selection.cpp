@@ -4,18 +4,18 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "common/parameter_check.hpp"
 #include "graspmap/error.hpp"
 #include "graspmap/planner.hpp"
 #include "graspmap/queries.hpp"
+#include "graspmap/so3_grid.hpp"
 #include "plan/selection.hpp"
 
 namespace graspmap {
 
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-}  // namespace
+namespace {}  // namespace
 
 const std::vector<ParamField<PlanParams>>& plan_param_fields() {
   using P = PlanParams;
@@ -31,7 +31,7 @@ const std::vector<ParamField<PlanParams>>& plan_param_fields() {
        "and to it",
        1.0},
       {"approach_cone", &P::approach_cone, R::NonNegative, "rad",
-       "Largest angle between a grasp's approach and the approach direction", kPi},
+       "Largest angle between a grasp's approach and the approach direction", std::numbers::pi},
       {"max_width", &P::max_width, R::Positive, "m",
        "Largest opening width: the distance between the pads at contact (inf = off)",
        std::numeric_limits<double>::max(), true},
@@ -39,7 +39,7 @@ const std::vector<ParamField<PlanParams>>& plan_param_fields() {
       {"min_distance", &P::min_distance, R::NonNegative, "m",
        "Non-maximum suppression: TCP distance under which two grasps may be one", 10.0},
       {"min_angle", &P::min_angle, R::NonNegative, "rad",
-       "Non-maximum suppression: orientation difference under which two grasps may be one", kPi},
+       "Non-maximum suppression: orientation difference under which two grasps may be one", std::numbers::pi},
       {"retreat_distance", &P::retreat_distance, R::NonNegative, "m",
        "The retreat pose lies this far above the grasp, along the table normal", 10.0},
   };
@@ -99,11 +99,6 @@ bool swappable_fingers(const GripperModel& gripper) {
          near(a.closing.normalized().cwiseProduct(half_turn), b.closing.normalized()) &&
          a.travel == b.travel && a.pad_width == b.pad_width && a.pad_height == b.pad_height &&
          a.pad_thickness == b.pad_thickness && a.length == b.length && a.link_width == b.link_width;
-}
-
-double rotation_angle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
-  const double c = 0.5 * ((a.transpose() * b).trace() - 1);
-  return std::acos(std::clamp(c, -1.0, 1.0));
 }
 
 // The dominant reason the map has no grasp, as one line.
@@ -167,7 +162,7 @@ double opening_width(const std::vector<Eigen::Vector3d>& pads) {
 }
 
 bool cone_limits(const std::optional<Eigen::Vector3d>& direction, double cone) {
-  return direction.has_value() && cone < kPi;
+  return direction.has_value() && cone < std::numbers::pi;
 }
 
 bool outside_cone(const Eigen::Vector3d& approach, const Eigen::Vector3d& direction, double cone,
@@ -181,7 +176,7 @@ namespace {
 // The approach cone in the map's object frame, where the cells' approaches are.
 struct ConeTest {
   bool on = false;
-  double cone = kPi, cos_cone = -1;
+  double cone = std::numbers::pi, cos_cone = -1;
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
   ConeTest(const PlanParams& p, const PlanResult& result)
       : on(cone_limits(p.approach_direction, p.approach_cone)),

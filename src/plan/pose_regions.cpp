@@ -9,6 +9,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <numeric>
 
 #include "graspmap/error.hpp"
@@ -20,8 +21,6 @@
 namespace graspmap {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Union-find with path halving; the smaller index becomes the root (deterministic).
 struct Components {
@@ -169,7 +168,8 @@ Eigen::Isometry3d RegionSampler::sample(std::uint64_t index) const {
   for (int a = 0; a < 3; ++a) offset[a] = (2 * unit(state) - 1) * half_resolution_;
   // A rotation uniform in the ball of radius extent_: axis uniform on the sphere, angle with the
   // Haar density sin^2(angle / 2), by rejection.
-  const double z = 2 * unit(state) - 1, phi = 2 * kPi * unit(state), s = std::sqrt(std::max(0.0, 1 - z * z));
+  const double z = 2 * unit(state) - 1, phi = 2 * std::numbers::pi * unit(state),
+               s = std::sqrt(std::max(0.0, 1 - z * z));
   const Eigen::Vector3d axis(s * std::cos(phi), s * std::sin(phi), z);
   const double top = std::pow(std::sin(0.5 * extent_), 2);
   double angle = 0;
