@@ -12,6 +12,27 @@ add_library(graspmap_cli STATIC
   plan_command.cpp plan_output.cpp plan_formats.cpp pose_option.cpp design_command.cpp)
 target_link_libraries(graspmap_cli PUBLIC graspmap_reports CLI11::CLI11)
 graspmap_warnings(graspmap_cli)
+# `mpirun -np N graspmap design` (docs/design.md, "Scale-out"): optional; without MPI the command
+# runs in one process. MPI stays out of the libraries: only this front end links it.
+option(GRASPMAP_MPI "Build graspmap design's MPI front end when MPI is found" ON)
+if(GRASPMAP_MPI)
+  find_package(MPI COMPONENTS CXX)
+endif()
+if(MPI_CXX_FOUND)
+  target_sources(graspmap_cli PRIVATE design_ranks_mpi.cpp)
+  target_link_libraries(graspmap_cli PRIVATE MPI::MPI_CXX)
+  # Only MPI's C interface is used: not the deprecated C++ bindings' headers.
+  target_compile_definitions(graspmap_cli PRIVATE OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+  message(STATUS "graspmap design: MPI front end (${MPI_CXX_LIBRARIES})")
+else()
+  target_sources(graspmap_cli PRIVATE design_ranks_single.cpp)
+  message(STATUS "graspmap design: no MPI found, one process (apt-get install libopenmpi-dev openmpi-bin)")
+endif()
+if(MPI_CXX_FOUND)
+  set(GRASPMAP_HAS_MPI ON PARENT_SCOPE)
+else()
+  set(GRASPMAP_HAS_MPI OFF PARENT_SCOPE)
+endif()
 
 add_executable(graspmap main.cpp)
 target_link_libraries(graspmap PRIVATE graspmap_cli)

@@ -11,6 +11,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "design_ranks.hpp"
 #include "graspmap/atomic_file.hpp"
 #include "graspmap/design.hpp"
 #include "graspmap/error.hpp"
@@ -43,22 +44,29 @@ std::string fixed(double v, int digits) { return std::isfinite(v) ? fmt::format(
 }  // namespace
 
 int run_design_command(const DesignOptions& options) {
-  protect_input(options.design);
-  DesignLoadOptions load;
-  load.gripper_dir = shipped_gripper_dir().string();
-  const DesignStudy study = load_design(options.design, load);  // every check before any map
-  std::error_code ec;
-  fs::create_directories(options.output, ec);
-  if (ec) throw Error(options.output + ": cannot create the output folder: " + ec.message());
-  check_output_path((fs::path(options.output) / "summary.json").string());
+  DesignRanks ranks;  // under mpirun: MPI's ranks share the batch (docs/design.md, "Scale-out")
+  DesignStudy study;
+  const bool loaded = ranks.together([&] {
+    protect_input(options.design);
+    DesignLoadOptions load;
+    load.gripper_dir = shipped_gripper_dir().string();
+    study = load_design(options.design, load);  // every check before any map
+    std::error_code ec;
+    fs::create_directories(options.output, ec);
+    if (ec) throw Error(options.output + ": cannot create the output folder: " + ec.message());
+    check_output_path((fs::path(options.output) / "summary.json").string());
+  });
+  if (!loaded) return 1;  // rank 0 reports the error
 
-  ProgressBar bar(!options.quiet);
+  ProgressBar bar(!options.quiet && ranks.root());
   DesignRunOptions run_options;
   run_options.threads = options.threads;
   run_options.progress = bar.callback();
   run_options.warning = [](const std::string& w) { std::cerr << "graspmap: warning: " << w << "\n"; };
-  const DesignRun run = run_design(study, options.output, run_options);
+  DesignRun run;
+  if (!ranks.run(study, options.output, run_options, run)) return 1;
   bar.finish();
+  if (!ranks.root()) return 0;  // rank 0 has every rank's results and writes the summary
   write_design_summary(study, run, options.output);
 
   for (const DesignJobResult& r : run.jobs)

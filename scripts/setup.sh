@@ -11,7 +11,7 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libnanoflann-dev libtbb-dev libqhull-dev libyaml-cpp-dev libhdf5-dev
   libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev libembree-dev libmujoco-dev
-  libgtest-dev libgmock-dev libbenchmark-dev clang-format libompl-dev
+  libgtest-dev libgmock-dev libbenchmark-dev clang-format libompl-dev libopenmpi-dev openmpi-bin
   python3-numpy python3-h5py python3-scipy python3-pytest python3-matplotlib python3-yaml python3-jsonschema
   python3-dev pybind11-dev python3-pybind11
 )

@@ -37,6 +37,9 @@ endfunction()
 graspmap_test_program(graspmap_unit_tests unit ${GRASPMAP_UNIT_TESTS})
 graspmap_test_program(graspmap_cli_tests cli ${GRASPMAP_CLI_TESTS})
 graspmap_test_program(graspmap_data_tests data ${GRASPMAP_DATA_TESTS})
+# `mpirun -np 2 graspmap design` (label mpi; skipped with a message without MPI or mpirun).
+graspmap_test_program(graspmap_mpi_tests mpi design_mpi_test.cpp)
+target_compile_definitions(graspmap_mpi_tests PRIVATE GRASPMAP_HAS_MPI=$<BOOL:${GRASPMAP_HAS_MPI}>)
 
 # Python-side checks (independent implementation of the wrench conventions, h5py reader) and the
 # Python module's tests (tests/python/test_bindings.py: the module in build/python, which they

@@ -27,10 +27,12 @@ inline std::string slurp(const std::string& path) {
   return s.str();
 }
 
-/// Runs `GRASPMAP_CLI args` with stdout and stderr captured through files in `dir`.
-inline CliRun run_cli(const std::string& args, const TempDir& dir) {
+/// Runs `launcher GRASPMAP_CLI args` (launcher: e.g. "mpirun -np 2", or none) with stdout and
+/// stderr captured through files in `dir`.
+inline CliRun run_cli(const std::string& args, const TempDir& dir, const std::string& launcher = "") {
   const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
-  const std::string cmd = std::string(GRASPMAP_CLI) + " " + args + " >" + out + " 2>" + err;
+  const std::string cmd = launcher + (launcher.empty() ? "" : " ") + std::string(GRASPMAP_CLI) + " " + args +
+                          " >" + out + " 2>" + err;
   const int status = std::system(cmd.c_str());
   CliRun r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -86,6 +86,37 @@ TEST(DesignBatch, RanksSplitTheJobsAndShareTheCache) {
   EXPECT_THROW(run_design(study, out, rank1), Error);
 }
 
+TEST(DesignBatch, NextJobHandsOutTheJobsInsteadOfTheRanks) {
+  TempDir dir;
+  const DesignStudy study = small_study(dir);
+  const std::string out = dir.file("out");
+  std::vector<std::size_t> handed{0, 3};  // what a shared counter gave this process
+  std::vector<std::pair<std::int64_t, std::int64_t>> reports;
+  DesignRunOptions options;
+  options.rank = 1;  // ignored with next_job
+  options.ranks = 2;
+  options.next_job = [&, at = std::size_t(0)]() mutable -> std::optional<std::size_t> {
+    if (at == handed.size()) return std::nullopt;
+    return handed[at++];
+  };
+  options.progress = [&](ProgressStage, std::int64_t done, std::int64_t total) {
+    reports.emplace_back(done, total);
+    return true;
+  };
+  const DesignRun part = run_design(study, out, options);
+  ASSERT_EQ(part.jobs.size(), 2u);
+  EXPECT_EQ(part.computed, 2);
+  EXPECT_EQ(part.jobs[0].job.key, design_jobs(study)[0].key);
+  EXPECT_EQ(part.jobs[1].job.key, design_jobs(study)[3].key);
+  // Progress of this process's maps over every job of the batch.
+  const std::vector<std::pair<std::int64_t, std::int64_t>> expected{{0, 4}, {1, 4}, {2, 4}};
+  EXPECT_EQ(reports, expected);
+  EXPECT_EQ(run_design(study, out).computed, 2);  // the other two
+
+  handed = {4};  // past the last job
+  EXPECT_THROW(run_design(study, out, options), Error);
+}
+
 TEST(DesignBatch, KeysFollowTheContentNotTheThreads) {
   TempDir dir;
   DesignStudy study = small_study(dir);

@@ -95,8 +95,15 @@ struct DesignRunOptions {
   /// This process takes the jobs whose index i (in design_jobs order) has i % ranks == rank; the
   /// others are left to other processes (they share the output folder).
   int rank = 0, ranks = 1;
+  /// When set, hands out the jobs instead of rank/ranks: each call returns the index (in
+  /// design_jobs order) of this process's next job (increasing, so that an object's jobs follow each
+  /// other), or none when every job has been handed out. The processes sharing the output folder must get
+  /// disjoint indices (the CLI's MPI front end takes them from a counter shared by the ranks,
+  /// docs/design.md).
+  std::function<std::optional<std::size_t>()> next_job;
   int threads = -1;  ///< -1: the study's map.threads
-  /// Progress over the whole batch: ProgressStage::Batch, jobs done of this rank's jobs.
+  /// Progress over the whole batch: ProgressStage::Batch, jobs done of this rank's jobs (with
+  /// next_job: of every job, those of other processes never counting as done).
   ProgressFn progress;
   WarningFn warning;  ///< the objects' warnings, "<object>: ..."
 };

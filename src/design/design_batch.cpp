@@ -4,6 +4,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "graspmap/atomic_file.hpp"
 #include "graspmap/design.hpp"
@@ -131,17 +132,28 @@ DesignRun run_design(const DesignStudy& study, const std::string& out_dir, const
   check_output_path((fs::path(out_dir) / "maps" / "probe.h5").string());
   for (const DesignObject& o : study.objects) protect_input(o.path);
 
-  std::vector<DesignJob> jobs;
   const std::vector<DesignJob> all = design_jobs(study);
-  for (std::size_t i = 0; i < all.size(); ++i)
-    if (int(i % std::size_t(options.ranks)) == options.rank) jobs.push_back(all[i]);
+  auto next = std::size_t(options.rank);  // the static split's next job
+  const auto next_job = [&]() -> std::optional<std::size_t> {
+    if (options.next_job) {
+      const std::optional<std::size_t> i = options.next_job();
+      if (i && *i >= all.size())
+        throw Error("DesignRunOptions::next_job: job " + std::to_string(*i) + " of " +
+                    std::to_string(all.size()));
+      return i;
+    }
+    if (next >= all.size()) return std::nullopt;
+    return std::exchange(next, next + std::size_t(options.ranks));
+  };
 
   DesignRun run;
-  const auto total = std::int64_t(jobs.size());
+  const auto ranks = std::size_t(options.ranks);
+  const auto total = std::int64_t(options.next_job ? all.size() : (all.size() + ranks - 1 - next) / ranks);
   if (options.progress && !options.progress(ProgressStage::Batch, 0, total))
     throw Cancelled("design maps cancelled");
   PreparedObject prepared;
-  for (const DesignJob& job : jobs) {
+  while (const std::optional<std::size_t> index = next_job()) {
+    const DesignJob& job = all[*index];
     const auto start = std::chrono::steady_clock::now();
     const DesignVariant& design = study.designs[job.design];
     const DesignObject& object = study.objects[job.object];
