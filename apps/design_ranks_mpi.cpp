@@ -2,13 +2,19 @@
 // handed out by a counter in rank 0's memory that every rank increments with MPI_Fetch_and_op
 // (MPI-3 one-sided atomics): a rank takes the next job as soon as it is free, so objects of very
 // different costs spread over the ranks. A second counter counts the maps done, for the progress.
-// The results travel to rank 0 with MPI_Gatherv.
+// The results travel to rank 0 with MPI_Gatherv. MPI runs at MPI_THREAD_SERIALIZED: the map
+// builder's threads never call MPI; rank 0 has one helper thread that drives MPI's progress while
+// its main thread computes a map, the two calling MPI one at a time.
 #include <mpi.h>
 
+#include <chrono>
+#include <condition_variable>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <map>
+#include <mutex>
+#include <thread>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -47,8 +53,17 @@ class SharedCounters {
     }
     MPI_Barrier(MPI_COMM_WORLD);
     MPI_Win_lock_all(MPI_MODE_NOCHECK, window_);
+    int level = 0;
+    MPI_Query_thread(&level);
+    if (rank == 0 && level >= MPI_THREAD_SERIALIZED) progress_ = std::thread([this] { drive_progress(); });
   }
   ~SharedCounters() {  // collective: every rank gets here, also after a failure
+    {
+      const std::lock_guard<std::mutex> lock(mpi_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    if (progress_.joinable()) progress_.join();
     MPI_Win_unlock_all(window_);
     MPI_Win_free(&window_);
   }
@@ -57,6 +72,7 @@ class SharedCounters {
 
   /// Adds `amount` to counter `which` and returns its value before.
   std::int64_t fetch_add(int which, std::int64_t amount = 1) {
+    const std::lock_guard<std::mutex> lock(mpi_);
     std::int64_t before = 0;
     check(MPI_Fetch_and_op(&amount, &before, MPI_INT64_T, 0, which, MPI_SUM, window_), "MPI_Fetch_and_op");
     check(MPI_Win_flush(0, window_), "MPI_Win_flush");
@@ -64,8 +80,25 @@ class SharedCounters {
   }
 
  private:
+  /// Rank 0, while it computes a map: where the window's one-sided operations need the target's
+  /// help (OpenMPI's osc pt2pt, across hosts over TCP), the other ranks' increments wait until
+  /// the target calls MPI; a call every 2 ms answers them within milliseconds rather than at the
+  /// end of rank 0's map. (Shared memory and RDMA networks need no help; this costs nothing there.)
+  void drive_progress() {
+    std::unique_lock<std::mutex> lock(mpi_);
+    while (!stop_) {
+      int flag = 0;
+      MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, MPI_STATUS_IGNORE);
+      wake_.wait_for(lock, std::chrono::milliseconds(2));
+    }
+  }
+
   std::int64_t* base_ = nullptr;
   MPI_Win window_ = MPI_WIN_NULL;
+  std::mutex mpi_;  ///< one MPI call at a time (MPI_THREAD_SERIALIZED)
+  std::condition_variable wake_;
+  bool stop_ = false;
+  std::thread progress_;
 };
 
 // One job's result as bytes, for the trip to rank 0 (the ranks run one binary, so MapMetrics,
@@ -157,7 +190,7 @@ DesignRanks::DesignRanks() {
   if (!initialised && !launched_by_mpi()) return;  // a plain run: no MPI at all
   if (!initialised) {
     int provided = 0;
-    check(MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided), "MPI_Init_thread");
+    check(MPI_Init_thread(nullptr, nullptr, MPI_THREAD_SERIALIZED, &provided), "MPI_Init_thread");
     joined_ = true;
   }
   MPI_Comm_rank(MPI_COMM_WORLD, &rank_);

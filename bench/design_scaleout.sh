@@ -48,11 +48,18 @@ def summary(name):
     text = open(f"{work}/{name}/summary.csv").read()
     return re.sub(r"(maps/[0-9a-f]{16}\.h5),[^,]*,", r"\1,_,", text)
 same = summary("one") == summary("ranks")
+import csv
+cost = {}
+for row in csv.DictReader(open(f"{work}/one/summary.csv")):
+    if row["scope"] == "object":
+        cost[row["object"]] = cost.get(row["object"], 0) + float(row["seconds"])
 jobs = open(f"{work}/one.txt").readline().strip()
 print(f"design_scaleout: {jobs}")
 print(f"design_scaleout: 1 process x {threads} threads {t1 - t0:.1f} s, cached rerun {t2 - t1:.2f} s "
       f"(rerun/first = {(t2 - t1) / (t1 - t0):.4f})")
 print(f"design_scaleout: {ranks} MPI ranks x 1 thread {t3 - t2:.1f} s, speed-up {(t1 - t0) / (t3 - t2):.2f}")
+print(f"design_scaleout: an object's maps took {min(cost.values()):.1f} to {max(cost.values()):.1f} s "
+      f"(one process)")
 print(f"design_scaleout: summaries {'identical' if same else 'DIFFER'} but for the seconds column")
 sys.exit(0 if same else 1)
 PY
