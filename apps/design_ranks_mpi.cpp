@@ -21,6 +21,7 @@
 
 #include "design_ranks.hpp"
 #include "graspmap/error.hpp"
+#include "graspmap/file_hash.hpp"
 
 namespace graspmap::cli {
 
@@ -246,7 +247,24 @@ bool DesignRanks::run(const DesignStudy& study, const std::string& out_dir, Desi
   }
   const std::vector<DesignJob> jobs = design_jobs(study);
   std::map<std::pair<std::size_t, std::size_t>, std::uint64_t> index;
-  for (std::size_t i = 0; i < jobs.size(); ++i) index[{jobs[i].design, jobs[i].object}] = i;
+  std::string keys;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    index[{jobs[i].design, jobs[i].object}] = i;
+    keys += jobs[i].key;
+  }
+  // Every rank must see the same jobs: the same design file and objects (on a cluster, the same
+  // files at the same paths).
+  if (!together([&] {
+        const std::uint64_t mine = fnv1a64(keys);
+        const std::uint64_t both[2] = {mine, ~mine};
+        std::uint64_t largest[2] = {0, 0};
+        check(MPI_Allreduce(both, largest, 2, MPI_UINT64_T, MPI_MAX, MPI_COMM_WORLD), "MPI_Allreduce");
+        if (largest[0] != both[0] || largest[1] != both[1])
+          throw Error(study.source +
+                      ": the ranks see different jobs (the design file or its objects differ "
+                      "between hosts? they must be the same files at the same paths)");
+      }))
+    return false;
 
   std::vector<char> mine;
   std::exception_ptr error;

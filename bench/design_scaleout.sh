@@ -38,19 +38,20 @@ WORK=$(mktemp -d)
 
 now() { date +%s.%N; }
 t0=$(now); "$CLI" design "$WORK/study.yaml" -o "$WORK/one" -q --threads "$THREADS" > "$WORK/one.txt"; t1=$(now)
+cp "$WORK/one/summary.csv" "$WORK/first.csv"  # the rerun rewrites it (statuses "reused")
 "$CLI" design "$WORK/study.yaml" -o "$WORK/one" -q --threads "$THREADS" > "$WORK/rerun.txt"; t2=$(now)
 $MPIRUN -np "$RANKS" "$CLI" design "$WORK/study.yaml" -o "$WORK/ranks" -q --threads 1 > "$WORK/ranks.txt"; t3=$(now)
 python3 - "$WORK" "$THREADS" "$RANKS" "$t0" "$t1" "$t2" "$t3" <<'PY'
 import re, sys
 work, threads, ranks = sys.argv[1], sys.argv[2], sys.argv[3]
 t0, t1, t2, t3 = map(float, sys.argv[4:])
-def summary(name):
-    text = open(f"{work}/{name}/summary.csv").read()
+def summary(path):
+    text = open(f"{work}/{path}").read()
     return re.sub(r"(maps/[0-9a-f]{16}\.h5),[^,]*,", r"\1,_,", text)
-same = summary("one") == summary("ranks")
+same = summary("first.csv") == summary("ranks/summary.csv")
 import csv
 cost = {}
-for row in csv.DictReader(open(f"{work}/one/summary.csv")):
+for row in csv.DictReader(open(f"{work}/first.csv")):
     if row["scope"] == "object":
         cost[row["object"]] = cost.get(row["object"], 0) + float(row["seconds"])
 jobs = open(f"{work}/one.txt").readline().strip()
