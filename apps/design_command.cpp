@@ -13,6 +13,7 @@
 
 #include "graspmap/atomic_file.hpp"
 #include "graspmap/design.hpp"
+#include "graspmap/design_physics.hpp"
 #include "graspmap/error.hpp"
 #include "graspmap/input_file.hpp"
 #include "output_flags.hpp"
@@ -57,7 +58,8 @@ int run_design_command(const DesignOptions& options) {
   run_options.threads = options.threads;
   run_options.progress = bar.callback();
   run_options.warning = [](const std::string& w) { std::cerr << "graspmap: warning: " << w << "\n"; };
-  const DesignRun run = run_design(study, options.output, run_options);
+  DesignRun run = run_design(study, options.output, run_options);
+  run_design_physics(study, options.output, run, run_options);  // nothing without `physics:`
   bar.finish();
   write_design_summary(study, run, options.output);
 

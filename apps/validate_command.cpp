@@ -12,14 +12,12 @@
 #include "commands.hpp"
 #include "field_option.hpp"
 #include "graspmap/atomic_file.hpp"
-#include "graspmap/cloud.hpp"
-#include "graspmap/cloud_io.hpp"
+#include "graspmap/collision_model.hpp"
 #include "graspmap/error.hpp"
 #include "graspmap/file_hash.hpp"
 #include "graspmap/gripper.hpp"
 #include "graspmap/gripper_io.hpp"
 #include "graspmap/map_io.hpp"
-#include "graspmap/preprocess.hpp"
 #include "number_checks.hpp"
 #include "output_flags.hpp"
 #include "progress_bar.hpp"
@@ -101,46 +99,6 @@ CLI::App* add_validate_command(CLI::App& app, ValidateOptions& o) {
 
 namespace {
 
-Eigen::Isometry3d isometry(const Eigen::Matrix4d& m) {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.linear() = m.topLeftCorner<3, 3>();
-  t.translation() = m.topRightCorner<3, 1>();
-  return t;
-}
-
-// A model of the object's surface points with their outward normals, in the map's object frame:
-// convex pieces (convex_pieces_from_points), or spheres moved inward by the radius
-// (spheres_from_points with normals), so that their outer surface lies on the scanned surface.
-ObjectGeometry cloud_geometry(const std::string& object_file, const Eigen::Isometry3d& object_from_input,
-                              const ValidateOptions& o) {
-  const bool spheres = o.cloud_model == "spheres";
-  SamplingParams sampling;  // meshes: sampled denser than the model's spacing
-  sampling.spacing = spheres ? 0.5 * o.sphere_radius : 0.002;
-  Cloud cloud = read_object_file(object_file, sampling);
-  if (o.segment) cloud = segment_object(cloud, SegmentParams{});
-  if (cloud.normals.size() != cloud.points.size()) {
-    NormalParams np;
-    np.viewpoint = cloud.viewpoint;
-    estimate_normals(cloud, np);
-  }
-  std::vector<Eigen::Vector3d> points, normals;
-  points.reserve(cloud.points.size());
-  normals.reserve(cloud.points.size());
-  for (std::size_t i = 0; i < cloud.points.size(); ++i) {
-    points.push_back(object_from_input * cloud.points[i]);
-    normals.push_back(object_from_input.linear() * cloud.normals[i]);
-  }
-  if (!spheres) {
-    ObjectGeometry g = convex_pieces_from_points(points, normals, o.concavity, o.piece_depth);
-    g.source = fmt::format("convex pieces of the points of {}: {}", object_file, g.source);
-    return g;
-  }
-  ObjectGeometry g = spheres_from_points(points, normals, o.sphere_radius);
-  g.source = fmt::format("spheres: {} of radius {} m on the points of {}", g.sphere_centers.size(),
-                         o.sphere_radius, object_file);
-  return g;
-}
-
 std::string rate_text(const RateStats& r) {
   return r.rate() ? fmt::format("{}/{} = {:.3f}", r.successes, r.trials, *r.rate())
                   : fmt::format("{}/{}", r.successes, r.trials);
@@ -194,40 +152,25 @@ int run_validate(ValidateOptions options) {
         options.object, info.object_hash, map.input_hash, map.input_file));
 
   // Collision geometry in the map's object frame.
-  const Eigen::Isometry3d object_from_input = isometry(map.input_from_object).inverse();
-  ObjectGeometry geometry;
-  if (!options.collision.empty()) {
-    geometry = load_collision_hulls(options.collision, object_from_input);
-    geometry.source = fmt::format("collision hulls: {} ({} piece{})", options.collision,
-                                  geometry.hulls.size(), geometry.hulls.size() == 1 ? "" : "s");
-  } else if (options.object_hull) {
-    geometry = convex_hull_of_mesh(options.object, object_from_input);
-    geometry.source = fmt::format("convex hull of the mesh {} (1 piece, {} vertices)", options.object,
-                                  geometry.hulls.front().size());
-  } else {
-    geometry = cloud_geometry(options.object, object_from_input, options);
-    if (options.cloud_model == "spheres") options.params.physics.sphere_radius = options.sphere_radius;
-  }
+  CollisionModelParams model;
+  model.hulls = options.collision;
+  model.object_hull = options.object_hull;
+  model.cloud_model = options.cloud_model;
+  model.concavity = options.concavity;
+  model.piece_depth = options.piece_depth;
+  model.sphere_radius = options.sphere_radius;
+  model.segment = options.segment;
+  const ObjectGeometry geometry = object_collision_geometry(options.object, map, model);
+  if (options.collision.empty() && !options.object_hull && options.cloud_model == "spheres")
+    options.params.physics.sphere_radius = options.sphere_radius;
   info.geometry = geometry.source;
 
   PhysicsParams& physics = options.params.physics;
   // Given (NaN included, which PhysicsParams' check then refuses) unless left at the -1 default.
-  if (options.friction != -1) {
-    physics.friction = options.friction;
-  } else if (auto it = map.parameters.find("friction");
-             it != map.parameters.end() && std::isfinite(it->second)) {
-    physics.friction = it->second;
-  } else {
+  if (options.friction != -1) physics.friction = options.friction;
+  if (options.mass != -1) physics.object_mass = options.mass;
+  if (!use_map_physics(map, physics, options.friction != -1, options.mass != -1))
     warn(fmt::format("{}: no friction parameter stored; using mu = {}", options.map, physics.friction));
-  }
-  // The mass the map judged the grasps for (friction_load), unless given; maps written before it
-  // keep the protocol's 0.2 kg.
-  if (options.mass != -1) {
-    physics.object_mass = options.mass;
-  } else if (auto it = map.parameters.find("object_mass");
-             it != map.parameters.end() && std::isfinite(it->second) && it->second > 0) {
-    physics.object_mass = it->second;
-  }
   if (options.record_trial >= 0) options.params.record_trial = std::size_t(options.record_trial);
 
   const fs::path out(options.output);

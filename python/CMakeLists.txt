@@ -17,7 +17,7 @@ pybind11_add_module(graspmap_python MODULE NO_EXTRAS module.cpp bind_params.cpp 
   bind_planning.cpp bind_regions.cpp bind_design.cpp)
 set_target_properties(graspmap_python PROPERTIES OUTPUT_NAME graspmap
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
-target_link_libraries(graspmap_python PRIVATE graspmap::core graspmap::io)
+target_link_libraries(graspmap_python PRIVATE graspmap::core graspmap::io graspmap::physics)
 graspmap_warnings(graspmap_python)
 
 # The shipped grippers, relative to the module: build/python -> build/share/graspmap/grippers, and

@@ -26,7 +26,8 @@ graspmap_component(core
   map/grid.cpp map/so3_grid.cpp map/orientation_neighbours.cpp map/observation.cpp map/cell_evaluator.cpp map/surface_scan.cpp
   map/map_builder.cpp map/map_params.cpp map/queries.cpp
   plan/planner.cpp plan/grasp_selection.cpp plan/grasp_formats.cpp plan/map_query.cpp plan/pose_evaluator.cpp
-  plan/pose_regions.cpp)
+  plan/pose_regions.cpp
+  physics/physics_params.cpp)
 target_include_directories(graspmap_core PRIVATE ${NANOFLANN_INCLUDE_DIR})
 target_link_libraries(graspmap_core PUBLIC Eigen3::Eigen PRIVATE TBB::tbb Qhull::qhull_r)
 
@@ -49,14 +50,15 @@ target_link_libraries(graspmap_io PUBLIC graspmap_core PRIVATE yaml-cpp ${HDF5_C
 graspmap_component(sensor sensor/sensor_noise.cpp sensor/sensor_scan.cpp)
 target_link_libraries(graspmap_sensor PUBLIC graspmap_core graspmap_io PRIVATE embree TBB::tbb)
 
-# physics: MuJoCo grasp trials, trial selection, running and statistics (graspmap validate).
+# physics: MuJoCo grasp trials, trial selection, running and statistics (graspmap validate), the
+# physics success of design studies. (PhysicsParams' field table is in core: design files name it.)
 graspmap_component(physics
   physics/physics_overlap.cpp physics/physics_geometry.cpp
   physics/physics_decompose.cpp
-  physics/physics_params.cpp physics/physics_mjcf.cpp physics/physics_trial.cpp
+  physics/physics_mjcf.cpp physics/physics_trial.cpp
   validation/validation_select.cpp validation/validation_physics.cpp validation/validation_run.cpp
-  validation/validation_stats.cpp)
+  validation/validation_stats.cpp validation/validation_geometry.cpp design/design_physics.cpp)
 target_link_libraries(graspmap_physics PUBLIC graspmap_core graspmap_io
-                      PRIVATE mujoco::mujoco Qhull::qhull_r TBB::tbb fmt::fmt)
+                      PRIVATE mujoco::mujoco Qhull::qhull_r TBB::tbb fmt::fmt nlohmann_json::nlohmann_json)
 
 set(GRASPMAP_COMPONENTS core io sensor physics PARENT_SCOPE)

@@ -2,7 +2,12 @@
 // A small design study on disk for the design tests: two analytic objects written as
 // "x y z nx ny nz" files and a design file naming shipped grippers (from the source tree) and a
 // coarse grid, so that each map takes a fraction of a second.
+#include <gtest/gtest.h>
+
 #include <string>
+
+#include "graspmap/design.hpp"
+#include "graspmap/error.hpp"
 
 #include "analytic_shapes.hpp"
 #include "cli_runner.hpp"
@@ -30,6 +35,34 @@ inline std::string write_design_file(const TempDir& dir, const std::string& name
                                      "sweep:\n  max_aperture: [0.07, 0.085]\n"
                                      "objects:\n  - objects/*.xyz\n") +
                              kCoarseMap + "metrics: {grade: 0.3, k: 5}\n");
+}
+
+/// Load options that find the source tree's shipped grippers.
+inline DesignLoadOptions shipped() {
+  DesignLoadOptions o;
+  o.gripper_dir = source_gripper_dir();
+  return o;
+}
+
+/// Parses `text` as <dir>/bad.yaml and returns the error message ("" when it parses).
+inline std::string design_error(const TempDir& dir, const std::string& text) {
+  write_design_objects(dir);
+  const std::string path = dir.write("bad.yaml", text);
+  try {
+    load_design(path, shipped());
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+/// The message is one line that starts with the file and names the field.
+inline void expect_field_error(const std::string& message, const std::string& field,
+                               const std::string& problem) {
+  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  EXPECT_NE(message.find("bad.yaml: "), std::string::npos) << message;
+  EXPECT_NE(message.find(field), std::string::npos) << "expected " << field << " in: " << message;
+  EXPECT_NE(message.find(problem), std::string::npos) << "expected " << problem << " in: " << message;
 }
 
 }  // namespace graspmap::test

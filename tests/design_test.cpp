@@ -12,32 +12,6 @@
 namespace graspmap::test {
 namespace {
 
-DesignLoadOptions shipped() {
-  DesignLoadOptions o;
-  o.gripper_dir = source_gripper_dir();
-  return o;
-}
-
-/// Parses `text` as <dir>/bad.yaml and returns the error message ("" when it parses).
-std::string design_error(const TempDir& dir, const std::string& text) {
-  write_design_objects(dir);
-  const std::string path = dir.write("bad.yaml", text);
-  try {
-    load_design(path, shipped());
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
-
-/// The message is one line that starts with the file and names the field.
-void expect_field_error(const std::string& message, const std::string& field, const std::string& problem) {
-  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
-  EXPECT_NE(message.find("bad.yaml: "), std::string::npos) << message;
-  EXPECT_NE(message.find(field), std::string::npos) << "expected " << field << " in: " << message;
-  EXPECT_NE(message.find(problem), std::string::npos) << "expected " << problem << " in: " << message;
-}
-
 const std::string kObjects = "objects: [objects/box.xyz]\n";
 
 TEST(DesignFile, ListedGrippersAndAProductSweep) {
@@ -107,7 +81,7 @@ TEST(DesignFile, ZipPairsTheListsAndDefaultsAreDocumented) {
 TEST(DesignFile, UnknownFieldsAreRefused) {
   TempDir dir;
   expect_field_error(design_error(dir, "grippers: [robotiq-2f85]\n" + kObjects + "colour: red\n"), "'colour'",
-                     "unknown key 'colour' (expected grippers, base, sweep, combine, objects, map, metrics)");
+                     "unknown key 'colour' (expected grippers, base, sweep, combine, objects, map, metrics, physics)");
   expect_field_error(design_error(dir, "grippers: [robotiq-2f85]\n" + kObjects + "map: {resolutoin: 0.01}\n"),
                      "'map.resolutoin'", "unknown key");
   expect_field_error(

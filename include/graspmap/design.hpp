@@ -7,6 +7,7 @@
 // resumes after an interruption and may be split across processes (DesignRunOptions::ranks).
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -15,6 +16,7 @@
 #include "graspmap/design_metrics.hpp"
 #include "graspmap/gripper.hpp"
 #include "graspmap/map_builder.hpp"
+#include "graspmap/physics.hpp"
 #include "graspmap/preprocess.hpp"
 #include "graspmap/progress.hpp"
 
@@ -36,15 +38,32 @@ struct DesignObject {
   SupportParams support;       ///< `support:`, as compute's --support (default auto)
   std::optional<double> mass;  ///< `mass:` (kg); none = the map settings' object_mass
   std::string file_hash;       ///< file_fnv1a64 of the file, taken when the study is loaded
+  /// `collision:`, the physics trials' collision model (collision_model.hpp): a folder of convex
+  /// hulls (resolved), "convex-hull" (of the mesh) or "pieces" (of the points, the default).
+  std::string collision = "pieces";
+};
+
+/// `physics:` (docs/design.md, "Physics success"): physics trials (`graspmap validate`'s protocol)
+/// on a seeded uniform sample of each map's top 10 % cells (top10_percent_cells).
+struct DesignPhysicsParams {
+  int trials = 0;          ///< cells tried per (design, object); 0: no physics (no `physics:` section)
+  std::uint64_t seed = 1;  ///< the sample's seed (select_trial_cells' top10_sample draw)
+  bool table = true;       ///< the object rests on the map's support plane (maps without one: free)
+  /// The protocol. friction and object_mass are the map's (what its measures assumed) unless
+  /// the section gives them (friction_given, mass_given).
+  PhysicsParams physics;
+  bool friction_given = false, mass_given = false;
+  double concavity = 0.005, piece_depth = 0.03;  ///< m, the "pieces" collision model
 };
 
 struct DesignStudy {
   std::string source;  ///< the design file
   std::vector<DesignVariant> designs;
   std::vector<DesignObject> objects;
-  MapParams map;               ///< `map:`: compute's map settings
-  SamplingParams sampling;     ///< `map: points / mesh_spacing`: how meshes are sampled
-  DesignMetricParams metrics;  ///< `metrics:`
+  MapParams map;                ///< `map:`: compute's map settings
+  SamplingParams sampling;      ///< `map: points / mesh_spacing`: how meshes are sampled
+  DesignMetricParams metrics;   ///< `metrics:`
+  DesignPhysicsParams physics;  ///< `physics:`
 };
 
 struct DesignLoadOptions {
@@ -79,6 +98,18 @@ std::string design_job_key(const DesignStudy& study, std::size_t design, std::si
 /// Every job, object by object (each object is prepared once for all designs), designs in order.
 std::vector<DesignJob> design_jobs(const DesignStudy& study);
 
+/// The physics trials of one job (run_design_physics, design_physics.hpp).
+struct DesignPhysicsResult {
+  std::string file;     ///< "physics/<map key>-<trial settings hash>.json", relative to the output folder
+  bool reused = false;  ///< read from the cache file, no trial run
+  std::int64_t top_cells = 0;  ///< the map's top 10 % cells (the sampled population)
+  std::int64_t trials = 0, feasible = 0, successes = 0;
+  /// successes / trials (NaN: no trial, the map has no cell); an estimate of the top 10 %'s rate.
+  double success_rate = std::numeric_limits<double>::quiet_NaN();
+  std::string error;  ///< the trials could not run (e.g. an unreadable collision model); counts empty
+  double seconds = 0;
+};
+
 /// What became of one job.
 struct DesignJobResult {
   DesignJob job;
@@ -86,6 +117,8 @@ struct DesignJobResult {
   std::string error;   ///< Failed: the one-line reason
   double seconds = 0;  ///< wall time of this job (loading, building, writing, metrics)
   MapMetrics metrics;  ///< when not Failed
+  /// With a `physics:` section, after run_design_physics (none for a failed job).
+  std::optional<DesignPhysicsResult> physics;
 };
 
 /// "computed", "reused", "failed": the names in the summary files.

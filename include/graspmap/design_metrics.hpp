@@ -42,6 +42,15 @@ struct DesignAggregate {
   double graspable_cells = 0, graspable_share = 0, good_cells = 0, approach_coverage = 0;
   double pose_tolerance = std::numeric_limits<double>::quiet_NaN();
   double epsilon_top = std::numeric_limits<double>::quiet_NaN();
+  /// The physics success (a study with `physics:`; docs/design.md): trials and successes summed
+  /// over the objects; physics_success = the mean over `objects` of each object's success rate,
+  /// an object whose map has no cell counting 0 (the design cannot grasp it);
+  /// physics_success_tried = the mean over the objects with trials only. NaN without physics or
+  /// without such objects. Objects whose trials failed (physics_failed) are left out of both.
+  std::int64_t physics_trials = 0, physics_successes = 0;
+  int physics_failed = 0;
+  double physics_success = std::numeric_limits<double>::quiet_NaN();
+  double physics_success_tried = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Throws graspmap::Error "DesignMetricParams::<field>: must be ..., got ..." for grade outside

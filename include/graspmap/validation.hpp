@@ -173,6 +173,12 @@ struct ValidationParams {
   int record_stride = 10;
 };
 
+/// The friction and object mass of trials on `map`'s cells: the map's `friction` and
+/// `object_mass` parameters (what its measures assumed) unless given (friction_given /
+/// mass_given); maps without them keep `params`' values. False when the friction was not given
+/// and the map stores none (the caller warns).
+bool use_map_physics(const GraspMap& map, PhysicsParams& params, bool friction_given, bool mass_given);
+
 /// Whether the trials had a table (the map's support plane) and how the object settled on it.
 struct TableInfo {
   bool used = false;

@@ -45,17 +45,36 @@ std::string json_text(const std::string& s) {
   return out + "\"";
 }
 
-/// The metrics of one job as the aggregate over its one object (0 or 1 objects).
-DesignAggregate job_aggregate(const DesignJobResult& r) {
-  if (r.status == DesignJobResult::Status::Failed) return aggregate_metrics({}, 1);
-  return aggregate_metrics({r.metrics}, 0);
-}
-
 /// The jobs of each design, in the order of the run.
 std::vector<std::vector<const DesignJobResult*>> by_design(const DesignStudy& study, const DesignRun& run) {
   std::vector<std::vector<const DesignJobResult*>> out(study.designs.size());
   for (const DesignJobResult& r : run.jobs) out[r.job.design].push_back(&r);
   return out;
+}
+
+/// The physics fields of an aggregate over these jobs (left NaN when none has physics results).
+void add_physics(DesignAggregate& a, const std::vector<const DesignJobResult*>& jobs) {
+  double all = 0, tried = 0;
+  int n_all = 0, n_tried = 0;
+  for (const DesignJobResult* r : jobs) {
+    if (!r->physics) continue;
+    const DesignPhysicsResult& p = *r->physics;
+    if (!p.error.empty()) {
+      ++a.physics_failed;
+      continue;
+    }
+    a.physics_trials += p.trials;
+    a.physics_successes += p.successes;
+    const double rate = p.trials > 0 ? p.success_rate : 0.0;
+    all += rate;
+    ++n_all;
+    if (p.trials > 0) {
+      tried += rate;
+      ++n_tried;
+    }
+  }
+  if (n_all > 0) a.physics_success = all / n_all;
+  if (n_tried > 0) a.physics_success_tried = tried / n_tried;
 }
 
 DesignAggregate design_aggregate(const std::vector<const DesignJobResult*>& jobs) {
@@ -67,12 +86,22 @@ DesignAggregate design_aggregate(const std::vector<const DesignJobResult*>& jobs
     else
       maps.push_back(r->metrics);
   }
-  return aggregate_metrics(maps, failed);
+  DesignAggregate a = aggregate_metrics(maps, failed);
+  add_physics(a, jobs);
+  return a;
+}
+
+/// The metrics of one job as the aggregate over its one object (0 or 1 objects).
+DesignAggregate job_aggregate(const DesignJobResult& r) {
+  if (r.status == DesignJobResult::Status::Failed) return aggregate_metrics({}, 1);
+  DesignAggregate a = aggregate_metrics({r.metrics}, 0);
+  add_physics(a, {&r});
+  return a;
 }
 
 const char* kAggregateColumns =
     "objects,objects_failed,object_coverage,graspable_cells,graspable_share,good_cells,approach_coverage,"
-    "pose_tolerance,epsilon_top";
+    "pose_tolerance,epsilon_top,physics_trials,physics_successes,physics_success,physics_success_tried";
 
 std::string csv_aggregate(const DesignAggregate& a) {
   std::ostringstream s;
@@ -80,6 +109,10 @@ std::string csv_aggregate(const DesignAggregate& a) {
     << number(a.graspable_cells, "") << "," << number(a.graspable_share, "") << ","
     << number(a.good_cells, "") << "," << number(a.approach_coverage, "") << ","
     << number(a.pose_tolerance, "") << "," << number(a.epsilon_top, "");
+  const bool physics = std::isfinite(a.physics_success) || a.physics_failed > 0;
+  s << "," << (physics ? std::to_string(a.physics_trials) : "") << ","
+    << (physics ? std::to_string(a.physics_successes) : "") << "," << number(a.physics_success, "") << ","
+    << number(a.physics_success_tried, "");
   return s.str();
 }
 
@@ -92,7 +125,45 @@ std::string json_aggregate(const DesignAggregate& a) {
     << ", \"good_cells\": " << number(a.good_cells, "null")
     << ", \"approach_coverage\": " << number(a.approach_coverage, "null")
     << ", \"pose_tolerance\": " << number(a.pose_tolerance, "null")
-    << ", \"epsilon_top\": " << number(a.epsilon_top, "null") << "}";
+    << ", \"epsilon_top\": " << number(a.epsilon_top, "null");
+  if (std::isfinite(a.physics_success) || a.physics_failed > 0)
+    s << ", \"physics_trials\": " << a.physics_trials << ", \"physics_successes\": " << a.physics_successes
+      << ", \"physics_failed\": " << a.physics_failed
+      << ", \"physics_success\": " << number(a.physics_success, "null")
+      << ", \"physics_success_tried\": " << number(a.physics_success_tried, "null");
+  s << "}";
+  return s.str();
+}
+
+/// The job's error, or its trials' ("physics: ...").
+std::string job_error(const DesignJobResult& r) {
+  if (!r.error.empty() || !r.physics || r.physics->error.empty()) return r.error;
+  return "physics: " + r.physics->error;
+}
+
+std::string json_physics_settings(const DesignPhysicsParams& p) {
+  if (p.trials < 1) return "null";
+  std::ostringstream s;
+  s << "{\"trials\": " << p.trials << ", \"seed\": " << p.seed
+    << ", \"table\": " << (p.table ? "true" : "false") << ", \"top\": \"top 10 % by grade\", \"friction\": "
+    << (p.friction_given ? number(p.physics.friction, "null") : std::string("\"map\""))
+    << ", \"object_mass\": "
+    << (p.mass_given ? number(p.physics.object_mass, "null") : std::string("\"map\"")) << "}";
+  return s.str();
+}
+
+std::string json_physics_result(const DesignPhysicsResult& p) {
+  std::ostringstream s;
+  s << "{\"file\": " << json_text(p.file) << ", \"status\": \""
+    << (!p.error.empty() ? "failed"
+        : p.reused       ? "reused"
+                         : "computed")
+    << "\", \"top_cells\": " << p.top_cells << ", \"trials\": " << p.trials
+    << ", \"feasible\": " << p.feasible << ", \"successes\": " << p.successes
+    << ", \"success_rate\": " << number(p.success_rate, "null")
+    << ", \"seconds\": " << number(p.seconds, "null");
+  if (!p.error.empty()) s << ", \"error\": " << json_text(p.error);
+  s << "}";
   return s.str();
 }
 
@@ -103,7 +174,7 @@ std::string csv_summary(const DesignStudy& study, const DesignRun& run) {
   std::ostringstream s;
   s << "scope,design,object,status";
   for (const std::string& key : swept) s << "," << csv_text(key);
-  s << "," << kAggregateColumns << ",cells_collision_free,best_grade,map,seconds,error\n";
+  s << "," << kAggregateColumns << ",cells_collision_free,best_grade,map,seconds,error,physics_file\n";
   const auto row_start = [&](const char* scope, const DesignVariant& d, const std::string& object,
                              const std::string& status) {
     s << scope << "," << csv_text(d.name) << "," << csv_text(object) << "," << status;
@@ -121,10 +192,11 @@ std::string csv_summary(const DesignStudy& study, const DesignRun& run) {
       s << csv_aggregate(job_aggregate(*r)) << ","
         << (ok ? std::to_string(r->metrics.cells_collision_free) : std::string()) << ","
         << (ok ? number(r->metrics.best_grade, "") : std::string()) << "," << r->job.map_file << ","
-        << number(r->seconds, "") << "," << csv_text(r->error) << "\n";
+        << number(r->seconds, "") << "," << csv_text(job_error(*r)) << ","
+        << (r->physics ? r->physics->file : std::string()) << "\n";
     }
     row_start("design", study.designs[d], "", "");
-    s << csv_aggregate(design_aggregate(jobs[d])) << ",,,,,\n";
+    s << csv_aggregate(design_aggregate(jobs[d])) << ",,,,,,\n";
   }
   return s.str();
 }
@@ -138,7 +210,8 @@ std::string json_summary(const DesignStudy& study, const DesignRun& run) {
     << ", \"top\": " << m.top << ", \"approach_bands\": " << m.approach_bands
     << ", \"approach_sectors\": " << m.approach_sectors
     << ", \"orientation_neighbours\": " << m.orientation_neighbours
-    << "},\n  \"jobs\": {\"total\": " << run.jobs.size() << ", \"computed\": " << run.computed
+    << "},\n  \"physics\": " << json_physics_settings(study.physics)
+    << ",\n  \"jobs\": {\"total\": " << run.jobs.size() << ", \"computed\": " << run.computed
     << ", \"reused\": " << run.reused << ", \"failed\": " << run.failed << "},\n  \"designs\": [";
   const auto jobs = by_design(study, run);
   for (std::size_t d = 0; d < study.designs.size(); ++d) {
@@ -168,7 +241,9 @@ std::string json_summary(const DesignStudy& study, const DesignRun& run) {
         << ", \"approach_coverage\": " << number(x.approach_coverage, "null")
         << ", \"pose_tolerance\": " << number(x.pose_tolerance, "null")
         << ", \"epsilon_top\": " << number(x.epsilon_top, "null")
-        << ", \"best_grade\": " << number(x.best_grade, "null") << "}";
+        << ", \"best_grade\": " << number(x.best_grade, "null");
+      if (r.physics) s << ", \"physics\": " << json_physics_result(*r.physics);
+      s << "}";
     }
     s << "]}";
   }

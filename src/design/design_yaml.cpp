@@ -16,6 +16,7 @@
 #include "graspmap/input_file.hpp"
 #include "graspmap/map_io.hpp"
 #include "graspmap/object_input.hpp"
+#include "graspmap/physics.hpp"
 #include "graspmap/so3_grid.hpp"
 #include "io/yaml_fields.hpp"
 
@@ -26,9 +27,12 @@ using namespace yaml_fields;
 
 namespace {
 
-const std::vector<std::string_view> kTopKeys = {"grippers", "base", "sweep",  "combine",
-                                                "objects",  "map",  "metrics"};
-const std::vector<std::string_view> kObjectKeys = {"path", "support", "mass"};
+const std::vector<std::string_view> kTopKeys = {"grippers", "base", "sweep",   "combine",
+                                                "objects",  "map",  "metrics", "physics"};
+const std::vector<std::string_view> kObjectKeys = {"path", "support", "mass", "collision"};
+/// physics: keys besides PhysicsParams' fields (sphere_radius left out: no sphere model here).
+const std::vector<std::string_view> kPhysicsExtraKeys = {"trials", "seed", "table", "concavity",
+                                                         "piece_depth"};
 const std::vector<std::string_view> kMetricKeys = {
     "grade", "k", "top", "approach_bands", "approach_sectors", "orientation_neighbours"};
 /// map: keys besides the parameter tables' fields.
@@ -269,6 +273,18 @@ std::vector<DesignObject> read_objects(const Reporter& rep, const Fields& top, c
           rep.field(field + ".mass", "must be > 0 (kg), got " + format_number(*mass), f->required("mass"));
         base.mass = mass;
       }
+      if (const auto collision = f->optional_string("collision")) {
+        base.collision = *collision;
+        if (*collision != "pieces" && *collision != "convex-hull") {
+          base.collision = resolve(folder, *collision);
+          std::error_code ec;
+          if (!fs::is_directory(base.collision, ec))
+            rep.field(field + ".collision",
+                      "expected 'pieces', 'convex-hull' or a folder of convex hull meshes, got '" +
+                          one_line(*collision) + "' (no such folder)",
+                      f->required("collision"));
+        }
+      }
     } else if (list[i].IsScalar()) {
       pattern = list[i].Scalar();
     } else {
@@ -393,6 +409,53 @@ void read_metric_settings(const Reporter& rep, const Fields& top, DesignMetricPa
   }
 }
 
+void read_physics_settings(const Reporter& rep, const Fields& top, DesignPhysicsParams& p) {
+  if (!top.has("physics")) return;
+  std::vector<std::string_view> allowed(kPhysicsExtraKeys);
+  for (const auto& field : physics_param_fields())
+    if (std::string_view(field.name) != "sphere_radius") allowed.emplace_back(field.name);
+  const Fields f(rep, top.required("physics"), "physics", allowed, {}, {}, true);
+  if (!f.has("trials")) rep.fail("missing required field 'physics.trials' (cells tried per map)", f.node());
+  const auto integer = [&](const char* key, double max) {
+    const double v = f.number(key);
+    if (v != std::floor(v) || v < 0 || v > max)
+      rep.field(f.join(key),
+                "expected an integer within [0, " + format_number(max) + "], got " + format_number(v),
+                f.required(key));
+    return v;
+  };
+  p.trials = int(integer("trials", 1e6));
+  if (p.trials < 1)
+    rep.field("physics.trials", "must be >= 1 (leave out 'physics' for none), got 0", f.required("trials"));
+  if (f.has("seed")) p.seed = std::uint64_t(integer("seed", 9007199254740992.0));
+  if (f.has("table")) {
+    const YAML::Node& node = f.required("table");
+    const std::string v = node.IsScalar() ? node.Scalar() : std::string();
+    if (v != "true" && v != "false")
+      rep.field("physics.table", "expected true or false, got " + describe(node), node);
+    p.table = v == "true";
+  }
+  for (const char* key : {"concavity", "piece_depth"}) {
+    if (!f.has(key)) continue;
+    const double v = f.number(key);
+    if (!(v > 0) || v > 1)
+      rep.field(f.join(key), "must be within (0, 1] m, got " + format_number(v), f.required(key));
+    (std::string_view(key) == "concavity" ? p.concavity : p.piece_depth) = v;
+  }
+  for (const auto& [key, node] : f.entries()) set_table_field(rep, f, physics_param_fields(), key, p.physics);
+  p.friction_given = f.has("friction");
+  p.mass_given = f.has("object_mass");
+  try {
+    check(p.physics);
+  } catch (const Error& e) {
+    const std::string msg = e.what();  // "PhysicsParams::timestep: must be ..."
+    const std::size_t colon = msg.find(": ");
+    const std::string key = msg.rfind("PhysicsParams::", 0) == 0 ? msg.substr(15, colon - 15) : std::string();
+    rep.field("physics" + (key.empty() ? std::string() : "." + key), msg.substr(colon + 2),
+              !key.empty() && f.has(key) ? f.required(key) : f.node());
+  }
+}
+
 }  // namespace
 
 DesignStudy parse_design(const std::string& yaml_text, const std::string& source, const std::string& folder,
@@ -405,6 +468,7 @@ DesignStudy parse_design(const std::string& yaml_text, const std::string& source
   study.source = source;
   read_map_settings(rep, top, study);
   read_metric_settings(rep, top, study.metrics);
+  read_physics_settings(rep, top, study.physics);
   study.designs = read_designs(rep, top, folder, options);
   if (!top.has("objects")) rep.fail("missing required field 'objects' (the object files)", root);
   study.objects = read_objects(rep, top, folder);

@@ -118,3 +118,39 @@ def test_errors_name_the_field(study_file, tmp_path):
         gm.load_design(str(bad))
     with pytest.raises(gm.Error, match="no such file"):
         gm.parse_design("grippers: [franka-hand]\nobjects: [nothing.ply]\n", "x.yaml", str(tmp_path))
+
+
+def test_physics_success_cached_and_in_the_summary(tmp_path):
+    write_cloud(tmp_path / "brick.xyz", *box((0.05, 0.04, 0.06), 0.004))
+    (tmp_path / "study.yaml").write_text(
+        "base: robotiq-2f85\n"
+        "sweep: {max_aperture: [0.03, 0.085]}\n"
+        "objects: [brick.xyz]\n"
+        "map: {resolution: 0.012, orientations: 72}\n"
+        "physics: {trials: 3, seed: 5}\n"
+    )
+    study = gm.load_design(str(tmp_path / "study.yaml"))
+    assert (study.physics.trials, study.physics.seed, study.physics.table) == (3, 5, True)
+    assert study.objects[0].collision == "pieces"
+    out = tmp_path / "out"
+    run = gm.run_design(study, str(out))
+    assert all(r.physics is None for r in run.jobs)
+    stages = []
+    run = gm.run_design_physics(study, str(out), run, progress=lambda s, d, t: stages.append((s, d, t)) or True)
+    assert stages[-1] == ("physics trials", 6, 6)
+    small, big = (r.physics for r in run.jobs)
+    assert small.trials == 0 and math.isnan(small.success_rate)  # 30 mm: no cell around the brick
+    assert big.trials == 3 and not big.reused and big.success_rate == big.successes / 3
+    assert (out / big.file).is_file()
+    cached = json.loads((out / big.file).read_text())
+    assert cached["successes"] == big.successes and len(cached["trials_list"]) == 3
+    again = gm.run_design_physics(study, str(out), gm.run_design(study, str(out)))
+    assert [r.physics.reused for r in again.jobs] == [True, True]
+    a = gm.design_aggregates(study, again)
+    assert a[0].physics_success == 0 and math.isnan(a[0].physics_success_tried)
+    assert a[1].physics_success == big.success_rate and a[1].physics_trials == 3
+    gm.write_design_summary(study, again, str(out))
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["physics"]["trials"] == 3
+    assert summary["designs"][1]["objects"][0]["physics"]["status"] == "reused"
+    assert summary["designs"][1]["aggregate"]["physics_success"] == big.success_rate

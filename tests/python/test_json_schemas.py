@@ -189,3 +189,22 @@ def test_design_prints_its_summary(tmp_path):
     assert summary["jobs"] == {"total": 2, "computed": 1, "reused": 0, "failed": 1}
     assert [o["status"] for o in summary["designs"][0]["objects"]] == ["computed", "failed"]
     assert json.loads((tmp_path / "out" / "summary.json").read_text()) == summary
+
+
+def test_design_with_physics_matches_the_schema(tmp_path):
+    """`design --json` with a physics: section: the settings, the per-object trials, the aggregates."""
+    design = tmp_path / "study.yaml"
+    design.write_text(f"grippers: [robotiq-2f85]\nobjects: [{{path: {OBJECT}, collision: convex-hull}}]\n"
+                      "map: {resolution: 0.01, orientations: 72, points: 2000}\n"
+                      "physics: {trials: 2, seed: 4}\n")
+    summary = json_stdout("design", design, "-o", tmp_path / "out", "-q")
+    check("design-summary.schema.json", summary)
+    assert summary["physics"]["trials"] == 2 and summary["physics"]["friction"] == "map"
+    entry = summary["designs"][0]["objects"][0]
+    assert entry["physics"]["status"] == "computed"
+    assert entry["physics"]["trials"] == min(2, entry["physics"]["top_cells"])
+    assert (tmp_path / "out" / entry["physics"]["file"]).is_file()
+    # Not vacuous: a physics entry without its counts is refused.
+    broken = json.loads(json.dumps(summary))
+    del broken["designs"][0]["objects"][0]["physics"]["trials"]
+    assert list(validator("design-summary.schema.json").iter_errors(broken))
