@@ -116,7 +116,7 @@ def section(summary, command, seconds, study_file):
                "success* is the mean over the objects of its success rate, an object whose map has no "
                "cell counting 0; *tried* is the mean over the objects with trials only.")
     out.append("")
-    head = ["design", "aperture (mm)", "finger (mm)"] + [t for _, t, _ in METRICS] + \
+    head = ["rank", "aperture (mm)", "finger (mm)"] + [t for _, t, _ in METRICS] + \
         ["combined", "physics success", "tried", "trials"]
     out.append("| " + " | ".join(head) + " |")
     out.append("| " + " | ".join(["---"] + ["---:"] * (len(head) - 1)) + " |")

@@ -68,10 +68,9 @@ TEST(DesignPhysicsFile, ErrorsNameTheField) {
 
 DesignStudy box_study(const TempDir& dir, int trials) {
   write_design_objects(dir);
-  const std::string path =
-      dir.write("study.yaml", kDesigns + "objects: [objects/box.xyz]\n" +
-                                  kCoarseMap + "metrics: {grade: 0.3, k: 5}\n" +
-                                  "physics: {trials: " + std::to_string(trials) + ", seed: 2}\n");
+  const std::string path = dir.write(
+      "study.yaml", kDesigns + "objects: [objects/box.xyz]\n" + kCoarseMap + "metrics: {grade: 0.3, k: 5}\n" +
+                        "physics: {trials: " + std::to_string(trials) + ", seed: 2}\n");
   return load_design(path, shipped());
 }
 

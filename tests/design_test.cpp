@@ -80,8 +80,9 @@ TEST(DesignFile, ZipPairsTheListsAndDefaultsAreDocumented) {
 
 TEST(DesignFile, UnknownFieldsAreRefused) {
   TempDir dir;
-  expect_field_error(design_error(dir, "grippers: [robotiq-2f85]\n" + kObjects + "colour: red\n"), "'colour'",
-                     "unknown key 'colour' (expected grippers, base, sweep, combine, objects, map, metrics, physics)");
+  expect_field_error(
+      design_error(dir, "grippers: [robotiq-2f85]\n" + kObjects + "colour: red\n"), "'colour'",
+      "unknown key 'colour' (expected grippers, base, sweep, combine, objects, map, metrics, physics)");
   expect_field_error(design_error(dir, "grippers: [robotiq-2f85]\n" + kObjects + "map: {resolutoin: 0.01}\n"),
                      "'map.resolutoin'", "unknown key");
   expect_field_error(

@@ -122,13 +122,10 @@ def test_errors_name_the_field(study_file, tmp_path):
 
 def test_physics_success_cached_and_in_the_summary(tmp_path):
     write_cloud(tmp_path / "brick.xyz", *box((0.05, 0.04, 0.06), 0.004))
-    (tmp_path / "study.yaml").write_text(
-        "base: robotiq-2f85\n"
-        "sweep: {max_aperture: [0.03, 0.085]}\n"
-        "objects: [brick.xyz]\n"
-        "map: {resolution: 0.012, orientations: 72}\n"
-        "physics: {trials: 3, seed: 5}\n"
-    )
+    # 30 mm cannot open around the 40 mm side; 85 mm holds the brick.
+    lines = ["base: robotiq-2f85", "sweep: {max_aperture: [0.03, 0.085]}", "objects: [brick.xyz]",
+             "map: {resolution: 0.012, orientations: 72}", "physics: {trials: 3, seed: 5}"]
+    (tmp_path / "study.yaml").write_text("\n".join(lines) + "\n")
     study = gm.load_design(str(tmp_path / "study.yaml"))
     assert (study.physics.trials, study.physics.seed, study.physics.table) == (3, 5, True)
     assert study.objects[0].collision == "pieces"
