@@ -14,6 +14,7 @@
 #include "design_ranks.hpp"
 #include "graspmap/atomic_file.hpp"
 #include "graspmap/design.hpp"
+#include "graspmap/design_physics.hpp"
 #include "graspmap/error.hpp"
 #include "graspmap/input_file.hpp"
 #include "output_flags.hpp"
@@ -65,8 +66,11 @@ int run_design_command(const DesignOptions& options) {
   run_options.warning = [](const std::string& w) { std::cerr << "graspmap: warning: " << w << "\n"; };
   DesignRun run;
   if (!ranks.run(study, options.output, run_options, run)) return 1;
+  // Rank 0 has every rank's results: it runs the trials (with its threads; nothing without
+  // `physics:`) and writes the summary.
+  if (ranks.root()) run_design_physics(study, options.output, run, run_options);
   bar.finish();
-  if (!ranks.root()) return 0;  // rank 0 has every rank's results and writes the summary
+  if (!ranks.root()) return 0;
   write_design_summary(study, run, options.output);
 
   for (const DesignJobResult& r : run.jobs)
