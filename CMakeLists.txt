@@ -53,6 +53,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 
 configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/graspmap/version.hpp @ONLY)
+include(cmake/viewer_bundle.cmake)  # the 3D viewer's script, from web/ (docs/viewer.md)
 add_subdirectory(src)
 target_include_directories(graspmap_core PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>)
 add_subdirectory(apps)

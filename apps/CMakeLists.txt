@@ -9,7 +9,7 @@ graspmap_warnings(graspmap_reports)
 
 add_library(graspmap_cli STATIC
   commands.cpp validate_command.cpp shipped_grippers.cpp parameter_flags.cpp number_checks.cpp
-  plan_command.cpp plan_output.cpp plan_formats.cpp pose_option.cpp design_command.cpp)
+  plan_command.cpp plan_output.cpp plan_formats.cpp pose_option.cpp design_command.cpp view_command.cpp)
 target_link_libraries(graspmap_cli PUBLIC graspmap_reports CLI11::CLI11)
 graspmap_warnings(graspmap_cli)
 

@@ -13,6 +13,7 @@
 
 #include "graspmap/atomic_file.hpp"
 #include "graspmap/design.hpp"
+#include "graspmap/design_report.hpp"
 #include "graspmap/error.hpp"
 #include "graspmap/input_file.hpp"
 #include "output_flags.hpp"
@@ -60,6 +61,7 @@ int run_design_command(const DesignOptions& options) {
   const DesignRun run = run_design(study, options.output, run_options);
   bar.finish();
   write_design_summary(study, run, options.output);
+  write_design_report(options.output, {.warning = run_options.warning});  // report.html, from summary.json
 
   for (const DesignJobResult& r : run.jobs)
     if (r.status == DesignJobResult::Status::Failed)

@@ -21,6 +21,7 @@
 #include "parameter_flags.hpp"
 #include "plan_command.hpp"
 #include "validate_command.hpp"
+#include "view_command.hpp"
 
 namespace {
 
@@ -184,6 +185,8 @@ int main(int argc, char** argv) {
   graspmap::cli::add_plan_command(app, plan);
   graspmap::cli::DesignOptions design;
   graspmap::cli::add_design_command(app, design);
+  graspmap::cli::MapViewCommandOptions map_view;
+  graspmap::cli::add_view_command(app, map_view);
   graspmap::cli::ScanCommandOptions scan;
   bool no_noise = false;
   auto* sc = app.add_subcommand("scan",
@@ -270,6 +273,7 @@ int main(int argc, char** argv) {
     if (sub == "validate") return graspmap::cli::run_validate(validate);
     if (sub == "plan") return graspmap::cli::run_plan(plan);
     if (sub == "design") return graspmap::cli::run_design_command(design);
+    if (sub == "view") return graspmap::cli::run_view_command(map_view);
   } catch (const graspmap::Error& e) {
     return report(json_errors, "error", graspmap::cli::with_option_names(e.what()), 1);
   } catch (const std::exception& e) {

@@ -9,6 +9,7 @@
 
 #include "graspmap/atomic_file.hpp"
 #include "graspmap/error.hpp"
+#include "graspmap/html.hpp"
 #include "json_output.hpp"
 #include "validation_report.hpp"
 
@@ -52,29 +53,6 @@ json physics_json(const PhysicsParams& p) {
   for (const ParamField<PhysicsParams>& f : physics_param_fields())
     std::visit([&](auto member) { j[f.name] = p.*member; }, f.member);
   return j;
-}
-
-std::string html_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
 }
 
 std::string fmt_opt(const std::optional<double>& v, int digits = 3) {

@@ -14,9 +14,17 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev clang-format libompl-dev
   python3-numpy python3-h5py python3-scipy python3-pytest python3-matplotlib python3-yaml python3-jsonschema
   python3-dev pybind11-dev python3-pybind11
+  nodejs npm chromium
 )
 
 ./scripts/install_packages.sh setup "${PACKAGES[@]}"
+
+# The 3D viewer's bundle (three.js, esbuild) and the browser tests' driver (playwright-core, which
+# drives /usr/bin/chromium and downloads no browser), from web/package-lock.json (docs/viewer.md).
+# Without them the build still works: report.html has no 3D view and `graspmap view` says why.
+if command -v npm >/dev/null && { [ ! -d web/node_modules ] || [ web/package-lock.json -nt web/node_modules ]; }; then
+  (cd web && npm ci --no-audit --no-fund) || echo "setup: npm ci in web/ failed: building without the 3D viewer"
+fi
 
 BUILD_TYPE="${BUILD_TYPE:-Release}"
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE="$BUILD_TYPE" -DPython3_EXECUTABLE=/usr/bin/python3 >/dev/null

@@ -38,12 +38,23 @@ graspmap_component(io
   io/yaml_fields.cpp io/gripper_yaml.cpp io/gripper_file.cpp io/grade_weights_yaml.cpp io/input_file.cpp io/output_policy.cpp
   io/atomic_file.cpp io/file_hash.cpp io/map_names.cpp io/map_write.cpp io/map_read.cpp io/map_reader.cpp
   io/map_checks.cpp
-  design/design_yaml.cpp design/design_metrics.cpp design/design_batch.cpp design/design_summary.cpp)
+  design/design_yaml.cpp design/design_metrics.cpp design/design_batch.cpp design/design_summary.cpp
+  report/html_page.cpp report/svg_charts.cpp report/view_data.cpp report/map_view.cpp report/design_report.cpp
+  ${GRASPMAP_VIEWER_CPP})
 # HDF5 by its library paths, not FindHDF5's targets: a consumer then needs no find_package(HDF5),
 # which would require the C language in its project.
 target_include_directories(graspmap_io SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(graspmap_io PRIVATE ${HDF5_DEFINITIONS})
 target_link_libraries(graspmap_io PUBLIC graspmap_core PRIVATE yaml-cpp ${HDF5_C_LIBRARIES})
+# The report pages (src/report) use nlohmann/json and fmt by their headers only (fmt header-only):
+# nothing more for a consumer of graspmap::io to find or link.
+get_target_property(_json_include nlohmann_json::nlohmann_json INTERFACE_INCLUDE_DIRECTORIES)
+get_target_property(_fmt_include fmt::fmt INTERFACE_INCLUDE_DIRECTORIES)
+target_include_directories(graspmap_io SYSTEM PRIVATE ${_json_include} ${_fmt_include})
+target_compile_definitions(graspmap_io PRIVATE FMT_HEADER_ONLY)
+if(TARGET graspmap_viewer_bundle)  # cmake/viewer_bundle.cmake: the generated source's step
+  add_dependencies(graspmap_io graspmap_viewer_bundle)
+endif()
 
 # sensor: simulated depth views (Embree 3).
 graspmap_component(sensor sensor/sensor_noise.cpp sensor/sensor_scan.cpp)

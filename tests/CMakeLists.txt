@@ -58,3 +58,11 @@ endif()
 # The installed package, used from a project outside the tree (CMake and pkg-config).
 add_test(NAME installed_package COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(installed_package PROPERTIES LABELS install TIMEOUT 300)
+
+# The report and the viewer in Debian's headless chromium (docs/viewer.md, "Tests"): skipped with
+# a message when chromium, node, web/node_modules or the viewer bundle is absent.
+if(SYSTEM_PYTHON3)
+  add_test(NAME browser_pages
+           COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/browser/run.py --cli $<TARGET_FILE:graspmap>)
+  set_tests_properties(browser_pages PROPERTIES LABELS browser TIMEOUT 300 SKIP_RETURN_CODE 77)
+endif()
