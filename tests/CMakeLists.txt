@@ -8,7 +8,8 @@ set(GRASPMAP_UNIT_TESTS
   map_builder_test.cpp map_io_test.cpp queries_test.cpp sensor_test.cpp physics_test.cpp
   physics_table_test.cpp box_raster_test.cpp physics_pieces_test.cpp gripper_drive_test.cpp validation_test.cpp
   support_test.cpp map_params_test.cpp hardening_files_test.cpp map_validation_test.cpp
-  hardening_clouds_test.cpp progress_test.cpp progress_bar_test.cpp design_test.cpp design_batch_test.cpp)
+  hardening_clouds_test.cpp progress_test.cpp progress_bar_test.cpp design_test.cpp design_batch_test.cpp
+  report_test.cpp)
 set(GRASPMAP_CLI_TESTS cli_test.cpp validation_cli_test.cpp reference_map_test.cpp observation_test.cpp
   hardening_files_cli_test.cpp progress_cli_test.cpp design_cli_test.cpp)
 set(GRASPMAP_DATA_TESTS ycb_maps_test.cpp)

@@ -22,16 +22,18 @@ namespace graspmap {
 
 namespace fs = std::filesystem;
 using report::json;
+/// summary.json in its own key order (the metrics appear as the summary lists them).
+using ordered = nlohmann::ordered_json;
 
 namespace {
 
 /// The keys of `entries[*][member]` (or of the entries themselves when member is empty) whose
 /// values are numbers or null, in order of first appearance; `skip` left out.
-std::vector<std::string> number_keys(const json& entries, const std::string& member,
+std::vector<std::string> number_keys(const ordered& entries, const std::string& member,
                                      const std::vector<std::string>& skip) {
   std::vector<std::string> keys;
-  for (const json& e : entries) {
-    const json& o = member.empty() ? e : e.value(member, json::object());
+  for (const ordered& e : entries) {
+    const ordered& o = member.empty() ? e : e.value(member, ordered::object());
     if (!o.is_object()) continue;
     for (const auto& [key, value] : o.items())
       if ((value.is_number() || value.is_boolean()) && std::find(keys.begin(), keys.end(), key) == keys.end() &&
@@ -41,9 +43,9 @@ std::vector<std::string> number_keys(const json& entries, const std::string& mem
   return keys;
 }
 
-double number_of(const json& o, const std::string& key) {
+double number_of(const ordered& o, const std::string& key) {
   if (!o.is_object() || !o.contains(key)) return std::nan("");
-  const json& v = o.at(key);
+  const ordered& v = o.at(key);
   if (v.is_boolean()) return v.get<bool>() ? 1 : 0;
   return v.is_number() ? v.get<double>() : std::nan("");
 }
@@ -58,7 +60,7 @@ struct ReadMap {
 };
 
 struct Study {
-  json summary;
+  ordered summary;
   std::vector<std::string> designs, objects;
   std::vector<ReadMap> maps;                    ///< the maps of ok jobs that read back
   std::vector<std::optional<double>> span;      ///< per design: the gripper's open span (m)
@@ -69,18 +71,18 @@ Study load_study(const std::string& out_dir, const DesignReportOptions& options)
   const std::string path = (fs::path(out_dir) / "summary.json").string();
   Study s;
   try {
-    s.summary = json::parse(read_input_file(path));
+    s.summary = ordered::parse(read_input_file(path));
   } catch (const json::exception& e) {
     throw Error(path + ": not JSON: " + e.what());
   }
   if (!s.summary.is_object() || s.summary.value("format", "") != "graspmap-design-summary" ||
       !s.summary.contains("designs") || !s.summary["designs"].is_array())
     throw Error(path + ": not a design summary (format 'graspmap-design-summary' with a 'designs' list)");
-  for (const json& d : s.summary["designs"]) {
+  for (const ordered& d : s.summary["designs"]) {
     s.designs.push_back(d.value("name", "?"));
     s.span.emplace_back();
     s.grippers.emplace_back();
-    for (const json& o : d.value("objects", json::array())) {
+    for (const ordered& o : d.value("objects", ordered::array())) {
       const std::string object = o.value("object", "?");
       if (std::find(s.objects.begin(), s.objects.end(), object) == s.objects.end()) s.objects.push_back(object);
       if (o.value("status", "failed") == "failed" || !o.contains("map")) continue;
@@ -106,11 +108,11 @@ std::string summary_table(const Study& s, const std::vector<std::string>& metric
   for (const std::string& k : swept) h += "<th>" + html_escape(k) + "</th>";
   for (const std::string& k : metrics) h += "<th>" + html_escape(k) + "</th>";
   h += "</tr>\n";
-  for (const json& d : s.summary["designs"]) {
+  for (const ordered& d : s.summary["designs"]) {
     h += "<tr><td class=\"l\">" + html_escape(d.value("name", "?")) + "</td>";
-    for (const std::string& k : swept) h += "<td>" + cell_text(number_of(d.value("swept", json::object()), k)) + "</td>";
+    for (const std::string& k : swept) h += "<td>" + cell_text(number_of(d.value("swept", ordered::object()), k)) + "</td>";
     for (const std::string& k : metrics)
-      h += "<td>" + cell_text(number_of(d.value("aggregate", json::object()), k)) + "</td>";
+      h += "<td>" + cell_text(number_of(d.value("aggregate", ordered::object()), k)) + "</td>";
     h += "</tr>\n";
   }
   return h + "</table>\n";
@@ -119,10 +121,11 @@ std::string summary_table(const Study& s, const std::vector<std::string>& metric
 std::string metric_bars(const Study& s, const std::vector<std::string>& metrics) {
   std::string h;
   for (const std::string& k : metrics) {
+    if (k == "objects" || k == "objects_failed") continue;  // counts, in the table
     std::vector<report::Bar> bars;
     std::size_t i = 0;
-    for (const json& d : s.summary["designs"])
-      bars.push_back({d.value("name", "?"), number_of(d.value("aggregate", json::object()), k), report::series_color(i++)});
+    for (const ordered& d : s.summary["designs"])
+      bars.push_back({d.value("name", "?"), number_of(d.value("aggregate", ordered::object()), k), report::series_color(i++)});
     h += "<div class=\"chart\" data-metric=\"" + html_escape(k) + "\">" + report::bar_chart_svg(k, bars) + "</div>\n";
   }
   return h;
@@ -136,20 +139,20 @@ std::string legend(const Study& s) {
 }
 
 std::string small_multiples(const Study& s) {
-  const json& designs = s.summary["designs"];
-  json entries = json::array();
-  for (const json& d : designs)
-    for (const json& o : d.value("objects", json::array())) entries.push_back(o);
+  const ordered& designs = s.summary["designs"];
+  ordered entries = ordered::array();
+  for (const ordered& d : designs)
+    for (const ordered& o : d.value("objects", ordered::array())) entries.push_back(o);
   std::string h = legend(s);
   for (const std::string& k : number_keys(entries, "", {"seconds"})) {
     // values[object][design]; one scale per metric so that the panels compare.
     std::vector<std::vector<report::Bar>> panels(s.objects.size());
     double top = 0;
     std::size_t di = 0;
-    for (const json& d : designs) {
+    for (const ordered& d : designs) {
       for (std::size_t oi = 0; oi < s.objects.size(); ++oi) {
         double v = std::nan("");
-        for (const json& o : d.value("objects", json::array()))
+        for (const ordered& o : d.value("objects", ordered::array()))
           if (o.value("object", "") == s.objects[oi]) v = number_of(o, k);
         if (std::isfinite(v)) top = std::max(top, v);
         panels[oi].push_back({s.designs[di], v, report::series_color(di)});
@@ -169,9 +172,9 @@ std::string pareto_views(const Study& s, const std::vector<std::string>& metrics
     if (k.find("coverage") == std::string::npos && k.find("success") == std::string::npos) continue;
     std::vector<report::ParetoPoint> points;
     std::size_t i = 0;
-    for (const json& d : s.summary["designs"]) {
+    for (const ordered& d : s.summary["designs"]) {
       const double span = s.span[i] ? *s.span[i] * 1000 : std::nan("");
-      points.push_back({s.designs[i++], span, number_of(d.value("aggregate", json::object()), k)});
+      points.push_back({s.designs[i++], span, number_of(d.value("aggregate", ordered::object()), k)});
     }
     h += "<div class=\"chart pareto\" data-metric=\"" + html_escape(k) + "\">" +
          report::pareto_svg(k + " vs opening", "open span: largest distance between open pads (mm)", k, points) +
@@ -182,8 +185,8 @@ std::string pareto_views(const Study& s, const std::vector<std::string>& metrics
 
 std::string failures(const Study& s) {
   std::string h;
-  for (const json& d : s.summary["designs"])
-    for (const json& o : d.value("objects", json::array()))
+  for (const ordered& d : s.summary["designs"])
+    for (const ordered& o : d.value("objects", ordered::array()))
       if (o.value("status", "") == "failed")
         h += "<li>" + html_escape(d.value("name", "?")) + " on " + html_escape(o.value("object", "?")) + ": " +
              html_escape(o.value("error", "")) + "</li>\n";
@@ -228,15 +231,15 @@ json view_data(const Study& s, const DesignReportOptions& options) {
 std::string design_report_html(const std::string& out_dir, const DesignReportOptions& options) {
   const Study s = load_study(out_dir, options);
   const std::vector<std::string> metrics = number_keys(s.summary["designs"], "aggregate", {});
-  const json& jobs = s.summary.value("jobs", json::object());
+  const ordered& jobs = s.summary.value("jobs", ordered::object());
   std::string h = report::page_start("graspmap design: " + s.summary.value("design_file", ""));
   h += "<h1>Gripper design study: " + html_escape(s.summary.value("design_file", "")) + "</h1>\n";
   h += fmt::format("<p>{} designs × {} objects; jobs: {} computed, {} reused, {} failed. graspmap {}. "
                    "Metrics: docs/design.md; settings: <code>{}</code>.</p>\n",
                    s.designs.size(), s.objects.size(), number_of(jobs, "computed"), number_of(jobs, "reused"),
                    number_of(jobs, "failed"), html_escape(s.summary.value("graspmap_version", "?")),
-                   html_escape(s.summary.value("metrics", json::object()).dump()));
-  h += "<h2>Summary</h2>\n" + summary_table(s, metrics);
+                   html_escape(s.summary.value("metrics", ordered::object()).dump()));
+  h += "<h2>Summary</h2>\n<div style=\"overflow-x:auto\">" + summary_table(s, metrics) + "</div>\n";
   h += "<h2>Metrics by design</h2>\n" + metric_bars(s, metrics);
   h += "<h2>Per object</h2>\n" + small_multiples(s);
   h += "<h2>Pareto view</h2>\n<p>Each design's metric against its gripper's opening (smaller fits more "

@@ -127,7 +127,9 @@ export function startViewer(root, data) {
     const r = Math.max(data.clouds[scene.cloud].radius, 0.01);
     camera.near = r / 100;
     camera.far = r * 100;
-    camera.position.set(2.2 * r, -2.6 * r, 1.8 * r);
+    // The object's sphere fills about half the view; the grasps around it stay in sight.
+    const distance = (1.9 * r) / Math.tan(THREE.MathUtils.degToRad(camera.fov / 2));
+    camera.position.set(2.2, -2.6, 1.8).normalize().multiplyScalar(distance);
     controls.target.set(0, 0, 0);
     controls.update();
     caption.textContent = scene.caption;
