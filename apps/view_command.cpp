@@ -35,13 +35,17 @@ int run_view_command(const MapViewCommandOptions& options) {
   view.max_points = options.points;
   view.cloud = options.cloud;
   view.warning = [](const std::string& w) { std::cerr << "graspmap: warning: " << w << "\n"; };
-  write_map_view(options.map, options.output, view);
+  const MapViewResult r = write_map_view(options.map, options.output, view);
   if (options.json)
-    std::cout << nlohmann::json({{"map", options.map}, {"output", options.output}, {"grasps_at_most", options.top}})
+    std::cout << nlohmann::json({{"map", options.map},
+                                 {"output", options.output},
+                                 {"cloud", r.cloud},
+                                 {"points", r.points},
+                                 {"grasps", r.grasps}})
                      .dump(2)
               << "\n";
-  else if (!options.quiet)
-    std::cout << options.map << " -> " << options.output << "\n";
+  else
+    std::cout << options.output << ": " << r.grasps << " grasps, " << r.points << " points of " << r.cloud << "\n";
   return 0;
 }
 

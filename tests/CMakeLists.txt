@@ -11,7 +11,7 @@ set(GRASPMAP_UNIT_TESTS
   hardening_clouds_test.cpp progress_test.cpp progress_bar_test.cpp design_test.cpp design_batch_test.cpp
   report_test.cpp)
 set(GRASPMAP_CLI_TESTS cli_test.cpp validation_cli_test.cpp reference_map_test.cpp observation_test.cpp
-  hardening_files_cli_test.cpp progress_cli_test.cpp design_cli_test.cpp)
+  hardening_files_cli_test.cpp progress_cli_test.cpp design_cli_test.cpp view_cli_test.cpp)
 set(GRASPMAP_DATA_TESTS ycb_maps_test.cpp)
 
 function(graspmap_test_program name label)

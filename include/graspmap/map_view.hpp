@@ -42,8 +42,20 @@ std::vector<Eigen::Vector3d> map_object_points(const GraspMap& map, const std::s
 std::string map_view_html(const GraspMap& map, const std::vector<Eigen::Vector3d>& object_points,
                           const MapViewOptions& options = {});
 
+/// What write_map_view drew.
+struct MapViewResult {
+  std::string cloud;       ///< the object file the points came from
+  std::size_t points = 0;  ///< object points drawn
+  std::size_t grasps = 0;  ///< grasps drawn
+};
+
 /// Reads the map at `map_path`, its object points (map_object_points) and writes the page to
 /// `html_path` atomically. Throws graspmap::Error naming the file and the problem.
-void write_map_view(const std::string& map_path, const std::string& html_path, const MapViewOptions& options = {});
+MapViewResult write_map_view(const std::string& map_path, const std::string& html_path,
+                             const MapViewOptions& options = {});
+
+/// The object file map_object_points reads: `options.cloud`, else the map's input_file as given
+/// or beside `map_path`. Throws graspmap::Error naming the map and --cloud when there is none.
+std::string map_object_file(const GraspMap& map, const std::string& map_path, const MapViewOptions& options);
 
 }  // namespace graspmap

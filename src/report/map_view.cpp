@@ -4,6 +4,7 @@
 #include <fmt/core.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <filesystem>
 
 #include "graspmap/atomic_file.hpp"
@@ -19,11 +20,8 @@ namespace graspmap {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-/// The map's object file: `cloud` if given, else its input_file as given or beside the map.
-std::string object_file(const GraspMap& map, const std::string& map_path, const std::string& cloud) {
-  if (!cloud.empty()) return cloud;
+std::string map_object_file(const GraspMap& map, const std::string& map_path, const MapViewOptions& options) {
+  if (!options.cloud.empty()) return options.cloud;
   if (map.input_file.empty())
     throw Error(map_path + ": the map names no object file; give the object's cloud (--cloud FILE)");
   const fs::path given(map.input_file);
@@ -39,11 +37,9 @@ std::string object_file(const GraspMap& map, const std::string& map_path, const 
               "' is found neither as given nor beside the map; give the object's cloud (--cloud FILE)");
 }
 
-}  // namespace
-
 std::vector<Eigen::Vector3d> map_object_points(const GraspMap& map, const std::string& map_path,
                                                const MapViewOptions& options) {
-  const std::string path = object_file(map, map_path, options.cloud);
+  const std::string path = map_object_file(map, map_path, options);
   SamplingParams sampling;
   sampling.point_count = int(std::max<std::size_t>(options.max_points, 1));
   const Cloud cloud = read_object_file(path, sampling);
@@ -78,12 +74,15 @@ std::string map_view_html(const GraspMap& map, const std::vector<Eigen::Vector3d
   return h + report::page_end();
 }
 
-void write_map_view(const std::string& map_path, const std::string& html_path, const MapViewOptions& options) {
+MapViewResult write_map_view(const std::string& map_path, const std::string& html_path,
+                             const MapViewOptions& options) {
   if (!viewer_available()) throw Error(kNoViewerMessage);
   check_output_path(html_path);
   const GraspMap map = read_map(map_path);
   const std::vector<Eigen::Vector3d> points = map_object_points(map, map_path, options);
   write_file_atomically(html_path, map_view_html(map, points, options));
+  return {map_object_file(map, map_path, options), points.size(),
+          std::min(map.cells.size(), std::size_t(std::max(options.top, 0)))};
 }
 
 }  // namespace graspmap

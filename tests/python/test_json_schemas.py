@@ -55,7 +55,7 @@ def test_the_schemas_are_valid_json_schemas():
     found = schemas()
     assert {"grasp.schema.json", "map-summary.schema.json", "best.schema.json", "comparison.schema.json",
             "quality.schema.json", "scan.schema.json", "validation-summary.schema.json",
-            "trials.schema.json", "error.schema.json", "design-summary.schema.json"} <= set(found)
+            "trials.schema.json", "error.schema.json", "design-summary.schema.json", "view.schema.json"} <= set(found)
     for name, schema in found.items():
         jsonschema.Draft202012Validator.check_schema(schema)
         assert schema["$id"].endswith("/" + name), name
@@ -129,6 +129,18 @@ def test_validate_prints_its_summary(work):
     assert [t["grasp"] for t in trials["trials"] if t["source"] == "top_k"] == best
 
 
+def test_view_prints_what_it_drew(work):
+    folder, _, _ = work
+    done = run("view", folder / "map.h5", "-o", folder / "view.html", "-n", 5, "--json")
+    if done.returncode == 1 and "has no 3D viewer" in done.stderr:
+        pytest.skip("this build has no viewer bundle: " + done.stderr.strip())
+    assert done.returncode == 0, done.stderr
+    out = json.loads(done.stdout)
+    check("view.schema.json", out)
+    assert out["grasps"] == 5 and out["points"] > 0
+    assert (folder / "view.html").is_file()
+
+
 ERRORS = [  # (arguments, exit status): each subcommand once with a usage error, once with a bad input
     (["compute", "--no-such-option", "x.pcd"], 2),
     (["compute", "missing.pcd", "-o", "{tmp}/m.h5"], 1),
@@ -143,6 +155,8 @@ ERRORS = [  # (arguments, exit status): each subcommand once with a usage error,
     (["scan", "missing.obj", "-o", "{tmp}/v.pcd"], 1),
     (["validate", "missing.h5", "--trials", "x"], 2),
     (["validate", "missing.h5", "-o", "{tmp}/v"], 1),
+    (["view", "missing.h5", "-n", "x"], 2),
+    (["view", "missing.h5", "-o", "{tmp}/v.html"], 1),
     (["no-such-subcommand"], 2),
 ]
 
