@@ -101,5 +101,6 @@ void bind_building(py::module_& m);
 void bind_planning(py::module_& m);
 void bind_regions(py::module_& m);
 void bind_design(py::module_& m);
+void bind_report(py::module_& m);
 
 }  // namespace graspmap::python

@@ -129,4 +129,5 @@ PYBIND11_MODULE(graspmap, m) {
   bind_regions(m);
   bind_planning(m);
   bind_design(m);
+  bind_report(m);
 }

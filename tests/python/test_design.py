@@ -118,3 +118,30 @@ def test_errors_name_the_field(study_file, tmp_path):
         gm.load_design(str(bad))
     with pytest.raises(gm.Error, match="no such file"):
         gm.parse_design("grippers: [franka-hand]\nobjects: [nothing.ply]\n", "x.yaml", str(tmp_path))
+
+
+def test_report_and_map_view_pages(study_file, tmp_path):
+    """write_design_report (report.html from summary.json) and write_map_view from Python."""
+    study = gm.load_design(str(study_file))
+    out = tmp_path / "out"
+    run = gm.run_design(study, str(out))
+    gm.write_design_summary(study, run, str(out))
+    gm.write_design_report(str(out), top=5)
+    page = (out / "report.html").read_text()
+    for design in ("franka-hand", "robotiq-2f85 finger_length=0.07"):
+        assert design in page
+    assert 'data-metric="approach_coverage"' in page and "pareto" in page
+    summary = json.loads((out / "summary.json").read_text())
+    map_file = out / summary["designs"][0]["objects"][1]["map"]
+    if not gm.viewer_available():
+        assert 'id="graspmap-no-viewer"' in page
+        with pytest.raises(gm.Error, match="no 3D viewer"):
+            gm.write_map_view(str(map_file), str(tmp_path / "view.html"))
+        return
+    drawn = gm.write_map_view(str(map_file), str(tmp_path / "view.html"), top=4)
+    assert drawn["grasps"] == 4 and drawn["points"] > 0
+    assert drawn["cloud"].endswith("brick.xyz")
+    view = (tmp_path / "view.html").read_text()
+    assert 'id="graspmap-view-data"' in view
+    with pytest.raises(gm.Error, match="none.xyz"):
+        gm.write_map_view(str(map_file), str(tmp_path / "v.html"), cloud=str(tmp_path / "none.xyz"))
