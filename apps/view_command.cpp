@@ -17,8 +17,11 @@ CLI::App* add_view_command(CLI::App& app, MapViewCommandOptions& o) {
       "view", "Write a self-contained HTML page with a map's 3D view: object points, best grasps, support");
   c->add_option("MAP", o.map, "Map file (HDF5)")->required();
   c->add_option("--output,-o", o.output, "Page to write (HTML)")->default_val("view.html");
-  c->add_option("-n", o.top, "Best grasps drawn as gripper outlines")->default_val(50)->check(CLI::Range(0, 100000));
-  c->add_option("--cloud", o.cloud, "The object's cloud or mesh (default: the file the map names, input_file)");
+  c->add_option("-n", o.top, "Best grasps drawn as gripper outlines")
+      ->default_val(50)
+      ->check(CLI::Range(0, 100000));
+  c->add_option("--cloud", o.cloud,
+                "The object's cloud or mesh (default: the file the map names, input_file)");
   c->add_option("--points", o.points, "Object points drawn at most")
       ->default_val(4000)
       ->check(CLI::Range(1, 10000000));
@@ -45,7 +48,8 @@ int run_view_command(const MapViewCommandOptions& options) {
                      .dump(2)
               << "\n";
   else
-    std::cout << options.output << ": " << r.grasps << " grasps, " << r.points << " points of " << r.cloud << "\n";
+    std::cout << options.output << ": " << r.grasps << " grasps, " << r.points << " points of " << r.cloud
+              << "\n";
   return 0;
 }
 

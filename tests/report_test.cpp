@@ -59,7 +59,7 @@ TEST(ReportParetoFront, KeepsTheNonDominatedDesigns) {
   const std::vector<report::ParetoPoint> points = {
       {"small-poor", 60, 0.2}, {"mid-good", 85, 0.6}, {"big-same", 110, 0.6},  // dominated by mid-good
       {"mid-worse", 85, 0.5},                                                  // dominated by mid-good
-      {"big-best", 110, 0.9}, {"twin", 60, 0.2},                               // equal to small-poor: both kept
+      {"big-best", 110, 0.9},  {"twin", 60, 0.2},  // equal to small-poor: both kept
       {"no-value", nan, 1.0}};
   const std::vector<bool> front = report::pareto_front(points);
   EXPECT_EQ(front, (std::vector<bool>{true, true, false, false, true, true, false}));
@@ -131,7 +131,8 @@ TEST(ReportDesign, ShowsEveryMetricOfTheSummaryIncludingNewOnes) {
   dir.write("out/summary.json", summary.dump(2));
   const std::string page = design_report_html(out);
   for (const char* metric : {"object_coverage", "approach_coverage", "epsilon_top", "physics_success"})
-    EXPECT_NE(page.find(std::string("<div class=\"chart\" data-metric=\"") + metric + "\""), std::string::npos)
+    EXPECT_NE(page.find(std::string("<div class=\"chart\" data-metric=\"") + metric + "\""),
+              std::string::npos)
         << metric;
   EXPECT_NE(page.find("<div class=\"multiples\" data-metric=\"physics_success\""), std::string::npos);
   EXPECT_NE(page.find("<div class=\"chart pareto\" data-metric=\"physics_success\""), std::string::npos);
@@ -159,7 +160,10 @@ TEST(ReportDesign, AFailedJobIsListedAndLeftOutOfTheView) {
   const std::string out = run_small_study(dir);
   json summary = json::parse(slurp(out + "/summary.json"));
   json& failed = summary["designs"][0]["objects"][0];
-  failed = {{"object", failed["object"]}, {"status", "failed"}, {"map", failed["map"]}, {"seconds", 0.1},
+  failed = {{"object", failed["object"]},
+            {"status", "failed"},
+            {"map", failed["map"]},
+            {"seconds", 0.1},
             {"error", "objects/box.xyz: <broken> file"}};
   dir.write("out/summary.json", summary.dump(2));
   const std::string page = design_report_html(out);
@@ -222,7 +226,8 @@ TEST(MapView, AMissingObjectFileNamesTheMapAndTheCloudOption) {
   EXPECT_NE(message.find("--cloud"), std::string::npos) << message;
   MapViewOptions options;
   options.cloud = dir.file("none.xyz");
-  EXPECT_NE(error_message([&] { map_object_points(map, map_path, options); }).find("none.xyz"), std::string::npos);
+  EXPECT_NE(error_message([&] { map_object_points(map, map_path, options); }).find("none.xyz"),
+            std::string::npos);
 }
 
 }  // namespace

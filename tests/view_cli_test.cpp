@@ -56,22 +56,25 @@ TEST(ViewCli, WritesThePageOfAMap) {
   expect_one_error_line(gone, "map.h5: its object file");
   EXPECT_NE(gone.err.find("--cloud"), std::string::npos) << gone.err;
   EXPECT_FALSE(fs::exists(dir.file("view2.html")));
-  const CliRun moved = run_cli("view " + map + " -o " + dir.file("view2.html") + " --cloud " + dir.file("moved.xyz"), dir);
+  const CliRun moved =
+      run_cli("view " + map + " -o " + dir.file("view2.html") + " --cloud " + dir.file("moved.xyz"), dir);
   EXPECT_EQ(moved.code, 0) << moved.err;
   EXPECT_TRUE(fs::exists(dir.file("view2.html")));
 }
 
 TEST(ViewCli, BadInputsAreOneErrorLine) {
   TempDir dir;
-  expect_one_error_line(run_cli("view " + dir.file("missing.h5") + " -o " + dir.file("v.html"), dir), "missing.h5");
+  expect_one_error_line(run_cli("view " + dir.file("missing.h5") + " -o " + dir.file("v.html"), dir),
+                        "missing.h5");
   dir.write("not-a-map.h5", "hello");
   if (!viewer_available()) return;  // every run fails on the missing viewer first
   expect_one_error_line(run_cli("view " + dir.file("not-a-map.h5") + " -o " + dir.file("v.html"), dir),
                         "not-a-map.h5");
   const std::string map = box_map(dir);
   expect_one_error_line(run_cli("view " + map + " -o " + dir.file("no/such/folder/v.html"), dir), "v.html");
-  expect_one_error_line(run_cli("view " + map + " -o " + dir.file("v.html") + " --cloud " + dir.file("none.xyz"), dir),
-                        "none.xyz");
+  expect_one_error_line(
+      run_cli("view " + map + " -o " + dir.file("v.html") + " --cloud " + dir.file("none.xyz"), dir),
+      "none.xyz");
   EXPECT_EQ(run_cli("view " + map + " -n -1", dir).code, 2);
 }
 

@@ -36,7 +36,8 @@ std::vector<std::string> number_keys(const ordered& entries, const std::string& 
     const ordered& o = member.empty() ? e : e.value(member, ordered::object());
     if (!o.is_object()) continue;
     for (const auto& [key, value] : o.items())
-      if ((value.is_number() || value.is_boolean()) && std::find(keys.begin(), keys.end(), key) == keys.end() &&
+      if ((value.is_number() || value.is_boolean()) &&
+          std::find(keys.begin(), keys.end(), key) == keys.end() &&
           std::find(skip.begin(), skip.end(), key) == skip.end())
         keys.push_back(key);
   }
@@ -62,8 +63,8 @@ struct ReadMap {
 struct Study {
   ordered summary;
   std::vector<std::string> designs, objects;
-  std::vector<ReadMap> maps;                    ///< the maps of ok jobs that read back
-  std::vector<std::optional<double>> span;      ///< per design: the gripper's open span (m)
+  std::vector<ReadMap> maps;                ///< the maps of ok jobs that read back
+  std::vector<std::optional<double>> span;  ///< per design: the gripper's open span (m)
   std::vector<std::optional<GripperModel>> grippers;
 };
 
@@ -84,7 +85,8 @@ Study load_study(const std::string& out_dir, const DesignReportOptions& options)
     s.grippers.emplace_back();
     for (const ordered& o : d.value("objects", ordered::array())) {
       const std::string object = o.value("object", "?");
-      if (std::find(s.objects.begin(), s.objects.end(), object) == s.objects.end()) s.objects.push_back(object);
+      if (std::find(s.objects.begin(), s.objects.end(), object) == s.objects.end())
+        s.objects.push_back(object);
       if (o.value("status", "failed") == "failed" || !o.contains("map")) continue;
       const std::string map_path = (fs::path(out_dir) / o.value("map", "")).string();
       try {
@@ -110,7 +112,8 @@ std::string summary_table(const Study& s, const std::vector<std::string>& metric
   h += "</tr>\n";
   for (const ordered& d : s.summary["designs"]) {
     h += "<tr><td class=\"l\">" + html_escape(d.value("name", "?")) + "</td>";
-    for (const std::string& k : swept) h += "<td>" + cell_text(number_of(d.value("swept", ordered::object()), k)) + "</td>";
+    for (const std::string& k : swept)
+      h += "<td>" + cell_text(number_of(d.value("swept", ordered::object()), k)) + "</td>";
     for (const std::string& k : metrics)
       h += "<td>" + cell_text(number_of(d.value("aggregate", ordered::object()), k)) + "</td>";
     h += "</tr>\n";
@@ -125,8 +128,10 @@ std::string metric_bars(const Study& s, const std::vector<std::string>& metrics)
     std::vector<report::Bar> bars;
     std::size_t i = 0;
     for (const ordered& d : s.summary["designs"])
-      bars.push_back({d.value("name", "?"), number_of(d.value("aggregate", ordered::object()), k), report::series_color(i++)});
-    h += "<div class=\"chart\" data-metric=\"" + html_escape(k) + "\">" + report::bar_chart_svg(k, bars) + "</div>\n";
+      bars.push_back({d.value("name", "?"), number_of(d.value("aggregate", ordered::object()), k),
+                      report::series_color(i++)});
+    h += "<div class=\"chart\" data-metric=\"" + html_escape(k) + "\">" + report::bar_chart_svg(k, bars) +
+         "</div>\n";
   }
   return h;
 }
@@ -134,7 +139,8 @@ std::string metric_bars(const Study& s, const std::vector<std::string>& metrics)
 std::string legend(const Study& s) {
   std::string h = "<p class=\"legend\">";
   for (std::size_t i = 0; i < s.designs.size(); ++i)
-    h += "<span><i style=\"background:" + report::series_color(i) + "\"></i>" + html_escape(s.designs[i]) + "</span>";
+    h += "<span><i style=\"background:" + report::series_color(i) + "\"></i>" + html_escape(s.designs[i]) +
+         "</span>";
   return h + "</p>\n";
 }
 
@@ -159,8 +165,10 @@ std::string small_multiples(const Study& s) {
       }
       ++di;
     }
-    h += "<h3>" + html_escape(k) + "</h3>\n<div class=\"multiples\" data-metric=\"" + html_escape(k) + "\">\n";
-    for (std::size_t oi = 0; oi < s.objects.size(); ++oi) h += report::small_bars_svg(s.objects[oi], panels[oi], top);
+    h +=
+        "<h3>" + html_escape(k) + "</h3>\n<div class=\"multiples\" data-metric=\"" + html_escape(k) + "\">\n";
+    for (std::size_t oi = 0; oi < s.objects.size(); ++oi)
+      h += report::small_bars_svg(s.objects[oi], panels[oi], top);
     h += "</div>\n";
   }
   return h;
@@ -177,7 +185,8 @@ std::string pareto_views(const Study& s, const std::vector<std::string>& metrics
       points.push_back({s.designs[i++], span, number_of(d.value("aggregate", ordered::object()), k)});
     }
     h += "<div class=\"chart pareto\" data-metric=\"" + html_escape(k) + "\">" +
-         report::pareto_svg(k + " vs opening", "open span: largest distance between open pads (mm)", k, points) +
+         report::pareto_svg(k + " vs opening", "open span: largest distance between open pads (mm)", k,
+                            points) +
          "</div>\n";
   }
   return h.empty() ? "<p>No coverage metric in the summary.</p>\n" : h;
@@ -188,8 +197,8 @@ std::string failures(const Study& s) {
   for (const ordered& d : s.summary["designs"])
     for (const ordered& o : d.value("objects", ordered::array()))
       if (o.value("status", "") == "failed")
-        h += "<li>" + html_escape(d.value("name", "?")) + " on " + html_escape(o.value("object", "?")) + ": " +
-             html_escape(o.value("error", "")) + "</li>\n";
+        h += "<li>" + html_escape(d.value("name", "?")) + " on " + html_escape(o.value("object", "?")) +
+             ": " + html_escape(o.value("error", "")) + "</li>\n";
   return h.empty() ? "" : "<h2>Failed jobs</h2>\n<ul class=\"failed\">\n" + h + "</ul>\n";
 }
 
@@ -197,7 +206,8 @@ json view_data(const Study& s, const DesignReportOptions& options) {
   json clouds = json::array(), grippers = json::array(), scenes = json::array();
   std::vector<int> cloud_of(s.objects.size(), -2), gripper_of(s.designs.size(), -1);  // -2: not tried
   for (const ReadMap& m : s.maps) {
-    const std::size_t oi = std::size_t(std::find(s.objects.begin(), s.objects.end(), m.object) - s.objects.begin());
+    const std::size_t oi =
+        std::size_t(std::find(s.objects.begin(), s.objects.end(), m.object) - s.objects.begin());
     if (cloud_of[oi] == -2) {
       cloud_of[oi] = -1;
       MapViewOptions view;
@@ -215,13 +225,14 @@ json view_data(const Study& s, const DesignReportOptions& options) {
       gripper_of[m.design] = int(grippers.size()) - 1;
     }
     const json grasps = report::grasps_json(m.map, options.top);
-    scenes.push_back({{"design", s.designs[m.design]},
-                      {"object", m.object},
-                      {"cloud", cloud_of[oi]},
-                      {"gripper", gripper_of[m.design]},
-                      {"grasps", grasps},
-                      {"caption", fmt::format("{} on {}: the {} best of {} cells, coloured by grade; object frame (m)",
-                                              s.designs[m.design], m.object, grasps.size(), m.map.cells.size())}});
+    scenes.push_back(
+        {{"design", s.designs[m.design]},
+         {"object", m.object},
+         {"cloud", cloud_of[oi]},
+         {"gripper", gripper_of[m.design]},
+         {"grasps", grasps},
+         {"caption", fmt::format("{} on {}: the {} best of {} cells, coloured by grade; object frame (m)",
+                                 s.designs[m.design], m.object, grasps.size(), m.map.cells.size())}});
   }
   return {{"clouds", clouds}, {"grippers", grippers}, {"scenes", scenes}};
 }
@@ -234,11 +245,12 @@ std::string design_report_html(const std::string& out_dir, const DesignReportOpt
   const ordered& jobs = s.summary.value("jobs", ordered::object());
   std::string h = report::page_start("graspmap design: " + s.summary.value("design_file", ""));
   h += "<h1>Gripper design study: " + html_escape(s.summary.value("design_file", "")) + "</h1>\n";
-  h += fmt::format("<p>{} designs × {} objects; jobs: {} computed, {} reused, {} failed. graspmap {}. "
-                   "Metrics: docs/design.md; settings: <code>{}</code>.</p>\n",
-                   s.designs.size(), s.objects.size(), number_of(jobs, "computed"), number_of(jobs, "reused"),
-                   number_of(jobs, "failed"), html_escape(s.summary.value("graspmap_version", "?")),
-                   html_escape(s.summary.value("metrics", ordered::object()).dump()));
+  h += fmt::format(
+      "<p>{} designs × {} objects; jobs: {} computed, {} reused, {} failed. graspmap {}. "
+      "Metrics: docs/design.md; settings: <code>{}</code>.</p>\n",
+      s.designs.size(), s.objects.size(), number_of(jobs, "computed"), number_of(jobs, "reused"),
+      number_of(jobs, "failed"), html_escape(s.summary.value("graspmap_version", "?")),
+      html_escape(s.summary.value("metrics", ordered::object()).dump()));
   h += "<h2>Summary</h2>\n<div style=\"overflow-x:auto\">" + summary_table(s, metrics) + "</div>\n";
   h += "<h2>Metrics by design</h2>\n" + metric_bars(s, metrics);
   h += "<h2>Per object</h2>\n" + small_multiples(s);

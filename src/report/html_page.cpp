@@ -84,11 +84,14 @@ std::string page_end() { return "</body></html>\n"; }
 
 std::string viewer_section(const nlohmann::json& data) {
   if (!viewer_available())
-    return "<p class=\"note\" id=\"graspmap-no-viewer\">No 3D view: " + html_escape(kNoViewerMessage) + ".</p>\n";
+    return "<p class=\"note\" id=\"graspmap-no-viewer\">No 3D view: " + html_escape(kNoViewerMessage) +
+           ".</p>\n";
   std::string h =
       "<div id=\"graspmap-view\">\n<select class=\"gm-design\" aria-label=\"design\"></select>"
-      "<select class=\"gm-object\" aria-label=\"object\"></select>\n<div class=\"gm-frame\"><canvas></canvas></div>\n"
-      "<p class=\"gm-caption\"></p>\n<p class=\"legend\"><span><i style=\"background:hsl(0,85%,45%)\"></i>grade "
+      "<select class=\"gm-object\" aria-label=\"object\"></select>\n<div "
+      "class=\"gm-frame\"><canvas></canvas></div>\n"
+      "<p class=\"gm-caption\"></p>\n<p class=\"legend\"><span><i "
+      "style=\"background:hsl(0,85%,45%)\"></i>grade "
       "0</span><span><i style=\"background:hsl(60,85%,45%)\"></i>0.5</span><span><i "
       "style=\"background:hsl(120,85%,45%)\"></i>1</span><span>drag: rotate, wheel: zoom, right drag: "
       "pan</span></p>\n</div>\n";

@@ -44,7 +44,8 @@ std::vector<Eigen::Vector3d> map_object_points(const GraspMap& map, const std::s
   sampling.point_count = int(std::max<std::size_t>(options.max_points, 1));
   const Cloud cloud = read_object_file(path, sampling);
   if (options.warning && !map.input_hash.empty() && file_fnv1a64(path) != map.input_hash)
-    options.warning(path + ": not the file the map was built from (its hash differs from the map's input_hash " +
+    options.warning(path +
+                    ": not the file the map was built from (its hash differs from the map's input_hash " +
                     map.input_hash + ")");
   const Eigen::Isometry3d object_from_input(map.input_from_object.inverse());
   std::vector<Eigen::Vector3d> points;
@@ -58,8 +59,8 @@ std::string map_view_html(const GraspMap& map, const std::vector<Eigen::Vector3d
   if (!viewer_available()) throw Error(kNoViewerMessage);
   const std::string object = fs::path(map.input_file).filename().string();
   const report::json grasps = report::grasps_json(map, options.top);
-  report::json scene = {{"design", map.gripper_name}, {"object", object}, {"cloud", 0}, {"gripper", 0},
-                        {"grasps", grasps}};
+  report::json scene = {
+      {"design", map.gripper_name}, {"object", object}, {"cloud", 0}, {"gripper", 0}, {"grasps", grasps}};
   scene["caption"] = fmt::format("{} on {}: the {} best of {} cells, coloured by grade; object frame (m)",
                                  map.gripper_name, object, grasps.size(), map.cells.size());
   const report::json data = {{"clouds", {report::cloud_json(object_points, map.support)}},
@@ -67,9 +68,10 @@ std::string map_view_html(const GraspMap& map, const std::vector<Eigen::Vector3d
                              {"scenes", {scene}}};
   std::string h = report::page_start("graspmap view: " + map.gripper_name + " on " + object);
   h += "<h1>" + html_escape(map.gripper_name) + " on " + html_escape(object) + "</h1>\n";
-  h += "<p>" + std::to_string(map.cells.size()) + " graspable cells; the " + std::to_string(grasps.size()) +
-       " best drawn as gripper outlines (palm, pads, links; fingers closed to their contacts). Object file: " +
-       html_escape(map.input_file) + ".</p>\n";
+  h +=
+      "<p>" + std::to_string(map.cells.size()) + " graspable cells; the " + std::to_string(grasps.size()) +
+      " best drawn as gripper outlines (palm, pads, links; fingers closed to their contacts). Object file: " +
+      html_escape(map.input_file) + ".</p>\n";
   h += report::viewer_section(data);
   return h + report::page_end();
 }

@@ -25,7 +25,9 @@ json box_json(int finger, const LocalBox& box, const Eigen::Isometry3d& wrist_fr
     for (int c = 0; c < 3; ++c) frame.push_back(wrist_from_local.linear()(r, c));
     frame.push_back(wrist_from_local.translation()(r));
   }
-  return {{"finger", finger}, {"lo", vector_json(box.lo, 1e-6)}, {"hi", vector_json(box.hi, 1e-6)},
+  return {{"finger", finger},
+          {"lo", vector_json(box.lo, 1e-6)},
+          {"hi", vector_json(box.hi, 1e-6)},
           {"wrist_from_local", frame}};
 }
 
@@ -58,7 +60,8 @@ json gripper_json(const GripperModel& gripper) {
   for (std::size_t f = 0; f < geometry.fingers.size(); ++f) {
     const FingerGeometry& finger = geometry.fingers[f];
     boxes.push_back(box_json(int(f), finger.pad, finger.wrist_from_local));
-    if (finger.link.hi.z() > finger.link.lo.z()) boxes.push_back(box_json(int(f), finger.link, finger.wrist_from_local));
+    if (finger.link.hi.z() > finger.link.lo.z())
+      boxes.push_back(box_json(int(f), finger.link, finger.wrist_from_local));
   }
   return {{"name", gripper.name}, {"boxes", boxes}};
 }
