@@ -13,6 +13,7 @@
 #include "graspmap/design.hpp"
 #include "graspmap/design_report.hpp"
 #include "graspmap/error.hpp"
+#include "graspmap/grasp_formats.hpp"
 #include "graspmap/gripper_io.hpp"
 #include "graspmap/map_io.hpp"
 #include "graspmap/map_view.hpp"
@@ -97,7 +98,7 @@ TEST(ReportViewData, OutlineBoxesMapThePadFaceToTheFingersPadCentre) {
     EXPECT_LT((x_axis - gripper.fingers[std::size_t(f)].closing.normalized()).norm(), 1e-9) << f;
   }
   EXPECT_EQ(pads, 2);
-  EXPECT_NEAR(report::open_span(gripper), 0.085, 0.002);
+  EXPECT_NEAR(open_width(gripper), 0.085, 0.002);
 }
 
 TEST(ReportViewData, GraspsAreTheBestCellsWithTheirQuaternionScalarFirst) {

@@ -10,6 +10,7 @@
 
 #include "graspmap/atomic_file.hpp"
 #include "graspmap/error.hpp"
+#include "graspmap/grasp_formats.hpp"
 #include "graspmap/html.hpp"
 #include "graspmap/input_file.hpp"
 #include "graspmap/map_io.hpp"
@@ -93,7 +94,7 @@ Study load_study(const std::string& out_dir, const DesignReportOptions& options)
         ReadMap m{s.designs.size() - 1, object, map_path, read_map(map_path)};
         if (!s.grippers.back()) {
           s.grippers.back() = report::map_gripper(m.map, map_path);
-          s.span.back() = report::open_span(*s.grippers.back());
+          s.span.back() = open_width(*s.grippers.back());
         }
         s.maps.push_back(std::move(m));
       } catch (const Error& e) {

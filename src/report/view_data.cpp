@@ -80,14 +80,6 @@ json grasps_json(const GraspMap& map, int top) {
   return out;
 }
 
-double open_span(const GripperModel& gripper) {
-  double span = 0;
-  for (std::size_t i = 0; i < gripper.fingers.size(); ++i)
-    for (std::size_t j = i + 1; j < gripper.fingers.size(); ++j)
-      span = std::max(span, (gripper.fingers[i].pad_center - gripper.fingers[j].pad_center).norm());
-  return span;
-}
-
 GripperModel map_gripper(const GraspMap& map, const std::string& what) {
   return parse_gripper(map.gripper_yaml, what + " (its stored gripper '" + map.gripper_name + "')");
 }

@@ -31,10 +31,6 @@ json gripper_json(const GripperModel& gripper);
 /// "travel": [one per finger, m], "grade"}].
 json grasps_json(const GraspMap& map, int top);
 
-/// The largest distance between two open pad faces' centres: a parallel gripper's aperture, a
-/// radial gripper's open diameter (0 with one finger).
-double open_span(const GripperModel& gripper);
-
 /// The map's stored gripper (its YAML); throws graspmap::Error naming `what` if it does not parse.
 GripperModel map_gripper(const GraspMap& map, const std::string& what);
 

@@ -118,37 +118,39 @@ def main():
         skip("node is absent (Debian: nodejs)")
     if not (SOURCE / "web" / "node_modules" / "playwright-core").is_dir():
         skip("web/node_modules/playwright-core is absent (run `npm ci` in web/; scripts/setup.sh does)")
-    folder = pathlib.Path(args.keep) if args.keep else pathlib.Path(tempfile.mkdtemp(prefix="graspmap-browser-"))
-    folder.mkdir(parents=True, exist_ok=True)
-    try:
-        (folder / "objects").mkdir(exist_ok=True)
-        write_xyz(folder / "objects" / "box.xyz", box_cloud([0.05, 0.04, 0.07], 0.004))
-        write_xyz(folder / "objects" / "cylinder.xyz", cylinder_cloud(0.025, 0.08, 0.004))
-        (folder / "study.yaml").write_text(
-            "base: robotiq-2f85\nsweep:\n  max_aperture: [0.07, 0.085]\nobjects:\n  - objects/*.xyz\n"
-            "map: {resolution: 0.012, orientations: 72, threads: 2}\nmetrics: {grade: 0.3, k: 5}\n")
-        out = folder / "out"
-        run([args.cli, "design", folder / "study.yaml", "-o", out, "-q"])
-        summary = json.loads((out / "summary.json").read_text())
-        first_map = out / summary["designs"][0]["objects"][0]["map"]
-        view = subprocess.run([str(args.cli), "view", str(first_map), "-o", str(folder / "view.html"), "-n", "20"],
-                              capture_output=True, text=True)
-        if view.returncode != 0 and "has no 3D viewer" in view.stderr:
-            skip("this build has no viewer bundle (" + view.stderr.strip() + ")")
-        if view.returncode != 0:
-            print(f"FAILED: graspmap view -> {view.returncode}\n{view.stderr}")
-            return 1
-        problems = check_page(node, out / "report.html", folder / "report.png", len(summary["designs"]))
-        problems += [f"view.html: {p}" for p in check_page(node, folder / "view.html", folder / "view.png", 0)]
-        for p in problems:
-            print(f"FAILED: {p}")
-        if not problems:
-            print(f"ok: report.html and view.html in headless chromium (screenshots in {folder})")
-        return 1 if problems else 0
-    finally:
-        if not args.keep:
-            shutil.rmtree(folder, ignore_errors=True)
+    if args.keep:
+        pathlib.Path(args.keep).mkdir(parents=True, exist_ok=True)
+        return check_pages(pathlib.Path(args.keep), node, args.cli)
+    with tempfile.TemporaryDirectory(prefix="graspmap-browser-") as folder:
+        return check_pages(pathlib.Path(folder), node, args.cli)
 
+
+def check_pages(folder, node, cli):
+    """The study and the map view in `folder`, both pages checked; 0 when they pass."""
+    (folder / "objects").mkdir(exist_ok=True)
+    write_xyz(folder / "objects" / "box.xyz", box_cloud([0.05, 0.04, 0.07], 0.004))
+    write_xyz(folder / "objects" / "cylinder.xyz", cylinder_cloud(0.025, 0.08, 0.004))
+    (folder / "study.yaml").write_text(
+        "base: robotiq-2f85\nsweep:\n  max_aperture: [0.07, 0.085]\nobjects:\n  - objects/*.xyz\n"
+        "map: {resolution: 0.012, orientations: 72, threads: 2}\nmetrics: {grade: 0.3, k: 5}\n")
+    out = folder / "out"
+    run([cli, "design", folder / "study.yaml", "-o", out, "-q"])
+    summary = json.loads((out / "summary.json").read_text())
+    first_map = out / summary["designs"][0]["objects"][0]["map"]
+    view = subprocess.run([str(cli), "view", str(first_map), "-o", str(folder / "view.html"), "-n", "20"],
+                          capture_output=True, text=True)
+    if view.returncode != 0 and "has no 3D viewer" in view.stderr:
+        skip("this build has no viewer bundle (" + view.stderr.strip() + ")")
+    if view.returncode != 0:
+        print(f"FAILED: graspmap view -> {view.returncode}\n{view.stderr}")
+        return 1
+    problems = check_page(node, out / "report.html", folder / "report.png", len(summary["designs"]))
+    problems += [f"view.html: {p}" for p in check_page(node, folder / "view.html", folder / "view.png", 0)]
+    for p in problems:
+        print(f"FAILED: {p}")
+    if not problems:
+        print(f"ok: report.html and view.html in headless chromium (screenshots in {folder})")
+    return 1 if problems else 0
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -16,8 +16,8 @@ export function gradeColor(grade) {
 function pointsObject(cloud) {
   const geometry = new THREE.BufferGeometry();
   geometry.setAttribute('position', new THREE.Float32BufferAttribute(cloud.points, 3));
-  const size = Math.max(cloud.radius / 80, 0.001);
-  return new THREE.Points(geometry, new THREE.PointsMaterial({ color: 0x4a6fa5, size }));
+  const size = Math.max(cloud.radius / 45, 0.001);
+  return new THREE.Points(geometry, new THREE.PointsMaterial({ color: 0x1f3b73, size }));
 }
 
 // The 12 edges of box [lo, hi] (its local frame), as pairs of corner indices (bit i: axis i at hi).
