@@ -507,7 +507,15 @@ def map_cases(Case, w, cli, cloud):
     for label, cut in truncations(data):
         paths["truncated_" + label] = w.put(f"map_trunc_{label}.h5", cut)
     paths["text_file"] = w.put("map_text.h5", b"this is not a map\n")
+    # `view` reads maps too, in builds that have the viewer (without it every run is that one error).
+    with_viewer = subprocess.run([cli, "view", good, "-o", w.out("good_view.html"), "-q"],
+                                 capture_output=True).returncode == 0
+    if with_viewer:
+        cases.append(Case("good/map_view", ["view", good, "-o", w.out("good_view.html")], [], good=True))
     for label, path in paths.items():
+        if with_viewer:
+            cases.append(Case(f"map/view/{label}", ["view", path, "-o", w.out("view_" + os.path.basename(path) + ".html")],
+                              [os.path.basename(path)]))
         base = os.path.basename(path)
         cases.append(Case(f"map/info/{label}", ["info", path], [base]))
         cases.append(Case(f"map/best/{label}", ["best", path, "-k", "3"], [base]))
