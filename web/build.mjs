@@ -21,7 +21,7 @@ const result = await build({
   target: 'es2020',
   legalComments: 'none',
   // three.js is MIT licensed: its notice travels with every copy.
-  banner: { js: '/* graspmap viewer; includes three.js (https://threejs.org), MIT License, Copyright 2010-2025 three.js authors */' },
+  banner: { js: '/* graspmap viewer; includes three.js (threejs.org), MIT License, Copyright 2010-2025 three.js authors */' },
   write: false,
   logLevel: 'warning',
 });
