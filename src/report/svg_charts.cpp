@@ -155,9 +155,14 @@ std::string pareto_svg(const std::string& title, const std::string& x_label, con
         "{}</title></circle>\n",
         px(p.x), py(p.y), front[i] ? "#e15759" : "none", front[i] ? "#e15759" : "#4e79a7",
         front[i] ? "pareto-front" : "dominated", html_escape(p.label), value_text(p.x), value_text(p.y));
-    if (front[i])
+    if (front[i]) {  // labels of coincident points stacked downwards, one line each
+      const auto here = [&](const ParetoPoint& o) {
+        return std::abs(px(o.x) - px(p.x)) < 1 && std::abs(py(o.y) - py(p.y)) < 1;
+      };
+      const auto stacked = std::count_if(points.begin(), points.begin() + std::ptrdiff_t(i), here);
       s += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"9\">{}</text>\n", px(p.x) + 7,
-                       py(p.y) - 6, html_escape(p.label));
+                       py(p.y) - 6 + 10 * double(stacked), html_escape(p.label));
+    }
   }
   return s + "</svg>\n";
 }
