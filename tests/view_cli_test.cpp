@@ -64,10 +64,13 @@ TEST(ViewCli, WritesThePageOfAMap) {
 
 TEST(ViewCli, BadInputsAreOneErrorLine) {
   TempDir dir;
-  expect_one_error_line(run_cli("view " + dir.file("missing.h5") + " -o " + dir.file("v.html"), dir),
-                        "missing.h5");
+  const std::string missing = "view " + dir.file("missing.h5") + " -o " + dir.file("v.html");
+  if (!viewer_available()) {  // every run fails on the missing viewer first
+    expect_one_error_line(run_cli(missing, dir), "has no 3D viewer");
+    return;
+  }
+  expect_one_error_line(run_cli(missing, dir), "missing.h5");
   dir.write("not-a-map.h5", "hello");
-  if (!viewer_available()) return;  // every run fails on the missing viewer first
   expect_one_error_line(run_cli("view " + dir.file("not-a-map.h5") + " -o " + dir.file("v.html"), dir),
                         "not-a-map.h5");
   const std::string map = box_map(dir);
