@@ -120,7 +120,9 @@ def main():
         skip("web/node_modules/playwright-core is absent (run `npm ci` in web/; scripts/setup.sh does)")
     if args.keep:
         pathlib.Path(args.keep).mkdir(parents=True, exist_ok=True)
-        return check_pages(pathlib.Path(args.keep), node, args.cli)
+        status = check_pages(pathlib.Path(args.keep), node, args.cli)
+        print(f"pages and screenshots kept in {args.keep}")
+        return status
     with tempfile.TemporaryDirectory(prefix="graspmap-browser-") as folder:
         return check_pages(pathlib.Path(folder), node, args.cli)
 
@@ -149,7 +151,7 @@ def check_pages(folder, node, cli):
     for p in problems:
         print(f"FAILED: {p}")
     if not problems:
-        print(f"ok: report.html and view.html in headless chromium (screenshots in {folder})")
+        print("ok: report.html and view.html pass in headless chromium")
     return 1 if problems else 0
 
 if __name__ == "__main__":
