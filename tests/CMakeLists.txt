@@ -9,9 +9,10 @@ set(GRASPMAP_UNIT_TESTS
   physics_table_test.cpp box_raster_test.cpp physics_pieces_test.cpp gripper_drive_test.cpp validation_test.cpp
   support_test.cpp map_params_test.cpp hardening_files_test.cpp map_validation_test.cpp
   hardening_clouds_test.cpp progress_test.cpp progress_bar_test.cpp design_test.cpp design_batch_test.cpp
-  design_physics_test.cpp)
+  design_physics_test.cpp
+  report_test.cpp)
 set(GRASPMAP_CLI_TESTS cli_test.cpp validation_cli_test.cpp reference_map_test.cpp observation_test.cpp
-  hardening_files_cli_test.cpp progress_cli_test.cpp design_cli_test.cpp)
+  hardening_files_cli_test.cpp progress_cli_test.cpp design_cli_test.cpp view_cli_test.cpp)
 set(GRASPMAP_DATA_TESTS ycb_maps_test.cpp)
 
 function(graspmap_test_program name label)
@@ -62,3 +63,11 @@ endif()
 # The installed package, used from a project outside the tree (CMake and pkg-config).
 add_test(NAME installed_package COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(installed_package PROPERTIES LABELS install TIMEOUT 300)
+
+# The report and the viewer in Debian's headless chromium (docs/viewer.md, "Tests"): skipped with
+# a message when chromium, node, web/node_modules or the viewer bundle is absent.
+if(SYSTEM_PYTHON3)
+  add_test(NAME browser_pages
+           COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/browser/run.py --cli $<TARGET_FILE:graspmap>)
+  set_tests_properties(browser_pages PROPERTIES LABELS browser TIMEOUT 300 SKIP_RETURN_CODE 77)
+endif()
