@@ -5,7 +5,8 @@
 # -fsanitize=fuzzer-no-link,address,undefined, and only the targets needed are built.
 # Installs clang-14 with its runtimes (and the build dependencies, as scripts/setup.sh does) when
 # missing; safe to rerun (apt skips what is installed, the build is incremental).
-# Environment: BUILD_DIR (build-sanitizers), FUZZ_SECONDS (10, per target), JOBS (nproc).
+# Environment: BUILD_DIR (build-sanitizers), FUZZ_SECONDS (10, per target), JOBS (nproc), UNITY
+# (ON: a unity build, as scripts/setup.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD_DIR="${BUILD_DIR:-build-sanitizers}"
@@ -28,7 +29,7 @@ PACKAGES=(
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" \
   -DGRASPMAP_SANITIZE=ON -DGRASPMAP_FUZZ=ON -DGRASPMAP_BUILD_TESTS=ON -DGRASPMAP_BUILD_BENCH=OFF \
-  -DGRASPMAP_BUILD_PYTHON=OFF >/dev/null
+  -DGRASPMAP_BUILD_PYTHON=OFF -DCMAKE_UNITY_BUILD="${UNITY:-ON}" >/dev/null
 cmake --build "$BUILD_DIR" -j"$JOBS" --target graspmap_unit_tests graspmap_fuzz
 built=$(date +%s)
 

@@ -26,8 +26,12 @@ if command -v npm >/dev/null && { [ ! -d web/node_modules ] || [ web/package-loc
   (cd web && npm ci --no-audit --no-fund) || echo "setup: npm ci in web/ failed: building without the 3D viewer"
 fi
 
+# A unity build (UNITY=ON, the default here: CMake compiles 8 sources as one translation unit)
+# takes about a third less CPU than one file at a time (docs/development.md, "Unity build").
 BUILD_TYPE="${BUILD_TYPE:-Release}"
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE="$BUILD_TYPE" -DPython3_EXECUTABLE=/usr/bin/python3 >/dev/null
+UNITY="${UNITY:-ON}"
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE="$BUILD_TYPE" -DPython3_EXECUTABLE=/usr/bin/python3 \
+  -DCMAKE_UNITY_BUILD="$UNITY" >/dev/null
 cmake --build build -j"$(nproc)"
 
 # The Python module (build/python/graspmap.*.so) on /usr/bin/python3's path: a .pth file in its
