@@ -14,10 +14,16 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev clang-format libompl-dev libopenmpi-dev openmpi-bin
   python3-numpy python3-h5py python3-scipy python3-pytest python3-matplotlib python3-yaml python3-jsonschema
   python3-dev pybind11-dev python3-pybind11
-  nodejs npm chromium
+  chromium
 )
 
 ./scripts/install_packages.sh setup "${PACKAGES[@]}"
+# Node.js with npm, for the viewer's bundle: Debian's `nodejs npm` where no node is installed (a
+# machine whose node comes from elsewhere, e.g. NodeSource's package, has its own npm, and
+# Debian's npm package conflicts with it).
+if ! command -v npm >/dev/null; then
+  ./scripts/install_packages.sh setup nodejs npm || echo "setup: no npm: building without the 3D viewer"
+fi
 
 # The 3D viewer's bundle (three.js, esbuild) and the browser tests' driver (playwright-core, which
 # drives /usr/bin/chromium and downloads no browser), from web/package-lock.json (docs/viewer.md).
