@@ -13,6 +13,7 @@ prints the section. Needs ../shared/data next to the repository. Options: --help
 """
 import argparse
 import json
+import re
 import math
 import os
 import subprocess
@@ -198,6 +199,37 @@ def section(summary, command, seconds, study_file):
     return "\n".join(out) + "\n", rho
 
 
+# The report's charts shown in docs/design.md: (kind, metric, caption). report.html holds each as
+# <div class="chart[ pareto]" data-metric="METRIC"><svg ...>...</svg></div>, self-styled.
+PLOTS = [
+    ("bar", "physics_success", "physics success per design"),
+    ("bar", "object_coverage", "object coverage per design"),
+    ("bar", "approach_coverage", "approach coverage per design"),
+    ("pareto", "physics_success", "physics success against the open span (Pareto view)"),
+]
+
+
+def report_plots(report_html):
+    """The PLOTS' SVG texts from report.html: [(file name, caption, svg)]."""
+    plots = []
+    for kind, metric, caption in PLOTS:
+        cls = "chart pareto" if kind == "pareto" else "chart"
+        m = re.search(r'<div class="' + cls + r'" data-metric="' + re.escape(metric) + r'">(<svg.*?</svg>)',
+                      report_html, re.S)
+        if m is None:
+            sys.exit(f"design_study.py: report.html has no {kind} chart of {metric}")
+        plots.append((f"{kind}-{metric}.svg", caption, m.group(1) + "\n"))
+    return plots
+
+
+def write_atomic(path, text):
+    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(path), prefix="." + os.path.basename(path) + ".")
+    with os.fdopen(fd, "w") as f:
+        f.write(text)
+    os.chmod(tmp, 0o644)
+    os.replace(tmp, path)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--graspmap", default=os.path.join(ROOT, "build", "graspmap"))
@@ -219,9 +251,19 @@ def main():
         sys.exit(f"design_study.py: {args.design} has no physics: section")
     command = "scripts/design_study.py --update" + (f" --threads {args.threads}" if args.threads != 2 else "")
     text, rho = section(summary, command, seconds, args.design)
+    with open(os.path.join(args.out, "report.html")) as f:
+        plots = report_plots(f.read())
+    figures = ["The report's plots (from the study's report.html, which also has the per-object small multiples "
+               "and the 3D view):", ""]
+    figures += [f"![{caption}](images/design-study/{name})" for name, caption, _ in plots]
+    text = text.replace(END, "\n".join(figures) + "\n\n" + END)
     print(text)
     if not args.update:
         return
+    image_dir = os.path.join(ROOT, "docs", "images", "design-study")
+    os.makedirs(image_dir, exist_ok=True)
+    for name, _, svg in plots:
+        write_atomic(os.path.join(image_dir, name), svg)
     doc = os.path.join(ROOT, "docs", "design.md")
     with open(doc) as f:
         old = f.read()
@@ -229,10 +271,7 @@ def main():
         new = old[:old.index(BEGIN)] + text.rstrip("\n") + old[old.index(END) + len(END):]
     else:
         new = old.rstrip("\n") + "\n\n" + text
-    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(doc), prefix=".design.md.")
-    with os.fdopen(fd, "w") as f:
-        f.write(new)
-    os.replace(tmp, doc)
+    write_atomic(doc, new)
     print(f"written: {doc}", file=sys.stderr)
 
 
