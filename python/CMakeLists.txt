@@ -14,10 +14,11 @@ set(GRASPMAP_PYTHON_INSTALL_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VE
     CACHE STRING "Where cmake --install puts the Python module, relative to the prefix (or absolute)")
 
 pybind11_add_module(graspmap_python MODULE NO_EXTRAS module.cpp bind_params.cpp bind_inputs.cpp bind_maps.cpp bind_building.cpp
-  bind_planning.cpp bind_regions.cpp bind_design.cpp bind_report.cpp)
+  bind_planning.cpp bind_regions.cpp bind_design.cpp bind_report.cpp
+  bind_simulation.cpp)
 set_target_properties(graspmap_python PROPERTIES OUTPUT_NAME graspmap
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
-target_link_libraries(graspmap_python PRIVATE graspmap::core graspmap::io graspmap::physics)
+target_link_libraries(graspmap_python PRIVATE graspmap::core graspmap::io graspmap::sensor graspmap::physics)
 graspmap_warnings(graspmap_python)
 
 # The shipped grippers, relative to the module: build/python -> build/share/graspmap/grippers, and

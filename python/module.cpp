@@ -87,6 +87,10 @@ py::exception<graspmap::Cancelled>* cancelled_type = nullptr;
 
 }  // namespace graspmap::python
 
+namespace graspmap::python {
+void bind_simulation(py::module_& m);  // bind_simulation.cpp
+}
+
 PYBIND11_MODULE(graspmap, m) {
   namespace py = pybind11;
   using namespace graspmap::python;
@@ -130,4 +134,5 @@ PYBIND11_MODULE(graspmap, m) {
   bind_planning(m);
   bind_design(m);
   bind_report(m);
+  bind_simulation(m);
 }
