@@ -107,8 +107,9 @@ def test_one_scene_record_and_determinism():
     assert {"scan", "plan_wall", "total"} <= set(a["timings"])
     other = cl.run_scene(obj, 1, 7, gripper, params, top=1, trials=False)
     assert other["yaw"] != a["yaw"] and "outcome" not in other["grasps"][0]
-    rows, holdable, top1, scenes = cl.summarize([a, other])
+    rows, holdable, top1, scenes = cl.summarize([a, other], {"005_tomato_soup_can": 3134})
     assert holdable == ["005_tomato_soup_can"] and scenes == 2
+    assert cl.summarize([a, other], {"005_tomato_soup_can": 0})[1] == []
     assert rows["005_tomato_soup_can"]["tried"] == 1
 
 
