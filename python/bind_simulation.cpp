@@ -29,7 +29,8 @@ PhysicsParams physics_params(const py::dict& values) {
           [&](auto member) {
             using T = std::remove_reference_t<decltype(p.*member)>;
             if constexpr (std::is_same_v<T, int>) {
-              if (v != std::floor(v)) throw py::value_error("PhysicsParams::" + name + ": must be an integer");
+              if (v != std::floor(v))
+                throw py::value_error("PhysicsParams::" + name + ": must be an integer");
             }
             p.*member = T(v);
           },
@@ -100,7 +101,8 @@ void bind_simulation(py::module_& m) {
       "look_at",
       [](const DoubleArray& eye, const DoubleArray& target, const DoubleArray& up) {
         return isometry_to_array(
-            look_at(to_vector3(eye, "eye"), to_vector3(target, "target"), to_vector3(up, "up")).world_from_camera);
+            look_at(to_vector3(eye, "eye"), to_vector3(target, "target"), to_vector3(up, "up"))
+                .world_from_camera);
       },
       py::arg("eye"), py::arg("target"), py::arg("up") = Eigen::Vector3d(Eigen::Vector3d::UnitZ()),
       "world_from_camera (4x4, optical frame: z forward, y down) of a camera at eye looking at target.");
@@ -112,25 +114,35 @@ void bind_simulation(py::module_& m) {
         "height, pixels_with_return. Without the GIL.");
 
   py::class_<ObjectGeometry>(m, "ObjectGeometry", "An object's collision geometry for physics trials.")
-      .def_property_readonly("hulls", [](const ObjectGeometry& g) {
-        py::list out;
-        for (const auto& h : g.hulls) out.append(vectors_to_array(h));
-        return out;
-      }, "convex pieces: a list of (N, 3) vertex arrays")
+      .def_property_readonly(
+          "hulls",
+          [](const ObjectGeometry& g) {
+            py::list out;
+            for (const auto& h : g.hulls) out.append(vectors_to_array(h));
+            return out;
+          },
+          "convex pieces: a list of (N, 3) vertex arrays")
       .def_readonly("source", &ObjectGeometry::source);
-  m.def("load_collision_hulls", [](const std::string& dir, const DoubleArray& object_from_input) {
+  m.def(
+      "load_collision_hulls",
+      [](const std::string& dir, const DoubleArray& object_from_input) {
         return load_collision_hulls(dir, to_isometry(object_from_input, "object_from_input"));
-      }, py::arg("dir"), py::arg("object_from_input"),
-        "Every *.obj / *.stl of dir as one convex piece, moved by object_from_input (4x4).");
-  m.def("convex_hull_of_mesh", [](const std::string& file, const DoubleArray& object_from_input) {
+      },
+      py::arg("dir"), py::arg("object_from_input"),
+      "Every *.obj / *.stl of dir as one convex piece, moved by object_from_input (4x4).");
+  m.def(
+      "convex_hull_of_mesh",
+      [](const std::string& file, const DoubleArray& object_from_input) {
         return convex_hull_of_mesh(file, to_isometry(object_from_input, "object_from_input"));
-      }, py::arg("mesh_file"), py::arg("object_from_input"),
-        "One convex piece: the hull of the mesh file's vertices, moved by object_from_input (4x4).");
+      },
+      py::arg("mesh_file"), py::arg("object_from_input"),
+      "One convex piece: the hull of the mesh file's vertices, moved by object_from_input (4x4).");
 
   py::class_<TrialResult>(m, "TrialResult", "The outcome of one MuJoCo grasp trial (docs/validation.md).")
-      .def_property_readonly("outcome", [](const TrialResult& r) { return std::string(to_string(r.outcome)); },
-                             "'success', 'infeasible', 'no_grasp', 'dropped_lift', 'dropped_hold', "
-                             "'dropped_shake', 'slipped' or 'table_collision'")
+      .def_property_readonly(
+          "outcome", [](const TrialResult& r) { return std::string(to_string(r.outcome)); },
+          "'success', 'infeasible', 'no_grasp', 'dropped_lift', 'dropped_hold', "
+          "'dropped_shake', 'slipped' or 'table_collision'")
       .def_property_readonly("success", &TrialResult::success)
       .def_property_readonly("feasible", &TrialResult::feasible)
       .def_readonly("slip", &TrialResult::slip, "m")
@@ -138,24 +150,27 @@ void bind_simulation(py::module_& m) {
       .def_readonly("sim_time", &TrialResult::sim_time, "s")
       .def_readonly("detail", &TrialResult::detail);
 
-  py::class_<Trials>(m, "PhysicsTrial",
-                     "MuJoCo trials of any wrist pose on an object's collision geometry (docs/validation.md).\n"
-                     "The frame of the geometry, the table and the poses is one frame; with a table the\n"
-                     "object settles on it first. run() is deterministic: a pose's result does not depend\n"
-                     "on what ran before.")
+  py::class_<Trials>(
+      m, "PhysicsTrial",
+      "MuJoCo trials of any wrist pose on an object's collision geometry (docs/validation.md).\n"
+      "The frame of the geometry, the table and the poses is one frame; with a table the\n"
+      "object settles on it first. run() is deterministic: a pose's result does not depend\n"
+      "on what ran before.")
       .def(py::init([](const ObjectGeometry& object, const GripperModel& gripper, const py::dict& params,
                        const std::optional<SupportPlane>& table) {
              return std::make_unique<Trials>(object, gripper, physics_params(params), table);
            }),
-           py::arg("object"), py::arg("gripper"), py::arg("params") = py::dict(), py::arg("table") = py::none(),
+           py::arg("object"), py::arg("gripper"), py::arg("params") = py::dict(),
+           py::arg("table") = py::none(),
            "params: {PhysicsParams field: value} (docs/validation.md); table: a SupportPlane or None.")
       .def("run", &Trials::run, py::arg("frame_from_wrist"),
            "One trial with the open gripper's wrist at frame_from_wrist (4x4). Without the GIL.")
-      .def_property_readonly("params", [](const Trials& t) { return physics_dict(t.trial().params()); },
-                             "the parameters as used (drive resolved), as a dict")
-      .def_property_readonly("settled_pose",
-                             [](const Trials& t) { return isometry_to_array(t.trial().settled_pose()); },
-                             "the object's pose after settling on the table (identity without one)");
+      .def_property_readonly(
+          "params", [](const Trials& t) { return physics_dict(t.trial().params()); },
+          "the parameters as used (drive resolved), as a dict")
+      .def_property_readonly(
+          "settled_pose", [](const Trials& t) { return isometry_to_array(t.trial().settled_pose()); },
+          "the object's pose after settling on the table (identity without one)");
 }
 
 }  // namespace graspmap::python

@@ -170,10 +170,10 @@ def run_scene(obj, scene, seed, gripper, params, top=5, trials=True):
     for g in result.grasps[:top]:
         entry = dict(score=round(float(g.score), 9),
                      clearance=round(lowest_clearance(g, gripper, corners, np.array([0, 0, 1.0]), 0.0, corridor), 6),
-                     approach=[round(float(x), 6) for x in g.approach])
+                     approach=[round(float(x), 6) for x in g.approach], unobserved=int(g.cell.unobserved))
         if physics is not None:
             r = physics.run(np.asarray(g.world_from_wrist))
-            entry.update(outcome=r.outcome, success=bool(r.success))
+            entry.update(outcome=r.outcome, success=bool(r.success), detail=r.detail)
         rec["grasps"].append(entry)
     return rec
 
@@ -218,7 +218,7 @@ def summarize(records, cells):
     full_map_cells), and the top-1 successes over their scenes (a scene without grasps fails)."""
     rows = {}
     for r in records:
-        o = rows.setdefault(r["object"], dict(scenes=0, planned=0, top1=0, top5=0, top5_tried=0, through=0,
+        o = rows.setdefault(r["object"], dict(scenes=0, planned=0, top1=0, top5=0, top5_tried=0, any5=0, through=0,
                                               tried=0, plan=[], failures=[]))
         o["scenes"] += 1
         o["plan"].append(r["timings"].get("total", r["timings"]["plan_wall"]))
@@ -234,6 +234,7 @@ def summarize(records, cells):
                 o["failures"].append(f"scene {r['scene']}: {g[0]['outcome']}")
             o["top5"] += sum(x["success"] for x in g)
             o["top5_tried"] += len(g)
+            o["any5"] += any(x["success"] for x in g)
     holdable = [k for k in rows if cells.get(k, 0) > 0]
     scenes = sum(rows[k]["scenes"] for k in holdable)
     top1 = sum(rows[k]["top1"] for k in holdable)
@@ -264,9 +265,9 @@ def section(records, captures, cells, command, seconds, load, args):
                "(`approach_clearance` back along −approach) or a pad stopped where the map's `finger_travel` says "
                "reaches below the true table (`clearance` < 0).")
     out.append("")
-    out.append("| object | whole-object map cells | scenes | with grasps | top-1 success | top-5 success | top-5 through the table | "
+    out.append("| object | whole-object map cells | scenes | with grasps | top-1 success | top-5 success | one of the top 5 holds | top-5 through the table | "
                "lowest top-5 clearance (mm) | median plan (s) | top-1 failures |")
-    out.append("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |")
+    out.append("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |")
     lowest = {}
     for r in records:
         for g in r["grasps"]:
@@ -275,7 +276,8 @@ def section(records, captures, cells, command, seconds, load, args):
         t1 = f"{o['top1']}/{o['scenes']}" if o["planned"] else "–"
         t5 = f"{o['top5']}/{o['top5_tried']}" if o["top5_tried"] else "–"
         low = fmt(1000 * lowest[k], 1) if k in lowest else "–"
-        out.append(f"| {k} | {cells.get(k, '–')} | {o['scenes']} | {o['planned']} | {t1} | {t5} | {o['through']} | {low} | "
+        any5 = f"{o['any5']}/{o['tried']}" if o["tried"] else "–"
+        out.append(f"| {k} | {cells.get(k, '–')} | {o['scenes']} | {o['planned']} | {t1} | {t5} | {any5} | {o['through']} | {low} | "
                    f"{float(np.median(o['plan'])):.2f} | {'; '.join(o['failures']) or '–'} |")
     out.append("")
     through = sum(o["through"] for o in rows.values())

@@ -3,9 +3,10 @@ structure, the table check, determinism (same seed -> the same record, timings a
 bindings it uses (scan_mesh, PhysicsTrial). The full study stays out of ctest."""
 
 import copy
-import importlib.util
 import math
 import pathlib
+import runpy
+import types
 
 import pytest
 
@@ -19,10 +20,8 @@ CAN = DATA / "objects" / "005_tomato_soup_can"
 
 
 def load_script():
-    spec = importlib.util.spec_from_file_location("closed_loop", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    """The script's functions (its main does not run)."""
+    return types.SimpleNamespace(**runpy.run_path(str(SCRIPT), run_name="closed_loop"))
 
 
 def without_timings(record):
@@ -100,7 +99,7 @@ def test_one_scene_record_and_determinism():
     assert 0.1 < a["object_mass"] < 0.3  # 500 kg/m^3 x the can's ~0.37 l hull
     assert 1 <= len(a["grasps"]) <= 2
     for g in a["grasps"]:
-        assert set(g) >= {"score", "clearance", "approach", "outcome", "success"}
+        assert set(g) >= {"score", "clearance", "approach", "outcome", "success", "detail"}
         assert g["clearance"] > 0  # no grasp through the table
         assert g["outcome"] in ("success", "infeasible", "no_grasp", "dropped_lift", "dropped_hold",
                                 "dropped_shake", "slipped", "table_collision")
