@@ -296,6 +296,27 @@ def section(records, captures, cells, command, seconds, load, args):
                + f"Top-5 grasps through the table: **{through}**. Plan time per scene (`Planner.plan`, "
                f"timings' total): median {float(np.median(times)):.2f} s, max {max(times):.2f} s.")
     out.append("")
+    top1_outcomes, top5_outcomes = {}, {}
+    for r in records:
+        if r["object"] in holdable and r["grasps"] and "outcome" in r["grasps"][0]:
+            top1_outcomes[r["grasps"][0]["outcome"]] = top1_outcomes.get(r["grasps"][0]["outcome"], 0) + 1
+            for g in r["grasps"]:
+                top5_outcomes[g["outcome"]] = top5_outcomes.get(g["outcome"], 0) + 1
+
+    def tally(counts):
+        return ", ".join(f"{k} {v}" for k, v in sorted(counts.items(), key=lambda kv: (-kv[1], kv[0])))
+
+    out.append(f"**What goes wrong** (the objects the gripper can hold): top-1 trials {tally(top1_outcomes)}; "
+               f"top-5 trials {tally(top5_outcomes)}. *infeasible*: the open gripper at the planned pose already "
+               "penetrates the object's hulls (more than `penetration_tolerance`, 1 mm): with one view the map has "
+               "no points on the side the camera did not see (nor near the silhouette, where the sensor drops "
+               "grazing returns), so a pad or the palm is planned inside it, or the CoACD hulls bulge past the "
+               "scan (docs/validation.md, the power drill); the trial's `detail` in the `--json` records names the "
+               "part and the depth. *no_grasp*: fewer "
+               "than two pads touch after closing (a pad planned on a surface the view placed wrongly); "
+               "*dropped_…* and *slipped*: the grasp closes but does not hold through the lift, hold or shake "
+               "(the partial view's mass and friction-load estimates, docs/validation.md's noisy two-view maps).")
+    out.append("")
     out.append("**The real captures** (`Planner.plan` with the same parameters, no camera pose: the world is "
                "the camera frame; no physics): *on the mug* = the grasp's TCP inside the chosen cluster's "
                "bounding box grown by 1 cm; *through the table* as above, against the table plane the plan found.")
