@@ -32,7 +32,9 @@ constexpr ParamFlag kPlan[] = {{"downsample", "--downsample"},
                                {"max_width", "--max-width"},
                                {"k", "-k"},
                                {"min_distance", "--min-distance"},
-                               {"retreat_distance", "--retreat-distance"}};
+                               {"retreat_distance", "--retreat-distance"},
+                               {"unobserved_tolerance", "--unobserved-tolerance"},
+                               {"unobserved_margin", "--unobserved-margin"}};
 constexpr ParamFlag kPhysics[] = {{"finger_force", "--force"},
                                   {"close_speed", "--close-speed"},
                                   {"table_friction", "--table-friction"},

@@ -82,6 +82,10 @@ CLI::App* add_plan_command(CLI::App& app, PlanOptions& o) {
                 "Non-maximum suppression: orientation difference under which two grasps may be one (degrees)")
       ->default_val(o.min_angle_deg)
       ->check(number_check("within [0, 180]", [](double v) { return v >= 0 && v <= 180; }));
+  c->add_flag("--avoid-unobserved", o.params.avoid_unobserved,
+              "Treat the space the camera did not see (behind the seen surfaces, outside the view) as an "
+              "obstacle: for the palm and its approach corridor everywhere, for the fingers beyond "
+              "--unobserved-margin of the object (docs/planning.md)");
   add_field_options(c, o.params, plan_param_fields(), plan_flags());
   add_field_options(c, o.params.map, map_param_fields(), map_flags());
   add_field_options(c, o.params.map.simulation, simulation_param_fields(), simulation_flags());

@@ -56,7 +56,8 @@ json rejected_json(const PlanResult& r) {
           {"finger_swapped_twins", c.twins},
           {"suppressed", c.suppressed},
           {"beyond_k", c.beyond_k},
-          {"not_examined", c.not_examined}};
+          {"not_examined", c.not_examined},
+          {"unobserved", c.unobserved}};
 }
 
 json scene_json(const PlanResult& r, const std::string& input, const std::string& gripper) {

@@ -426,6 +426,13 @@ void bind_params(py::module_& m) {
       .field("retreat_distance", &PlanParams::retreat_distance, "retreat pose height above the grasp (m)")
       .field("frame_id", &PlanParams::frame_id, "the world frame's name")
       .field("regions", &PlanParams::regions, "RegionParams: pose regions (off by default)")
+      .field("avoid_unobserved", &PlanParams::avoid_unobserved,
+             "space the camera did not see is an obstacle (palm and corridor; fingers beyond "
+             "unobserved_margin of the object)")
+      .field("unobserved_tolerance", &PlanParams::unobserved_tolerance,
+             "a point this far behind a seen surface is on it (m)")
+      .field("unobserved_margin", &PlanParams::unobserved_margin,
+             "the fingers may enter unseen space this near the object's box (m)")
       .finish();
 }
 

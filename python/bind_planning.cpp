@@ -218,6 +218,7 @@ void bind_planning(py::module_& m) {
             d["suppressed"] = r.counts.suppressed;
             d["beyond_k"] = r.counts.beyond_k;
             d["not_examined"] = r.counts.not_examined;
+            d["unobserved"] = r.counts.unobserved;
             return d;
           },
           "rejected candidates by reason")

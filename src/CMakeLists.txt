@@ -26,7 +26,7 @@ graspmap_component(core
   map/grid.cpp map/so3_grid.cpp map/orientation_neighbours.cpp map/observation.cpp map/cell_evaluator.cpp map/surface_scan.cpp
   map/map_builder.cpp map/map_params.cpp map/queries.cpp
   plan/planner.cpp plan/grasp_selection.cpp plan/grasp_formats.cpp plan/map_query.cpp plan/pose_evaluator.cpp
-  plan/pose_regions.cpp
+  plan/pose_regions.cpp plan/unobserved_space.cpp
   physics/physics_params.cpp)
 target_include_directories(graspmap_core PRIVATE ${NANOFLANN_INCLUDE_DIR})
 target_link_libraries(graspmap_core PUBLIC Eigen3::Eigen PRIVATE TBB::tbb Qhull::qhull_r)

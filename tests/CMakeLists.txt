@@ -3,7 +3,7 @@ include(GoogleTest)
 # Three executables so that ctest can pick by label: `ctest -L unit` runs the fast library tests,
 # `-L cli` the ones that run build/graspmap, `-L data` the maps of the YCB scans in ../shared.
 set(GRASPMAP_UNIT_TESTS
-  planner_test.cpp plan_map_test.cpp plan_all_test.cpp pose_regions_test.cpp grasp_formats_test.cpp so3_grid_test.cpp cloud_io_test.cpp preprocess_test.cpp object_model_test.cpp gripper_test.cpp
+  planner_test.cpp unobserved_test.cpp plan_map_test.cpp plan_all_test.cpp pose_regions_test.cpp grasp_formats_test.cpp so3_grid_test.cpp cloud_io_test.cpp preprocess_test.cpp object_model_test.cpp gripper_test.cpp
   simulation_test.cpp wrench_test.cpp nearest_facet_test.cpp measures_test.cpp quality_test.cpp acceptance_test.cpp
   map_builder_test.cpp map_io_test.cpp queries_test.cpp sensor_test.cpp physics_test.cpp
   physics_table_test.cpp box_raster_test.cpp physics_pieces_test.cpp gripper_drive_test.cpp validation_test.cpp

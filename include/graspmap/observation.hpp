@@ -27,6 +27,10 @@ struct ObservationParams {
   double fov_margin = 0;
   int face_points = 3;   ///< samples per side of a pad's contact face (>= 2; corners included)
   double path_step = 0;  ///< sample step along a closing path (m); 0 = the point spacing
+  /// A direction whose bin holds no measured range (after dilation) is unobserved (OutsideView)
+  /// instead of free: for a whole scene, where an empty pixel is one the camera got no depth for
+  /// (the planner's unobserved space); an object's own cloud leaves it false (it saw past the object).
+  bool empty_unobserved = false;
 };
 
 /// What the sensor saw at a point.
@@ -90,6 +94,7 @@ class ObservationModel {
   std::vector<double> near2_, far2_;  ///< per bin: (nearest - tol)^2, (farthest + tol)^2; far2 < 0: empty
   double tolerance_ = 0, path_step_ = 0, fov_margin_ = 0;
   int face_points_ = 3;
+  bool empty_unobserved_ = false;
 };
 
 }  // namespace graspmap

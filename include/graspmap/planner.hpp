@@ -22,6 +22,7 @@
 #include "graspmap/preprocess.hpp"
 #include "graspmap/progress.hpp"
 #include "graspmap/support.hpp"
+#include "graspmap/unobserved_space.hpp"
 
 namespace graspmap {
 
@@ -71,6 +72,16 @@ struct PlanParams {
   std::string frame_id = "world";  ///< the world frame's name, copied to the result
   /// Pose regions (PlanResult::regions) of the cells left after the constraints (off by default).
   RegionParams regions;
+  /// The space the camera did not see (behind observed surfaces, pixels without depth, outside the
+  /// view) is an obstacle: for the palm and its approach corridor everywhere, for the fingers
+  /// beyond unobserved_margin of the object's box (UnobservedSpace, docs/planning.md). Off by
+  /// default: a map's grasps are then those of the seen geometry alone.
+  bool avoid_unobserved = false;
+  /// A point up to this far behind an observed surface is on it, i.e. observed (m).
+  double unobserved_tolerance = 0.01;
+  /// The fingers may enter unobserved space within this distance of the object cluster's bounding
+  /// box (world axes), where it is most likely the object's own occluded back (m).
+  double unobserved_margin = 0.04;
 };
 
 /// The field table of PlanParams's numeric fields (parameters.hpp), in declaration order.
@@ -123,6 +134,9 @@ struct PlanCounts {
   std::int64_t scene_collisions = 0;
   /// Cells not looked at because k grasps were found (MapQuery stops there; Planner::plan does not).
   std::int64_t not_examined = 0;
+  /// Distinct grasps within k (after suppression) that reach into space the camera did not see
+  /// (PlanParams::avoid_unobserved); the next cell is tried in their place.
+  std::int64_t unobserved = 0;
 };
 
 /// A plan's pose regions: the connected sets of the map's cells that meet the constraints (approach
@@ -157,6 +171,8 @@ struct PlanResult {
   /// The object's model the map was built from (table as support, other clusters as obstacles;
   /// null for a precomputed map): what Planner::pose_evaluator grades poses against.
   std::shared_ptr<const ObjectModel> object;
+  /// With PlanParams::avoid_unobserved: the scene's unobserved space the grasps were tested against.
+  std::shared_ptr<const UnobservedSpace> unobserved_space;
 };
 
 /// The planner: constant, so plan() may run concurrently on different scenes.

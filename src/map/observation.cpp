@@ -83,6 +83,7 @@ ObservationModel::ObservationModel(const std::vector<Eigen::Vector3d>& points,
   tolerance_ = params.tolerance > 0 ? params.tolerance : 3 * point_spacing;
   path_step_ = params.path_step > 0 ? params.path_step : point_spacing;
   face_points_ = params.face_points;
+  empty_unobserved_ = params.empty_unobserved;
   fov_margin_ = fov_margin;
   bin_ = params.bin_factor * point_spacing / median_range;
   const int dil = params.dilation;
@@ -152,10 +153,11 @@ Visibility ObservationModel::classify_view(const Eigen::Vector3d& d) const {
   if (!(u >= extent_lo_.x() && u <= extent_hi_.x() && v >= extent_lo_.y() && v <= extent_hi_.y()))
     return Visibility::OutsideView;
   const double fu = std::floor((u - u0_) * inv_bin_), fv = std::floor((v - v0_) * inv_bin_);
-  if (fu < 0 || fv < 0 || fu >= nu_ || fv >= nv_) return Visibility::Free;  // saw past the object
+  const Visibility empty = empty_unobserved_ ? Visibility::OutsideView : Visibility::Free;
+  if (fu < 0 || fv < 0 || fu >= nu_ || fv >= nv_) return empty;  // saw past the object
   const std::size_t bin = std::size_t(fv) * std::size_t(nu_) + std::size_t(fu);
   const double far2 = far2_[bin];
-  if (far2 < 0) return Visibility::Free;
+  if (far2 < 0) return empty;
   const double r2 = d.squaredNorm();
   if (r2 > far2) return Visibility::Behind;
   return r2 < near2_[bin] ? Visibility::Free : Visibility::Surface;

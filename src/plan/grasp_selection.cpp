@@ -42,6 +42,10 @@ const std::vector<ParamField<PlanParams>>& plan_param_fields() {
        "Non-maximum suppression: orientation difference under which two grasps may be one", std::numbers::pi},
       {"retreat_distance", &P::retreat_distance, R::NonNegative, "m",
        "The retreat pose lies this far above the grasp, along the table normal", 10.0},
+      {"unobserved_tolerance", &P::unobserved_tolerance, R::Positive, "m",
+       "With avoid_unobserved: a point up to this far behind an observed surface is on it", 1.0},
+      {"unobserved_margin", &P::unobserved_margin, R::NonNegative, "m",
+       "With avoid_unobserved: the fingers may enter unobserved space this near the object's box", 1.0},
   };
   return fields;
 }
@@ -131,6 +135,9 @@ std::string map_hint(const GraspMap& map) {
 std::string plan_hint(const PlanResult& result) {
   const PlanCounts& c = result.counts;
   if (c.map_grasps == 0) return map_hint(result.map);
+  if (c.unobserved > 0)  // the last test: every distinct grasp left failed it
+    return "every grasp left reaches into space the camera did not see (PlanParams::avoid_unobserved): "
+           "view the object from another side, or plan without avoid_unobserved";
   if (c.scene_collisions > c.outside_cone && c.scene_collisions > c.too_wide)
     return "every grasp of the placed map that meets the constraints collides with the table or other "
            "clusters: check the object's pose, or clear the scene";
@@ -262,6 +269,11 @@ void select_grasps(const GripperModel& gripper, const PlanParams& p,
     }
     if (int(result.grasps.size()) >= p.k) {
       ++result.counts.beyond_k;
+      continue;
+    }
+    // Last, as it samples the whole gripper: only distinct grasps that would be kept are tested.
+    if (result.unobserved_space && result.unobserved_space->blocks(g.world_from_wrist, cell.finger_travel)) {
+      ++result.counts.unobserved;
       continue;
     }
     result.grasps.push_back(std::move(g));

@@ -194,6 +194,45 @@ std::vector<Eigen::Vector3d> nearby_obstacles(const Scene& scene, int object, Ei
   return std::move(out.points);
 }
 
+// The scene's unobserved space for PlanParams::avoid_unobserved (null when off). The depth image's
+// pixel is the cluster's angular point spacing (median nearest-neighbour distance over its range,
+// from up to 256 of its points), scaled to the scene's median range as ObservationModel expects.
+std::shared_ptr<const UnobservedSpace> unobserved_space(const PlanParams& params, const GripperModel& gripper,
+                                                        const Scene& scene, int object) {
+  if (!params.avoid_unobserved) return nullptr;
+  const std::vector<int>& members = scene.segments.clusters[std::size_t(object)];
+  const Eigen::Vector3d& camera = *scene.cloud.viewpoint;
+  std::vector<Eigen::Vector3d> pts;
+  Eigen::AlignedBox3d box;
+  for (int i : members) {
+    pts.push_back(scene.cloud.points[std::size_t(i)]);
+    box.extend(pts.back());
+  }
+  const PointIndex index(pts);
+  std::vector<double> angles;
+  std::vector<int> ids;
+  std::vector<double> d2;
+  const std::size_t stride = std::max<std::size_t>(1, pts.size() / 256);
+  for (std::size_t k = 0; k < pts.size(); k += stride) {
+    index.knn(pts[k], 2, ids, d2);
+    const double range = (pts[k] - camera).norm();
+    if (d2.size() == 2 && d2[1] > 0 && range > 0) angles.push_back(std::sqrt(d2[1]) / range);
+  }
+  std::vector<double> ranges;
+  ranges.reserve(scene.cloud.points.size());
+  for (const Eigen::Vector3d& p : scene.cloud.points) ranges.push_back((p - camera).norm());
+  const auto median = [](std::vector<double>& v) {
+    if (v.empty()) return 0.0;
+    const auto mid = v.begin() + std::ptrdiff_t(v.size() / 2);
+    std::nth_element(v.begin(), mid, v.end());
+    return *mid;
+  };
+  const double angle = median(angles), spacing = angle * median(ranges);
+  return std::make_shared<const UnobservedSpace>(scene.cloud.points, camera, spacing > 0 ? spacing : 0.003,
+                                                 params.unobserved_tolerance, box, params.unobserved_margin,
+                                                 gripper, params.map.simulation.approach_clearance);
+}
+
 }  // namespace
 
 void check_rigid(const Eigen::Isometry3d& pose, const std::string& what) {
@@ -232,6 +271,7 @@ PlanResult Planner::plan_with_map(const Cloud& input, const Eigen::Isometry3d& w
   const std::vector<Eigen::Vector3d> obstacles =
       nearby_obstacles(scene, result.chosen, bounds, reach(), params_.downsample);
   result.obstacle_points = obstacles.size();
+  result.unobserved_space = unobserved_space(params_, gripper_, scene, result.chosen);
   const MapQuery query(map, gripper_, params_);
   query.query(world_from_object, result.table, obstacles, result);
   result.map.input_file = map.input_file;
@@ -303,6 +343,7 @@ void Planner::plan_object(const Scene& scene, PlanResult& result, const Progress
   result.map.input_file = scene.cloud.source;
   result.timings["map"] = seconds_since(t1);
   const auto t2 = Clock::now();
+  result.unobserved_space = unobserved_space(params_, gripper_, scene, result.chosen);
   select_grasps(result);
   result.timings["selection"] = seconds_since(t2);
   if (params_.regions.enabled) find_regions(result);
