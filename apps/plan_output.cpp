@@ -194,6 +194,7 @@ void print_plan_text(const PlanResult& r) {
       o.rejected_support + o.rejected_friction_cone + o.rejected_centroid_distance + o.rejected_push +
           o.rejected_friction_load,
       c.outside_cone, c.too_wide, c.twins, c.suppressed);
+  if (c.unobserved > 0) fmt::print("{} grasps reach into space the camera did not see\n", c.unobserved);
   if (c.not_examined > 0) fmt::print("{} cells after the k-th grasp not examined\n", c.not_examined);
   if (r.grasps.empty())
     fmt::print("no grasp: {}\n", r.hint);

@@ -195,32 +195,28 @@ std::vector<Eigen::Vector3d> nearby_obstacles(const Scene& scene, int object, Ei
 }
 
 // The scene's unobserved space for PlanParams::avoid_unobserved (null when off). The depth image's
-// pixel is the cluster's angular point spacing (median nearest-neighbour distance over its range,
-// from up to 256 of its points), scaled to the scene's median range as ObservationModel expects.
+// pixel is the scene's angular point spacing (median nearest-neighbour distance over range, from
+// up to 512 of its points), scaled to its median range as ObservationModel expects.
 std::shared_ptr<const UnobservedSpace> unobserved_space(const PlanParams& params, const GripperModel& gripper,
                                                         const Scene& scene, int object) {
   if (!params.avoid_unobserved) return nullptr;
-  const std::vector<int>& members = scene.segments.clusters[std::size_t(object)];
+  const std::vector<Eigen::Vector3d>& pts = scene.cloud.points;
   const Eigen::Vector3d& camera = *scene.cloud.viewpoint;
-  std::vector<Eigen::Vector3d> pts;
   Eigen::AlignedBox3d box;
-  for (int i : members) {
-    pts.push_back(scene.cloud.points[std::size_t(i)]);
-    box.extend(pts.back());
-  }
+  for (int i : scene.segments.clusters[std::size_t(object)]) box.extend(pts[std::size_t(i)]);
   const PointIndex index(pts);
   std::vector<double> angles;
   std::vector<int> ids;
   std::vector<double> d2;
-  const std::size_t stride = std::max<std::size_t>(1, pts.size() / 256);
+  const std::size_t stride = std::max<std::size_t>(1, pts.size() / 512);
   for (std::size_t k = 0; k < pts.size(); k += stride) {
     index.knn(pts[k], 2, ids, d2);
     const double range = (pts[k] - camera).norm();
     if (d2.size() == 2 && d2[1] > 0 && range > 0) angles.push_back(std::sqrt(d2[1]) / range);
   }
   std::vector<double> ranges;
-  ranges.reserve(scene.cloud.points.size());
-  for (const Eigen::Vector3d& p : scene.cloud.points) ranges.push_back((p - camera).norm());
+  ranges.reserve(pts.size());
+  for (const Eigen::Vector3d& p : pts) ranges.push_back((p - camera).norm());
   const auto median = [](std::vector<double>& v) {
     if (v.empty()) return 0.0;
     const auto mid = v.begin() + std::ptrdiff_t(v.size() / 2);
@@ -228,7 +224,7 @@ std::shared_ptr<const UnobservedSpace> unobserved_space(const PlanParams& params
     return *mid;
   };
   const double angle = median(angles), spacing = angle * median(ranges);
-  return std::make_shared<const UnobservedSpace>(scene.cloud.points, camera, spacing > 0 ? spacing : 0.003,
+  return std::make_shared<const UnobservedSpace>(pts, camera, spacing > 0 ? spacing : 0.003,
                                                  params.unobserved_tolerance, box, params.unobserved_margin,
                                                  gripper, params.map.simulation.approach_clearance);
 }

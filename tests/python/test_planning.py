@@ -184,6 +184,21 @@ def test_bad_scenes_and_parameters_raise_one_line_errors(gripper, camera_scene):
         gm.Planner(gripper, gm.PlanParams(k=0))
 
 
+def test_avoid_unobserved_rejects_grasps_into_unseen_space(gripper, camera_scene):
+    pts, nrm, pose = camera_scene
+    assert gm.PlanParams().avoid_unobserved is False
+    off = gm.Planner(gripper, quick_params()).plan(pts, nrm, world_from_camera=pose)
+    on = gm.Planner(gripper, quick_params(avoid_unobserved=True)).plan(pts, nrm, world_from_camera=pose)
+    assert off.rejected["unobserved"] == 0
+    assert on.rejected["unobserved"] > 0 and on.grasps, on.hint
+    # the grasps kept approach from the camera's side or from above, never toward the camera
+    camera = pose[:3, 3]
+    for g in on.grasps:
+        to_camera = camera - g.tcp
+        to_camera[2] = 0
+        assert g.approach @ (to_camera / np.linalg.norm(to_camera)) < 0.9
+
+
 def test_cli_plan_json_matches_its_schema_and_the_file(tmp_path, camera_scene):
     from test_json_schemas import check  # the schema validator of the other suite
 
@@ -203,6 +218,12 @@ def test_cli_plan_json_matches_its_schema_and_the_file(tmp_path, camera_scene):
     check("plan.schema.json", plan)
     assert json.loads(out.read_text()) == plan
     assert plan["grasps"] and plan["quaternion_order"] == "wxyz" and plan["hint"] is None
+    assert plan["rejected"]["unobserved"] == 0
+    unseen = run(*args, "--json", "--avoid-unobserved")
+    assert unseen.returncode == 0, unseen.stderr
+    unseen_plan = json.loads(unseen.stdout)
+    check("plan.schema.json", unseen_plan)
+    assert unseen_plan["rejected"]["unobserved"] > 0 and unseen_plan["grasps"]
     text = run(*args)
     assert text.returncode == 0 and "clusters" in text.stdout and "on the table" in text.stdout
     bad = run("plan", scene, "--camera-pose", "0,0,0,0,0,0,2", "--json", timeout=60)
