@@ -20,7 +20,8 @@ ObservationParams scene_observation(double tolerance) {
 // Calls fn(point) for sample points on the faces of `box` (local frame; world = frame * local),
 // `step` apart at most along each side, corners included, until fn returns true.
 template <class Fn>
-bool any_face_sample(const LocalBox& box, const Eigen::Isometry3d& world_from_local, double step, const Fn& fn) {
+bool any_face_sample(const LocalBox& box, const Eigen::Isometry3d& world_from_local, double step,
+                     const Fn& fn) {
   const Eigen::Vector3d size = box.hi - box.lo;
   int n[3];
   for (int a = 0; a < 3; ++a) n[a] = std::max(1, int(std::ceil(std::max(0.0, size[a]) / step)));
@@ -54,11 +55,15 @@ UnobservedSpace::UnobservedSpace(const std::vector<Eigen::Vector3d>& scene, cons
 UnobservedSpace::~UnobservedSpace() = default;
 UnobservedSpace::UnobservedSpace(UnobservedSpace&&) noexcept = default;
 
-bool UnobservedSpace::blocks(const Eigen::Isometry3d& world_from_wrist, const std::vector<float>& travels) const {
+bool UnobservedSpace::blocks(const Eigen::Isometry3d& world_from_wrist,
+                             const std::vector<float>& travels) const {
   const auto unseen = [&](const Eigen::Vector3d& p) { return model_.unobserved(p); };
-  const auto unseen_finger = [&](const Eigen::Vector3d& p) { return !exempt_.contains(p) && model_.unobserved(p); };
+  const auto unseen_finger = [&](const Eigen::Vector3d& p) {
+    return !exempt_.contains(p) && model_.unobserved(p);
+  };
   // The palm and its corridor first: no exemption.
-  if (any_face_sample(extended_back(geometry_->palm, clearance_), world_from_wrist, step_, unseen)) return true;
+  if (any_face_sample(extended_back(geometry_->palm, clearance_), world_from_wrist, step_, unseen))
+    return true;
   for (std::size_t f = 0; f < geometry_->fingers.size(); ++f) {
     const FingerGeometry& finger = geometry_->fingers[f];
     const Eigen::Isometry3d world_from_local = world_from_wrist * finger.wrist_from_local;
