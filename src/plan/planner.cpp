@@ -196,7 +196,8 @@ std::vector<Eigen::Vector3d> nearby_obstacles(const Scene& scene, int object, Ei
 
 // The scene's unobserved space for PlanParams::avoid_unobserved (null when off). The depth image's
 // pixel is the scene's angular point spacing (median nearest-neighbour distance over range, from
-// up to 512 of its points), scaled to its median range as ObservationModel expects.
+// up to 512 of its points), scaled to its median range as ObservationModel expects, and at least
+// PlanParams::downsample.
 std::shared_ptr<const UnobservedSpace> unobserved_space(const PlanParams& params, const GripperModel& gripper,
                                                         const Scene& scene, int object) {
   if (!params.avoid_unobserved) return nullptr;
@@ -223,8 +224,11 @@ std::shared_ptr<const UnobservedSpace> unobserved_space(const PlanParams& params
     std::nth_element(v.begin(), mid, v.end());
     return *mid;
   };
-  const double angle = median(angles), spacing = angle * median(ranges);
-  return std::make_shared<const UnobservedSpace>(pts, camera, spacing > 0 ? spacing : 0.003,
+  // Merged or duplicated points make nearest neighbours closer than the pixels: the spacing is at
+  // least the planner's working resolution (downsample, else 3 mm).
+  const double floor = params.downsample > 0 ? params.downsample : 0.003;
+  const double angle = median(angles), spacing = std::max(floor, angle * median(ranges));
+  return std::make_shared<const UnobservedSpace>(pts, camera, spacing,
                                                  params.unobserved_tolerance, box, params.unobserved_margin,
                                                  gripper, params.map.simulation.approach_clearance);
 }
