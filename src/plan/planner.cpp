@@ -228,9 +228,9 @@ std::shared_ptr<const UnobservedSpace> unobserved_space(const PlanParams& params
   // least the planner's working resolution (downsample, else 3 mm).
   const double floor = params.downsample > 0 ? params.downsample : 0.003;
   const double angle = median(angles), spacing = std::max(floor, angle * median(ranges));
-  return std::make_shared<const UnobservedSpace>(pts, camera, spacing,
-                                                 params.unobserved_tolerance, box, params.unobserved_margin,
-                                                 gripper, params.map.simulation.approach_clearance);
+  return std::make_shared<const UnobservedSpace>(pts, camera, spacing, params.unobserved_tolerance, box,
+                                                 params.unobserved_margin, gripper,
+                                                 params.map.simulation.approach_clearance);
 }
 
 }  // namespace
