@@ -95,7 +95,8 @@ TEST(DesignBatch, NextJobHandsOutTheJobsInsteadOfTheRanks) {
   DesignRunOptions options;
   options.rank = 1;  // ignored with next_job
   options.ranks = 2;
-  options.next_job = [&, at = std::size_t(0)]() mutable -> std::optional<std::size_t> {
+  std::size_t at = 0;  // the next entry of `handed`
+  options.next_job = [&]() -> std::optional<std::size_t> {
     if (at == handed.size()) return std::nullopt;
     return handed[at++];
   };
@@ -114,6 +115,7 @@ TEST(DesignBatch, NextJobHandsOutTheJobsInsteadOfTheRanks) {
   EXPECT_EQ(run_design(study, out).computed, 2);  // the other two
 
   handed = {4};  // past the last job
+  at = 0;
   EXPECT_THROW(run_design(study, out, options), Error);
 }
 
