@@ -65,7 +65,9 @@ std::function<void(hid_t)> set_attribute(const char* object, const char* name, s
 /// Sets a string attribute of the root (replacing it when there is one).
 std::function<void(hid_t)> set_root_string(const char* name, const char* value) {
   return [=](hid_t f) {
-    if (H5Aexists(f, name) > 0) EXPECT_GE(H5Adelete(f, name), 0);
+    if (H5Aexists(f, name) > 0) {
+      EXPECT_GE(H5Adelete(f, name), 0);
+    }
     const hid_t type = H5Tcopy(H5T_C_S1);
     H5Tset_size(type, H5T_VARIABLE);
     const hid_t space = H5Screate(H5S_SCALAR);

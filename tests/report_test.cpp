@@ -170,7 +170,9 @@ TEST(ReportDesign, AFailedJobIsListedAndLeftOutOfTheView) {
   const std::string page = design_report_html(out);
   EXPECT_NE(page.find("<ul class=\"failed\">"), std::string::npos);
   EXPECT_NE(page.find("&lt;broken&gt; file"), std::string::npos);
-  if (viewer_available()) EXPECT_EQ(page_data(page)["scenes"].size(), 3u);
+  if (viewer_available()) {
+    EXPECT_EQ(page_data(page)["scenes"].size(), 3u);
+  }
 }
 
 TEST(ReportDesign, AMissingOrForeignSummaryIsOneErrorNamingIt) {
